@@ -1,0 +1,72 @@
+# stv: single-track vehicle study generator (numerics, figures, report).
+cmake_minimum_required(VERSION 3.20)
+project(stv VERSION 0.1.0 LANGUAGES C)
+
+option(STV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(STV_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+set(STV_GL_BACKEND "OSMESA" CACHE STRING "Off-screen GL context: OSMESA or EGL")
+set_property(CACHE STV_GL_BACKEND PROPERTY STRINGS OSMESA EGL)
+include(CTest)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
+pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+if(STV_GL_BACKEND STREQUAL "EGL")
+  pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+  pkg_check_modules(GLLIB REQUIRED IMPORTED_TARGET gl)
+else()
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+endif()
+find_package(Threads REQUIRED)
+
+# Warnings and sanitizers are per target, through this interface library.
+add_library(stv_flags INTERFACE)
+target_compile_options(stv_flags INTERFACE -Wall -Wextra -Wshadow -Wstrict-prototypes
+  -Wno-unused-parameter)
+target_compile_definitions(stv_flags INTERFACE _POSIX_C_SOURCE=200809L
+  STV_VERSION="${PROJECT_VERSION}")
+if(STV_SANITIZE)
+  target_compile_options(stv_flags INTERFACE -fsanitize=address,undefined
+    -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(stv_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+# libstv: one static library; each module adds its sources from its own folder.
+add_library(libstv STATIC)
+set_target_properties(libstv PROPERTIES OUTPUT_NAME stv)
+target_include_directories(libstv PUBLIC ${PROJECT_SOURCE_DIR}/include
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(libstv PUBLIC stv_flags m Threads::Threads)
+target_compile_definitions(libstv PUBLIC
+  STV_TEMPLATE_DIR="${PROJECT_SOURCE_DIR}/templates")
+add_subdirectory(src/util)
+add_subdirectory(src/core)
+add_subdirectory(src/study)
+add_subdirectory(src/plot)
+add_subdirectory(src/report)
+
+add_executable(stv src/cli/main.c)
+target_link_libraries(stv PRIVATE libstv)
+
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+if(STV_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+add_subdirectory(bench)
+
+# `make report`: regenerate the thesis report into out/.
+add_custom_target(report COMMAND stv report -o ${PROJECT_SOURCE_DIR}/out
+  DEPENDS stv WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} USES_TERMINAL)

@@ -1,0 +1,1 @@
+# sources of the core module are added to libstv here

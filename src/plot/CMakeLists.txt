@@ -1,0 +1,1 @@
+# sources of the plot module are added to libstv here

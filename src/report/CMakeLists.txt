@@ -1,0 +1,1 @@
+# sources of the report module are added to libstv here

@@ -1,0 +1,1 @@
+# sources of the study module are added to libstv here

@@ -1,0 +1,31 @@
+# One ctest per tests/test_*.c (a C executable linked to libstv) and per
+# tests/test_*.sh (a shell script run with the paths below in its environment).
+# New tests are picked up by the glob; nobody needs to edit this file.
+file(GLOB STV_C_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
+file(GLOB STV_SH_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.sh)
+
+set(STV_TEST_ENV
+  "STV=$<TARGET_FILE:stv>"
+  "STV_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  "STV_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data"
+  "STV_TEST_OUT=${CMAKE_CURRENT_BINARY_DIR}/out"
+  "STV_BUILD_DIR=${PROJECT_BINARY_DIR}")
+
+foreach(src ${STV_C_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE libstv)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(${name} PRIVATE
+    STV_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    STV_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${STV_TEST_ENV}" TIMEOUT 300)
+endforeach()
+
+foreach(src ${STV_SH_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_test(NAME ${name} COMMAND bash ${src})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${STV_TEST_ENV}" TIMEOUT 300)
+endforeach()
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/out)
