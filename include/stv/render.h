@@ -1,0 +1,85 @@
+/* render.h: the off-screen renderer that turns a stv_figure into PNG bytes.
+ *
+ * One renderer owns one OpenGL context (OSMesa or surfaceless EGL, chosen
+ * at build time with -DSTV_GL_BACKEND=OSMESA|EGL), a FreeType face and a
+ * glyph atlas. Create it once per thread and reuse it for many figures:
+ *
+ *     stv_renderer *r;
+ *     if (stv_renderer_open(&r, NULL, &err)) return err.code;
+ *     for (...) stv_render_png_file(r, fig[i], path[i], &err);
+ *     stv_renderer_close(r);
+ *
+ * A renderer must not be used by two threads at the same time; each call
+ * makes its context current on the calling thread. Different renderers in
+ * different threads run in parallel. Nothing here aborts or exits: every
+ * failure (no GL context, no font, unwritable file, failed figure) returns a
+ * non-zero STV_ERR_* code with a message in err.
+ *
+ * Output is deterministic: the same figure gives the same bytes (no time
+ * chunk). PNG text chunks: Title (figure title), Software ("stv <version>"),
+ * Source (the figure's .source, e.g. the config digest).
+ */
+#ifndef STV_RENDER_H
+#define STV_RENDER_H
+
+#include <stddef.h>
+
+#include "stv/buf.h"
+#include "stv/error.h"
+#include "stv/figure.h"
+
+typedef struct stv_renderer stv_renderer;
+
+typedef struct stv_render_options {
+    const char *font;      /* fontconfig pattern or .ttf path; default
+                              "DejaVu Sans" */
+    int samples;           /* multisample count 1..GL_MAX_SAMPLES; default 4
+                              (strokes are antialiased geometrically too) */
+    int png_level;         /* zlib level 1..9; default 4 (measured: about as
+                              small as 9 here at a fraction of the time) */
+    int max_width, max_height; /* largest figure accepted; default 8192 */
+} stv_render_options;
+
+/* Opens a renderer (GL context, font). opt NULL = all defaults. On failure
+ * *out is NULL and err says why (STV_ERR_GL for context or font). */
+int stv_renderer_open(stv_renderer **out, const stv_render_options *opt, stv_error *err);
+
+/* Frees everything; NULL is a harmless no-op. */
+void stv_renderer_close(stv_renderer *r);
+
+/* Renders f and writes a PNG file at path (not atomically: the caller
+ * writes into a temporary folder). */
+int stv_render_png_file(stv_renderer *r, const stv_figure *f, const char *path,
+                        stv_error *err);
+
+/* Renders f and appends the PNG bytes to out (for data: URIs). */
+int stv_render_png_buf(stv_renderer *r, const stv_figure *f, stv_buf *out, stv_error *err);
+
+/* Renders f into a new top-down RGB buffer of width*height*3 bytes that the
+ * caller frees with free(); for tests and custom encoders. */
+int stv_render_rgb(stv_renderer *r, const stv_figure *f, unsigned char **rgb, int *width,
+                   int *height, stv_error *err);
+
+/* The layout the renderer used (or would use) for f, measured with its font.
+ * Free with stv_figure_layout_free(). */
+int stv_renderer_layout(stv_renderer *r, const stv_figure *f, stv_figure_layout **out,
+                        stv_error *err);
+
+/* Where the time of the last render went, in milliseconds. */
+typedef struct stv_render_stats {
+    double layout_ms;      /* ticks, text measuring, legend placement */
+    double draw_ms;        /* geometry building and GL drawing (to finish) */
+    double text_ms;        /* glyph layout, rasterizing, atlas upload (part
+                              of draw_ms) */
+    double readback_ms;    /* multisample resolve + glReadPixels */
+    double encode_ms;      /* PNG encoding (and writing) */
+    size_t png_bytes;      /* size of the last PNG */
+    size_t triangles;      /* triangles drawn */
+} stv_render_stats;
+
+stv_render_stats stv_renderer_stats(const stv_renderer *r);
+
+/* The GL renderer string of the context ("llvmpipe (LLVM 15...)"). */
+const char *stv_renderer_gl_name(const stv_renderer *r);
+
+#endif
