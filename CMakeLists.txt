@@ -34,7 +34,7 @@ find_package(Threads REQUIRED)
 add_library(stv_flags INTERFACE)
 target_compile_options(stv_flags INTERFACE -Wall -Wextra -Wshadow -Wstrict-prototypes
   -Wno-unused-parameter)
-target_compile_definitions(stv_flags INTERFACE _POSIX_C_SOURCE=200809L
+target_compile_definitions(stv_flags INTERFACE _DEFAULT_SOURCE
   STV_VERSION="${PROJECT_VERSION}")
 if(STV_SANITIZE)
   target_compile_options(stv_flags INTERFACE -fsanitize=address,undefined

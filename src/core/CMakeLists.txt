@@ -1,1 +1,1 @@
-# sources of the core module are added to libstv here
+target_sources(libstv PRIVATE model.c freqresp.c modal.c timeresp.c sensitivity.c)

@@ -1,0 +1,55 @@
+/* freqresp.h: steady-state harmonic response, amplitude, phase and peaks. */
+#ifndef STV_FREQRESP_H
+#define STV_FREQRESP_H
+
+#include <complex.h>
+#include <stddef.h>
+
+#include "stv/error.h"
+#include "stv/model.h"
+
+/* Complex amplitude X = (K − ω²M + iωC)⁻¹ F for a forcing F e^{iωt}.
+ * Returns 0, or STV_ERR_NUMERIC when the dynamic stiffness is singular
+ * (an undamped resonance, or ω = 0 with a rigid-body mode). */
+int stv_frf_solve(const stv_model *m, double omega, const double complex *F, double complex *X);
+
+/* The thesis's real block system [[K−ω²M, ωC], [−ωC, K−ω²M]] (p; q) = (h; g)
+ * for a forcing h cos ωt + g sin ωt; steady state x = p cos ωt + q sin ωt. */
+int stv_frf_solve_block(const stv_model *m, double omega, const double *h, const double *g,
+                        double *p, double *q);
+
+#define STV_MAX_PEAKS 8
+
+typedef struct stv_peak {
+    double omega;      /* rad/s, refined to 1e-6 relative or better */
+    double amplitude;  /* |X| at the peak; inf for an undamped resonance */
+} stv_peak;
+
+/* Response of every coordinate to the model's force vector m->f sin ωt,
+ * on a frequency grid (rad/s, ascending). Phase φ so that
+ * x_j = |X_j| sin(ωt + φ_j), degrees, unwrapped along the grid from a start
+ * in (−180°, 180°]. Arrays are owned by the struct. */
+typedef struct stv_frf {
+    int n;                                /* coordinates */
+    size_t points;
+    double *omega;                        /* [points] */
+    double *amp[STV_MAX_DOF];             /* [points] per coordinate */
+    double *phase_deg[STV_MAX_DOF];       /* [points] per coordinate */
+    int npeaks[STV_MAX_DOF];
+    stv_peak peaks[STV_MAX_DOF][STV_MAX_PEAKS]; /* ascending in frequency */
+} stv_frf;
+
+/* A grid of `points` equal steps over [0, wmax] merged with the given extra
+ * frequencies (each |s| and ωd of the poles, as Octave's control package
+ * does) so sharp peaks are sampled near their tops. *out is malloc'd. */
+int stv_frf_grid(double wmax, size_t points, const double *extra, size_t nextra, double **out,
+                 size_t *n_out, stv_error *err);
+
+int stv_frf_compute(const stv_model *m, const double *omega, size_t points, stv_frf *out,
+                    stv_error *err);
+void stv_frf_free(stv_frf *f);
+
+/* Amplitude |X_j(ω)| of coordinate j for the model's force vector. */
+double stv_frf_amplitude(const stv_model *m, int j, double omega);
+
+#endif

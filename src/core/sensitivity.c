@@ -1,0 +1,296 @@
+/* sensitivity.c: eigenvalue and peak-amplitude derivatives, checked by central differences. */
+#include "stv/sensitivity.h"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_min.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "stv/freqresp.h"
+
+static const struct {
+    const char *key, *symbol, *unit;
+} params[STV_NPARAMS] = {
+    [STV_P_MASS] = {"mass", "m", "kg"},
+    [STV_P_INERTIA] = {"pitch_inertia", "I", "kg m²"},
+    [STV_P_A] = {"cg_to_front", "a", "m"},
+    [STV_P_B] = {"cg_to_rear", "b", "m"},
+    [STV_P_KF] = {"front_stiffness", "k_F", "N/m"},
+    [STV_P_KR] = {"rear_stiffness", "k_R", "N/m"},
+    [STV_P_CF] = {"front_damping", "c_F", "N s/m"},
+    [STV_P_CR] = {"rear_damping", "c_R", "N s/m"},
+};
+
+const char *stv_param_key(stv_param p) { return params[p].key; }
+const char *stv_param_symbol(stv_param p) { return params[p].symbol; }
+const char *stv_param_unit(stv_param p) { return params[p].unit; }
+
+static double *param_field(stv_vehicle *v, stv_param p)
+{
+    switch (p) {
+    case STV_P_MASS: return &v->mass;
+    case STV_P_INERTIA: return &v->pitch_inertia;
+    case STV_P_A: return &v->cg_to_front;
+    case STV_P_B: return &v->cg_to_rear;
+    case STV_P_KF: return &v->front_stiffness;
+    case STV_P_KR: return &v->rear_stiffness;
+    case STV_P_CF: return &v->front_damping;
+    default: return &v->rear_damping;
+    }
+}
+
+double stv_param_get(const stv_vehicle *v, stv_param p)
+{
+    return *param_field((stv_vehicle *)v, p);
+}
+
+void stv_param_set(stv_vehicle *v, stv_param p, double value)
+{
+    *param_field(v, p) = value;
+}
+
+void stv_model_derivative(const stv_vehicle *v, stv_param p, stv_model *d)
+{
+    memset(d, 0, sizeof *d);
+    d->n = 2;
+    const double a = v->cg_to_front, b = v->cg_to_rear;
+    switch (p) {
+    case STV_P_MASS: d->M[0][0] = 1; break;
+    case STV_P_INERTIA: d->M[1][1] = 1; break;
+    case STV_P_KF: /* ∂/∂kF of [[kF+kR, −a kF + b kR], [., a² kF + b² kR]] */
+        d->K[0][0] = 1; d->K[0][1] = d->K[1][0] = -a; d->K[1][1] = a * a; break;
+    case STV_P_KR: d->K[0][0] = 1; d->K[0][1] = d->K[1][0] = b; d->K[1][1] = b * b; break;
+    case STV_P_CF: d->C[0][0] = 1; d->C[0][1] = d->C[1][0] = -a; d->C[1][1] = a * a; break;
+    case STV_P_CR: d->C[0][0] = 1; d->C[0][1] = d->C[1][0] = b; d->C[1][1] = b * b; break;
+    case STV_P_A:
+        d->K[0][1] = d->K[1][0] = -v->front_stiffness;
+        d->K[1][1] = 2 * a * v->front_stiffness;
+        d->C[0][1] = d->C[1][0] = -v->front_damping;
+        d->C[1][1] = 2 * a * v->front_damping;
+        break;
+    case STV_P_B:
+        d->K[0][1] = d->K[1][0] = v->rear_stiffness;
+        d->K[1][1] = 2 * b * v->rear_stiffness;
+        d->C[0][1] = d->C[1][0] = v->rear_damping;
+        d->C[1][1] = 2 * b * v->rear_damping;
+        break;
+    default: break;
+    }
+}
+
+double complex stv_pole_derivative(const stv_model *m, const stv_model *dm, double complex s,
+                                   const double complex *r)
+{
+    double complex num = 0, den = 0;
+    for (int i = 0; i < m->n; i++)
+        for (int j = 0; j < m->n; j++) {
+            num += r[i] * (s * s * dm->M[i][j] + s * dm->C[i][j] + dm->K[i][j]) * r[j];
+            den += r[i] * (2 * s * m->M[i][j] + m->C[i][j]) * r[j];
+        }
+    return -num / den;
+}
+
+typedef struct peak_fn {
+    const stv_model *m;
+    int j;
+} peak_fn;
+
+static double neg_amp(double w, void *p)
+{
+    const peak_fn *f = p;
+    double a = stv_frf_amplitude(f->m, f->j, w);
+    return isfinite(a) ? -a : -1e300;
+}
+
+/* Highest peak of coordinate j near w0 (a perturbed system's peak moves
+ * little): Brent inside ±2 % of w0. */
+static int peak_near(const stv_model *m, int j, double w0, double *w_out, double *a_out)
+{
+    gsl_min_fminimizer *s = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
+    if (!s) return -1;
+    peak_fn pf = {m, j};
+    gsl_function fn = {neg_amp, &pf};
+    int rc = gsl_min_fminimizer_set(s, &fn, w0, 0.98 * w0, 1.02 * w0);
+    for (int it = 0; !rc && it < 200; it++) {
+        if (gsl_min_fminimizer_iterate(s)) break;
+        if (gsl_min_test_interval(gsl_min_fminimizer_x_lower(s), gsl_min_fminimizer_x_upper(s),
+                                  0, 1e-13) == GSL_SUCCESS)
+            break;
+    }
+    *w_out = rc ? w0 : gsl_min_fminimizer_x_minimum(s);
+    *a_out = stv_frf_amplitude(m, j, *w_out);
+    gsl_min_fminimizer_free(s);
+    return rc ? -1 : 0;
+}
+
+/* Highest refined peak of coordinate j on the grid; -1 if none. */
+static int highest_peak(const stv_model *m, const double *grid, size_t npts, int j, double *w,
+                        double *amp)
+{
+    stv_frf f;
+    if (stv_frf_compute(m, grid, npts, &f, NULL)) return -1;
+    int best = -1;
+    for (int k = 0; k < f.npeaks[j]; k++)
+        if (best < 0 || f.peaks[j][k].amplitude > f.peaks[j][best].amplitude) best = k;
+    if (best >= 0) {
+        *w = f.peaks[j][best].omega;
+        *amp = f.peaks[j][best].amplitude;
+    }
+    stv_frf_free(&f);
+    return best >= 0 ? 0 : -1;
+}
+
+/* d|X_j|/dx at the peak frequency: envelope theorem (∂|X|/∂ω = 0 there), so
+ * only the explicit dependence counts: ∂X = −D⁻¹ ∂D X, D = K − ω²M + iωC. */
+static double peak_derivative(const stv_model *m, const stv_model *dm, int j, double w)
+{
+    double complex F[STV_MAX_DOF], X[STV_MAX_DOF], G[STV_MAX_DOF], dX[STV_MAX_DOF];
+    for (int i = 0; i < m->n; i++) F[i] = m->f[i];
+    if (stv_frf_solve(m, w, F, X)) return NAN;
+    for (int i = 0; i < m->n; i++) {
+        G[i] = 0;
+        for (int k = 0; k < m->n; k++)
+            G[i] -= (dm->K[i][k] - w * w * dm->M[i][k] + I * w * dm->C[i][k]) * X[k];
+    }
+    if (stv_frf_solve(m, w, G, dX)) return NAN;
+    return creal(conj(X[j]) * dX[j]) / cabs(X[j]);
+}
+
+enum { R_WN, R_ZETA, R_PEAK };
+
+typedef struct result_def {
+    int kind, index;   /* index: mode number (R_WN, R_ZETA) or coordinate (R_PEAK) */
+    double w_peak;     /* where the nominal peak sits (R_PEAK) */
+} result_def;
+
+static int define_results(const stv_vehicle *v, double force, const double *grid, size_t npts,
+                          result_def *defs, double *values, int max)
+{
+    stv_model m;
+    stv_modal md;
+    stv_model_vehicle(&m, v, force);
+    if (stv_modal_analyze(&m, &md, NULL)) return -1;
+    int n = 0;
+    for (int k = 0; k < md.nmodes && n + 2 <= max; k++) {
+        defs[n] = (result_def){R_WN, k, 0};
+        values[n++] = stv_modal_mode(&md, k)->wn;
+        defs[n] = (result_def){R_ZETA, k, 0};
+        values[n++] = stv_modal_mode(&md, k)->zeta;
+    }
+    for (int j = 0; j < 2 && n < max; j++) {
+        double w, a;
+        if (highest_peak(&m, grid, npts, j, &w, &a) || !isfinite(a)) continue;
+        defs[n] = (result_def){R_PEAK, j, w};
+        values[n++] = a;
+    }
+    return n;
+}
+
+/* Value of each defined result for vehicle v (modes matched by index, peaks
+ * tracked from the nominal peak frequency). */
+static int evaluate(const stv_vehicle *v, double force, const result_def *defs, int nres,
+                    double *values)
+{
+    stv_model m;
+    stv_modal md;
+    stv_model_vehicle(&m, v, force);
+    if (stv_modal_analyze(&m, &md, NULL)) return -1;
+    for (int i = 0; i < nres; i++) {
+        const stv_pole *p = stv_modal_mode(&md, defs[i].index);
+        double w, a;
+        switch (defs[i].kind) {
+        case R_WN: values[i] = p ? p->wn : NAN; break;
+        case R_ZETA: values[i] = p ? p->zeta : NAN; break;
+        default:
+            values[i] = peak_near(&m, defs[i].index, defs[i].w_peak, &w, &a) ? NAN : a;
+        }
+    }
+    return 0;
+}
+
+int stv_sensitivity_results(const stv_vehicle *v, double force, const double *grid, size_t npts,
+                            double *values, int max)
+{
+    result_def defs[STV_MAX_RESULTS];
+    if (max > STV_MAX_RESULTS) max = STV_MAX_RESULTS;
+    return define_results(v, force, grid, npts, defs, values, max);
+}
+
+int stv_sensitivity_compute(const stv_vehicle *v, double force, const double *grid, size_t npts,
+                            double uncertainty, stv_sensitivity *out, stv_error *err)
+{
+    memset(out, 0, sizeof *out);
+    result_def defs[STV_MAX_RESULTS];
+    double nominal[STV_MAX_RESULTS];
+    int nres = define_results(v, force, grid, npts, defs, nominal, STV_MAX_RESULTS);
+    if (nres < 0) return stv_error_set(err, STV_ERR_NUMERIC, "sensitivity: modal analysis failed");
+    out->nresults = nres;
+
+    stv_model m;
+    stv_modal md;
+    stv_model_vehicle(&m, v, force);
+    if (stv_modal_analyze(&m, &md, err)) return STV_ERR_NUMERIC;
+
+    static const char *coord_name[2] = {"bounce", "pitch"}, *coord_unit[2] = {"m", "rad"};
+    for (int i = 0; i < nres; i++) {
+        stv_sens_result *r = &out->r[i];
+        r->value = nominal[i];
+        int k = defs[i].index;
+        switch (defs[i].kind) {
+        case R_WN:
+            snprintf(r->name, sizeof r->name, "ω_n mode %d", k + 1);
+            snprintf(r->key, sizeof r->key, "wn%d", k + 1);
+            snprintf(r->unit, sizeof r->unit, "rad/s");
+            break;
+        case R_ZETA:
+            snprintf(r->name, sizeof r->name, "ζ mode %d", k + 1);
+            snprintf(r->key, sizeof r->key, "zeta%d", k + 1);
+            snprintf(r->unit, sizeof r->unit, "1");
+            break;
+        default:
+            snprintf(r->name, sizeof r->name, "peak %s amplitude", coord_name[k]);
+            snprintf(r->key, sizeof r->key, "peak_%s", coord_name[k]);
+            snprintf(r->unit, sizeof r->unit, "%s", coord_unit[k]);
+        }
+    }
+
+    for (int p = 0; p < STV_NPARAMS; p++) {
+        double x = stv_param_get(v, (stv_param)p);
+        out->x[p] = x;
+        out->ux[p] = uncertainty * fabs(x);
+        stv_model dm;
+        stv_model_derivative(v, (stv_param)p, &dm);
+        for (int i = 0; i < nres; i++) {
+            stv_sens_result *r = &out->r[i];
+            if (defs[i].kind == R_PEAK) {
+                r->theta[p] = peak_derivative(&m, &dm, defs[i].index, defs[i].w_peak);
+                continue;
+            }
+            int pk = md.mode_pole[defs[i].index];
+            double complex s = md.pole[pk].s, ds = stv_pole_derivative(&m, &dm, s, md.v[pk]);
+            double wn = cabs(s), dwn = creal(conj(s) * ds) / wn;
+            /* ζ = −Re s / |s|  =>  dζ = −Re ds / |s| + Re s · d|s| / |s|². */
+            r->theta[p] = defs[i].kind == R_WN ? dwn : -creal(ds) / wn + creal(s) * dwn / (wn * wn);
+        }
+        /* Central differences with a relative step: truncation ~h², rounding ~ε/h. */
+        double h = 1e-5 * (fabs(x) > 0 ? fabs(x) : 1.0);
+        stv_vehicle vp = *v, vm = *v;
+        stv_param_set(&vp, (stv_param)p, x + h);
+        stv_param_set(&vm, (stv_param)p, x - h);
+        double fp[STV_MAX_RESULTS], fm[STV_MAX_RESULTS];
+        if (evaluate(&vp, force, defs, nres, fp) || evaluate(&vm, force, defs, nres, fm))
+            return stv_error_set(err, STV_ERR_NUMERIC, "sensitivity: perturbed analysis failed");
+        for (int i = 0; i < nres; i++) out->r[i].theta_fd[p] = (fp[i] - fm[i]) / (2 * h);
+    }
+    for (int i = 0; i < nres; i++) {
+        stv_sens_result *r = &out->r[i];
+        double u2 = 0;
+        for (int p = 0; p < STV_NPARAMS; p++) {
+            r->S[p] = r->value != 0 ? out->x[p] / r->value * r->theta[p] : NAN;
+            u2 += (r->theta[p] * out->ux[p]) * (r->theta[p] * out->ux[p]);
+        }
+        r->u = sqrt(u2);
+    }
+    return 0;
+}

@@ -1,0 +1,127 @@
+/* timeresp.c: transient plus steady-state response, closed form and odeiv2. */
+#include "stv/timeresp.h"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_linalg.h>
+#include <gsl/gsl_odeiv2.h>
+#include <math.h>
+
+#include "stv/freqresp.h"
+
+int stv_time_analytic(const stv_model *m, const stv_modal *md, const stv_time_case *c,
+                      const double *t, size_t ns, double *x[STV_MAX_DOF], stv_error *err)
+{
+    const int n = m->n, nn = 2 * n;
+    double zero[STV_MAX_DOF] = {0}, p[STV_MAX_DOF], q[STV_MAX_DOF];
+    if (stv_frf_solve_block(m, c->omega, zero, m->f, p, q))
+        return stv_error_set(err, STV_ERR_NUMERIC, "no steady state: forcing at an undamped resonance");
+
+    /* V a = (x0 − p, v0 − ω q), V's columns the eigenvectors (r_j, s_j r_j). */
+    double V[2 * STV_MAX_STATE * STV_MAX_STATE], b[2 * STV_MAX_STATE], a[2 * STV_MAX_STATE];
+    size_t pd[STV_MAX_STATE];
+    double vmax = 0;
+    for (int i = 0; i < nn; i++)
+        for (int j = 0; j < nn; j++) {
+            V[2 * (i * nn + j)] = creal(md->v[j][i]);
+            V[2 * (i * nn + j) + 1] = cimag(md->v[j][i]);
+            vmax = fmax(vmax, cabs(md->v[j][i]));
+        }
+    for (int i = 0; i < n; i++) {
+        b[2 * i] = c->x0[i] - p[i];
+        b[2 * i + 1] = 0;
+        b[2 * (n + i)] = c->v0[i] - c->omega * q[i];
+        b[2 * (n + i) + 1] = 0;
+    }
+    gsl_matrix_complex_view Vv = gsl_matrix_complex_view_array(V, (size_t)nn, (size_t)nn);
+    gsl_vector_complex_view bv = gsl_vector_complex_view_array(b, (size_t)nn);
+    gsl_vector_complex_view av = gsl_vector_complex_view_array(a, (size_t)nn);
+    gsl_permutation perm = {(size_t)nn, pd};
+    int signum;
+    if (gsl_linalg_complex_LU_decomp(&Vv.matrix, &perm, &signum))
+        return stv_error_set(err, STV_ERR_NUMERIC, "eigenvector matrix LU failed");
+    /* Repeated poles give (nearly) parallel eigenvectors: a tiny pivot. The
+     * closed form then loses all accuracy, so refuse and let ODE take over. */
+    double umin = INFINITY;
+    for (int i = 0; i < nn; i++) {
+        gsl_complex u = gsl_matrix_complex_get(&Vv.matrix, (size_t)i, (size_t)i);
+        umin = fmin(umin, hypot(GSL_REAL(u), GSL_IMAG(u)));
+    }
+    if (!(umin > 1e-8 * vmax))
+        return stv_error_set(err, STV_ERR_NUMERIC, "eigenvector matrix is singular (repeated poles)");
+    if (gsl_linalg_complex_LU_solve(&Vv.matrix, &perm, &bv.vector, &av.vector))
+        return stv_error_set(err, STV_ERR_NUMERIC, "eigenvector matrix solve failed");
+
+    for (size_t k = 0; k < ns; k++) {
+        double wt = c->omega * t[k], cw = cos(wt), sw = sin(wt);
+        for (int i = 0; i < n; i++) {
+            double complex h = 0;
+            for (int j = 0; j < nn; j++)
+                h += (a[2 * j] + I * a[2 * j + 1]) * md->v[j][i] * cexp(md->pole[j].s * t[k]);
+            /* The homogeneous part is real in exact arithmetic; drop the rounding residue. */
+            x[i][k] = p[i] * cw + q[i] * sw + creal(h);
+        }
+    }
+    return 0;
+}
+
+typedef struct ode_params {
+    const stv_model *m;
+    double minv[STV_MAX_DOF]; /* M is diagonal for every model stv assembles */
+    double omega;
+} ode_params;
+
+static int rhs(double t, const double y[], double dydt[], void *params)
+{
+    const ode_params *P = params;
+    const stv_model *m = P->m;
+    const int n = m->n;
+    double s = sin(P->omega * t);
+    for (int i = 0; i < n; i++) {
+        double f = m->f[i] * s;
+        for (int j = 0; j < n; j++) f -= m->C[i][j] * y[n + j] + m->K[i][j] * y[j];
+        dydt[i] = y[n + i];
+        dydt[n + i] = f * P->minv[i];
+    }
+    return GSL_SUCCESS;
+}
+
+int stv_time_integrate(const stv_model *m, const stv_time_case *c, const double *t, size_t ns,
+                       double *x[STV_MAX_DOF], stv_error *err)
+{
+    const int n = m->n;
+    ode_params P = {.m = m, .omega = c->omega};
+    for (int i = 0; i < n; i++) {
+        for (int j = 0; j < n; j++)
+            if (i != j && m->M[i][j] != 0)
+                return stv_error_set(err, STV_ERR_NUMERIC, "integrator expects a diagonal mass matrix");
+        P.minv[i] = 1.0 / m->M[i][i];
+    }
+    gsl_odeiv2_system sys = {rhs, NULL, (size_t)(2 * n), &P};
+    gsl_odeiv2_driver *d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-3, 1e-12, 1e-12);
+    if (!d) return stv_error_set(err, STV_ERR_NOMEM, "out of memory for the ODE driver");
+    double y[STV_MAX_STATE], tc = ns ? t[0] : 0;
+    for (int i = 0; i < n; i++) {
+        y[i] = c->x0[i];
+        y[n + i] = c->v0[i];
+    }
+    int rc = 0;
+    for (size_t k = 0; k < ns; k++) {
+        if (t[k] > tc && (rc = gsl_odeiv2_driver_apply(d, &tc, t[k], y)) != GSL_SUCCESS) break;
+        for (int i = 0; i < n; i++) x[i][k] = y[i];
+    }
+    gsl_odeiv2_driver_free(d);
+    if (rc) return stv_error_set(err, STV_ERR_NUMERIC, "ODE integration failed: %s", gsl_strerror(rc));
+    return 0;
+}
+
+int stv_time_response(const stv_model *m, const stv_modal *md, const stv_time_case *c,
+                      const double *t, size_t ns, double *x[STV_MAX_DOF], stv_time_method *used,
+                      stv_error *err)
+{
+    if (stv_time_analytic(m, md, c, t, ns, x, NULL) == 0) {
+        *used = STV_TIME_ANALYTIC;
+        return 0;
+    }
+    *used = STV_TIME_ODE;
+    return stv_time_integrate(m, c, t, ns, x, err);
+}
