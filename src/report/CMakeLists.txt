@@ -1,1 +1,2 @@
-# sources of the report module are added to libstv here
+# src/report: template engine (and, from others, HTML, results.json, CSV).
+target_sources(libstv PRIVATE template.c template_value.c)
