@@ -52,6 +52,7 @@ int stv_frf_solve_block(const stv_model *m, double omega, const double *h, const
     const int n = m->n, nn = 2 * n;
     double B[4 * STV_MAX_DOF * STV_MAX_DOF], rhs[2 * STV_MAX_DOF], sol[2 * STV_MAX_DOF];
     size_t perm_data[2 * STV_MAX_DOF];
+    double scale = 0;
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++) {
             double kd = m->K[i][j] - omega * omega * m->M[i][j];
@@ -60,6 +61,7 @@ int stv_frf_solve_block(const stv_model *m, double omega, const double *h, const
             B[i * nn + n + j] = wc;
             B[(n + i) * nn + j] = -wc;      /* [−ωC     K−ω²M] */
             B[(n + i) * nn + n + j] = kd;
+            scale = fmax(scale, fabs(kd) + fabs(wc));
         }
     for (int i = 0; i < n; i++) {
         rhs[i] = h[i];
@@ -71,6 +73,9 @@ int stv_frf_solve_block(const stv_model *m, double omega, const double *h, const
     gsl_permutation perm = {(size_t)nn, perm_data};
     int signum;
     if (gsl_linalg_LU_decomp(&A.matrix, &perm, &signum)) return STV_ERR_NUMERIC;
+    for (int i = 0; i < nn; i++) /* singular at an undamped resonance, as above */
+        if (!(fabs(gsl_matrix_get(&A.matrix, (size_t)i, (size_t)i)) > 64 * GSL_DBL_EPSILON * scale))
+            return STV_ERR_NUMERIC;
     if (gsl_linalg_LU_solve(&A.matrix, &perm, &bv.vector, &xv.vector)) return STV_ERR_NUMERIC;
     for (int i = 0; i < n; i++) {
         p[i] = sol[i];
