@@ -1,0 +1,1 @@
+/* absorber.c: placeholder */

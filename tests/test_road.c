@@ -1,0 +1,413 @@
+/* test_road.c: ISO 8608 road input, Wk weighting, road FRFs and RMS, checked independently. */
+#include <complex.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_fft_complex.h>
+#include <gsl/gsl_integration.h>
+#include <gsl/gsl_odeiv2.h>
+#include <gsl/gsl_rng.h>
+
+#include "check.h"
+#include "stv/road.h"
+
+/* A present-day sport-touring motorcycle, roughly (stiffer and much better
+ * damped than the thesis case): exercises resonances near 1.5-2.5 Hz. */
+static stv_vehicle bike(void)
+{
+    return (stv_vehicle){
+        .name = "test bike", .mass = 300.0, .pitch_inertia = 90.0, .cg_to_front = 0.70,
+        .cg_to_rear = 0.75, .front_stiffness = 22000.0, .rear_stiffness = 28000.0,
+        .front_damping = 1400.0, .rear_damping = 1800.0,
+    };
+}
+
+static void iso8608_classes_should_be_geometric_means_times_four(void)
+{
+    const double expect[STV_ROAD_CLASSES] = {16e-6, 64e-6, 256e-6, 1024e-6, 4096e-6,
+                                             16384e-6, 65536e-6, 262144e-6};
+    for (int c = 0; c < STV_ROAD_CLASSES; c++) {
+        double g = 0;
+        CHECK(stv_iso8608_gd0((char)('A' + c), &g, NULL) == 0);
+        CHECK_REL(g, expect[c], 1e-15);
+        CHECK(stv_iso8608_gd0((char)('a' + c), &g, NULL) == 0);
+    }
+    stv_error err = {0};
+    double g;
+    CHECK(stv_iso8608_gd0('I', &g, &err) == STV_ERR_INPUT);
+    CHECK_STR_CONTAINS(err.msg, "A to H");
+    CHECK_REL(stv_iso8608_spatial_psd(16e-6, 0.1), 16e-6, 1e-15);
+    CHECK_REL(stv_iso8608_spatial_psd(16e-6, 1.0), 16e-8, 1e-15);
+}
+
+static void temporal_psd_should_carry_the_same_variance_as_the_spatial_one(void)
+{
+    /* ∫ G(f) df over [f1, f2] = ∫ Gd(n) dn over [f1/V, f2/V], and in closed
+     * form ∫ Gd0 (n0/n)² dn = Gd0 n0² (1/n1 − 1/n2). */
+    const double gd0 = 256e-6, V = 25.0, f1 = 0.5, f2 = 30.0;
+    double sum = 0;
+    /* Simple fine midpoint sum, independent of the library's quadrature. */
+    const int n = 200000;
+    for (int i = 0; i < n; i++) {
+        double f = f1 + (f2 - f1) * (i + 0.5) / n;
+        sum += stv_iso8608_temporal_psd(gd0, V, f) * (f2 - f1) / n;
+    }
+    double n1 = f1 / V, n2 = f2 / V;
+    CHECK_REL(sum, gd0 * 0.01 * (1 / n1 - 1 / n2), 1e-6);
+}
+
+static void wk_should_match_the_iso_2631_table(void)
+{
+    /* ISO 2631-1 Table 3 (Wk ×1000: 482 at 1 Hz, 1054 at 6.3 Hz, 902 at 12.5 Hz),
+     * rounded values: 1 %. */
+    fprintf(stderr, "  |Wk| 1 Hz %.4f, 6.3 Hz %.4f, 12.5 Hz %.4f\n", stv_iso2631_wk_abs(1.0),
+            stv_iso2631_wk_abs(6.3), stv_iso2631_wk_abs(12.5));
+    CHECK_REL(stv_iso2631_wk_abs(1.0), 0.482, 0.01);
+    CHECK_REL(stv_iso2631_wk_abs(6.3), 1.054, 0.01);
+    CHECK_REL(stv_iso2631_wk_abs(12.5), 0.902, 0.01);
+    /* Band limits: falls as f² below 0.4 Hz and f⁻² above 100 Hz. */
+    CHECK(stv_iso2631_wk_abs(0.01) < 1e-3);
+    CHECK(stv_iso2631_wk_abs(1000.0) < 1e-2);
+}
+
+/* Equations of motion written directly from the forces, not from K and C. */
+static void residual(const stv_vehicle *v, double L, double V, double w, const double complex *H,
+                     double *ry, double *rt)
+{
+    double a = v->cg_to_front, b = v->cg_to_rear;
+    double complex uf = 1, ur = cexp(-I * w * L / V);
+    double complex Y = H[STV_ROAD_BOUNCE], T = H[STV_ROAD_PITCH];
+    double complex fF = (v->front_stiffness + I * w * v->front_damping) * (uf - (Y - a * T));
+    double complex fR = (v->rear_stiffness + I * w * v->rear_damping) * (ur - (Y + b * T));
+    *ry = cabs(-w * w * v->mass * Y - (fF + fR)) / cabs(fF + fR + 1e-300);
+    *rt = cabs(-w * w * v->pitch_inertia * T - (-a * fF + b * fR)) /
+          (cabs(a * fF) + cabs(b * fR) + 1e-300);
+}
+
+static void road_frf_should_satisfy_the_force_balance(void)
+{
+    stv_vehicle vs[2] = {stv_vehicle_thesis(), bike()};
+    for (int j = 0; j < 2; j++) {
+        stv_road_system sys;
+        const double V = 17.0, L = 1.45 + j;
+        CHECK(stv_road_system_init(&sys, &vs[j], NULL, L, 0.3, V, NULL) == 0);
+        for (double f = 0.05; f < 50; f *= 1.37) {
+            double complex H[STV_ROAD_NOUT];
+            double w = 2 * M_PI * f, ry, rt;
+            CHECK(stv_road_frf(&sys, w, H) == 0);
+            residual(&vs[j], L, V, w, H, &ry, &rt);
+            CHECK_MSG(ry < 1e-10 && rt < 1e-10, "f %g: residuals %g %g", f, ry, rt);
+            double a = vs[j].cg_to_front, b = vs[j].cg_to_rear;
+            CHECK(cabs(H[STV_ROAD_ACCEL] + w * w * (H[0] - 0.3 * H[1])) < 1e-9 * cabs(H[2]) + 1e-300);
+            CHECK(cabs(H[STV_ROAD_STROKE_FRONT] - (H[0] - a * H[1] - 1)) < 1e-12);
+            CHECK(cabs(H[STV_ROAD_STROKE_REAR] - (H[0] + b * H[1] - cexp(-I * w * L / V))) < 1e-12);
+        }
+        /* Quasi-static: the body rides the road, no stroke. */
+        double complex H[STV_ROAD_NOUT];
+        CHECK(stv_road_frf(&sys, 1e-5, H) == 0);
+        CHECK(cabs(H[STV_ROAD_BOUNCE] - 1) < 1e-4);
+        CHECK(cabs(H[STV_ROAD_STROKE_FRONT]) < 1e-4);
+        CHECK(cabs(H[STV_ROAD_STROKE_REAR]) < 1e-4);
+    }
+}
+
+static void wheelbase_filtering_should_give_pure_bounce_or_pure_pitch(void)
+{
+    /* Symmetric vehicle (a = b, equal springs and dampers): bounce and pitch
+     * decouple. Where ωL/V = 2π the wheels move together: pure bounce,
+     * Y = 2z / (2z − ω²m), z = k + iωc. Where ωL/V = π they move opposite:
+     * no bounce, Θ = −2az / (2a²z − ω² I) with U_F = 1, U_R = −1. */
+    stv_vehicle v = {.mass = 200, .pitch_inertia = 60, .cg_to_front = 0.7, .cg_to_rear = 0.7,
+                     .front_stiffness = 20000, .rear_stiffness = 20000, .front_damping = 900,
+                     .rear_damping = 900};
+    const double L = 1.4, V = 10;
+    stv_road_system sys;
+    CHECK(stv_road_system_init(&sys, &v, NULL, 0, -0.1, V, NULL) == 0);
+    CHECK_REL(sys.wheelbase, 1.4, 1e-15);
+    double complex H[STV_ROAD_NOUT];
+    double w = 2 * M_PI * V / L;
+    double complex z = 20000 + I * w * 900;
+    CHECK(stv_road_frf(&sys, w, H) == 0);
+    CHECK(cabs(H[STV_ROAD_BOUNCE] - 2 * z / (2 * z - w * w * 200)) < 1e-12);
+    CHECK(cabs(H[STV_ROAD_PITCH]) < 1e-12);
+    w = M_PI * V / L;
+    z = 20000 + I * w * 900;
+    CHECK(stv_road_frf(&sys, w, H) == 0);
+    CHECK(cabs(H[STV_ROAD_BOUNCE]) < 1e-12);
+    CHECK(cabs(H[STV_ROAD_PITCH] - (-2 * 0.7 * z) / (2 * 0.49 * z - w * w * 60)) < 1e-12);
+}
+
+/* |H_k|² G integrand for GSL QAG. */
+struct qag_param {
+    const stv_road_system *sys;
+    double gd0;
+    int k;
+    int wk;
+};
+
+static double qag_integrand(double f, void *p_)
+{
+    const struct qag_param *p = p_;
+    double complex H[STV_ROAD_NOUT];
+    if (stv_road_frf(p->sys, 2 * M_PI * f, H)) return NAN;
+    double h = cabs(H[p->k]), w = p->wk ? stv_iso2631_wk_abs(f) : 1.0;
+    return h * h * w * w * stv_iso8608_temporal_psd(p->gd0, p->sys->speed, f);
+}
+
+static void rms_should_converge_and_agree_with_adaptive_quadrature(void)
+{
+    stv_vehicle vs[2] = {stv_vehicle_thesis(), bike()};
+    gsl_integration_workspace *ws = gsl_integration_workspace_alloc(2000);
+    for (int j = 0; j < 2; j++) {
+        stv_road_case rc = {.road_class = 'C', .speed = 20, .wheelbase = 0, .rider_position = -0.2,
+                            .f_min = 0.1, .f_max = 50, .points = 0};
+        double rms[STV_ROAD_NOUT], wk, rms2[STV_ROAD_NOUT], wk2;
+        CHECK(stv_road_rms(&vs[j], NULL, &rc, rms, &wk, NULL) == 0);
+        rc.points = 2 * STV_ROAD_DEFAULT_POINTS - 1;
+        CHECK(stv_road_rms(&vs[j], NULL, &rc, rms2, &wk2, NULL) == 0);
+        stv_road_system sys;
+        stv_road_system_init(&sys, &vs[j], NULL, 0, -0.2, 20, NULL);
+        double gd0;
+        stv_iso8608_gd0('C', &gd0, NULL);
+        for (int k = 0; k <= STV_ROAD_NOUT; k++) {
+            struct qag_param p = {&sys, gd0, k == STV_ROAD_NOUT ? STV_ROAD_ACCEL : k,
+                                  k == STV_ROAD_NOUT};
+            gsl_function F = {qag_integrand, &p};
+            double ms = 0, abserr;
+            /* Split at 1 Hz so QAG sees the resonances in a short interval. */
+            double ms1, ms2;
+            int st = gsl_integration_qag(&F, 0.1, 1.0, 0, 1e-10, 2000, GSL_INTEG_GAUSS61, ws, &ms1,
+                                         &abserr);
+            st |= gsl_integration_qag(&F, 1.0, 50.0, 0, 1e-10, 2000, GSL_INTEG_GAUSS61, ws, &ms2,
+                                      &abserr);
+            CHECK(st == 0);
+            ms = ms1 + ms2;
+            double a = k == STV_ROAD_NOUT ? wk : rms[k], b = k == STV_ROAD_NOUT ? wk2 : rms2[k];
+            CHECK_REL(a, sqrt(ms), 1e-6);    /* default grid vs adaptive */
+            CHECK_REL(a, b, 1e-6);           /* grid doubling */
+            fprintf(stderr, "  vehicle %d out %d: rms %.9g (qag %.9g, doubled %.9g)\n", j, k, a,
+                    sqrt(ms), b);
+        }
+    }
+    gsl_integration_workspace_free(ws);
+}
+
+static void sweep_should_scale_by_class_and_match_direct_rms(void)
+{
+    stv_vehicle v = bike();
+    stv_road_case rc = {.wheelbase = 1.45, .rider_position = -0.1, .f_min = 0.3, .f_max = 40};
+    double speeds[3] = {5, 15, 35};
+    stv_road_sweep s;
+    CHECK(stv_road_sweep_compute(&v, NULL, &rc, speeds, 3, &s, NULL) == 0);
+    for (int c = 0; c < STV_ROAD_CLASSES; c += 3)
+        for (int j = 0; j < 3; j++) {
+            rc.road_class = (char)('A' + c);
+            rc.speed = speeds[j];
+            double rms[STV_ROAD_NOUT], wk;
+            CHECK(stv_road_rms(&v, NULL, &rc, rms, &wk, NULL) == 0);
+            CHECK_REL(s.rms_wk[c][j], wk, 1e-12);
+            for (int k = 0; k < STV_ROAD_NOUT; k++) CHECK_REL(s.rms[c][k][j], rms[k], 1e-12);
+        }
+    stv_road_sweep_free(&s);
+    stv_road_response r;
+    rc.road_class = 'D';
+    CHECK(stv_road_response_compute(&v, NULL, &rc, &r, NULL) == 0);
+    CHECK(r.points == STV_ROAD_DEFAULT_POINTS);
+    CHECK_REL(r.f[0], 0.3, 1e-12);
+    CHECK_REL(r.f[r.points - 1], 40, 1e-15);
+    for (size_t i = 0; i < r.points; i += 97)
+        CHECK_REL(r.psd_wk[i], r.psd[STV_ROAD_ACCEL][i] * r.wk[i] * r.wk[i], 1e-12);
+    stv_road_response_free(&r);
+    stv_road_response_free(&r); /* idempotent */
+}
+
+static void bad_input_should_be_refused(void)
+{
+    stv_vehicle v = bike();
+    stv_error err = {0};
+    stv_road_case rc = {.road_class = 'B', .speed = 0, .f_min = 0.5, .f_max = 20};
+    double rms[STV_ROAD_NOUT];
+    CHECK(stv_road_rms(&v, NULL, &rc, rms, NULL, &err) == STV_ERR_INPUT);
+    rc.speed = 10;
+    rc.f_min = 30;
+    CHECK(stv_road_rms(&v, NULL, &rc, rms, NULL, &err) == STV_ERR_INPUT);
+    rc.f_min = 0.5;
+    rc.road_class = 'Z';
+    CHECK(stv_road_rms(&v, NULL, &rc, rms, NULL, &err) == STV_ERR_INPUT);
+}
+
+/* ---- Time-domain check: random road, ODE integration --------------------
+ * Road u(t) = Σ A_k cos(2π f_k t + φ_k), f_k = k/T, A_k = sqrt(2 G(f_k) Δf),
+ * random phases (GSL mt19937, seeded). The rear sees u(t − L/V) exactly
+ * (phases shifted per harmonic). Front/rear road and their rates are
+ * tabulated by FFT on a grid of step T/N; RK4 with h = 4 T/N lands every
+ * stage (GSL's rk4 also takes two half steps for its error estimate) on the
+ * grid. One period T of transient, then RMS over the next period. */
+#define SIM_N (1 << 19)
+
+struct sim {
+    const stv_vehicle *v;
+    double dt;
+    double *uf, *duf, *ur, *dur;
+    int off_grid;
+};
+
+static size_t sim_index(struct sim *s, double t)
+{
+    double x = t / s->dt;
+    double r = nearbyint(x);
+    if (fabs(x - r) > 1e-6) s->off_grid = 1;
+    long i = (long)r % SIM_N;
+    return (size_t)i;
+}
+
+static void sim_forces(const struct sim *s, size_t i, const double *x, double *fy, double *ft)
+{
+    const stv_vehicle *v = s->v;
+    double a = v->cg_to_front, b = v->cg_to_rear;
+    double fF = v->front_stiffness * (s->uf[i] - (x[0] - a * x[1])) +
+                v->front_damping * (s->duf[i] - (x[2] - a * x[3]));
+    double fR = v->rear_stiffness * (s->ur[i] - (x[0] + b * x[1])) +
+                v->rear_damping * (s->dur[i] - (x[2] + b * x[3]));
+    *fy = fF + fR;
+    *ft = -a * fF + b * fR;
+}
+
+static int sim_rhs(double t, const double x[], double dx[], void *p)
+{
+    struct sim *s = p;
+    size_t i = sim_index(s, t);
+    double fy, ft;
+    sim_forces(s, i, x, &fy, &ft);
+    dx[0] = x[2];
+    dx[1] = x[3];
+    dx[2] = fy / s->v->mass;
+    dx[3] = ft / s->v->pitch_inertia;
+    return GSL_SUCCESS;
+}
+
+/* Inverse transform of spectrum c (length SIM_N complex) into real series out. */
+static int synth(double *c, double *out)
+{
+    if (gsl_fft_complex_radix2_backward(c, 1, SIM_N)) return -1;
+    for (size_t j = 0; j < SIM_N; j++) out[j] = c[2 * j];
+    return 0;
+}
+
+static void time_simulation_should_match_spectral_rms(void)
+{
+    stv_vehicle vs[2] = {stv_vehicle_thesis(), bike()};
+    const double T = 200.0, d = -0.25, V = 22.0, Ls[2] = {0, 1.5};
+    double *c = malloc(2 * SIM_N * sizeof *c);
+    double *amp = malloc(SIM_N * sizeof *amp), *ph = malloc(SIM_N * sizeof *ph);
+    double *acc = malloc(2 * SIM_N / 4 * sizeof *acc);
+    struct sim s = {0};
+    s.uf = malloc(SIM_N * sizeof(double));
+    s.duf = malloc(SIM_N * sizeof(double));
+    s.ur = malloc(SIM_N * sizeof(double));
+    s.dur = malloc(SIM_N * sizeof(double));
+    CHECK(c && amp && ph && acc && s.uf && s.duf && s.ur && s.dur);
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 20130101);
+    double gd0;
+    stv_iso8608_gd0('D', &gd0, NULL);
+    /* Harmonics 0.2 .. 20 Hz; the spectral band is what they represent. */
+    const long k0 = 40, k1 = 4000;
+    const double df = 1.0 / T;
+    for (int j = 0; j < 2; j++) {
+        const stv_vehicle *v = &vs[j];
+        const double L = Ls[j] > 0 ? Ls[j] : v->cg_to_front + v->cg_to_rear, tau = L / V;
+        for (long k = 0; k < SIM_N; k++) amp[k] = ph[k] = 0;
+        for (long k = k0; k <= k1; k++) {
+            amp[k] = sqrt(2 * stv_iso8608_temporal_psd(gd0, V, k * df) * df);
+            ph[k] = 2 * M_PI * gsl_rng_uniform(rng);
+        }
+        double *outs[4] = {s.uf, s.duf, s.ur, s.dur};
+        for (int q = 0; q < 4; q++) {
+            for (long k = 0; k < SIM_N; k++) {
+                double w = 2 * M_PI * k * df;
+                double complex z = amp[k] * cexp(I * ph[k]);
+                if (q >= 2) z *= cexp(-I * w * tau);
+                if (q % 2) z *= I * w;
+                c[2 * k] = creal(z);
+                c[2 * k + 1] = cimag(z);
+            }
+            CHECK(synth(c, outs[q]) == 0);
+        }
+        s.v = v;
+        s.dt = T / SIM_N;
+        s.off_grid = 0;
+        const double h = 4 * s.dt;
+        const size_t per = SIM_N / 4;
+        gsl_odeiv2_system sys = {sim_rhs, NULL, 4, &s};
+        gsl_odeiv2_step *st = gsl_odeiv2_step_alloc(gsl_odeiv2_step_rk4, 4);
+        double x[4] = {0}, xerr[4];
+        double sum[STV_ROAD_NOUT] = {0};
+        int bad = 0;
+        for (size_t n = 0; n < 2 * per; n++) {
+            double t = (double)n * h;
+            if (n >= per) {
+                size_t i = sim_index(&s, t);
+                double fy, ft, dx[4];
+                sim_rhs(t, x, dx, &s);
+                sim_forces(&s, i, x, &fy, &ft);
+                double out[STV_ROAD_NOUT] = {
+                    x[0], x[1], dx[2] - d * dx[3],
+                    x[0] - v->cg_to_front * x[1] - s.uf[i],
+                    x[0] + v->cg_to_rear * x[1] - s.ur[i]};
+                for (int k = 0; k < STV_ROAD_NOUT; k++) sum[k] += out[k] * out[k];
+                acc[n - per] = out[STV_ROAD_ACCEL];
+            }
+            if (gsl_odeiv2_step_apply(st, t, h, x, xerr, NULL, NULL, &sys)) bad = 1;
+        }
+        gsl_odeiv2_step_free(st);
+        CHECK(!bad);
+        CHECK(!s.off_grid);
+        /* Wk weighting of the simulated (periodic) acceleration by its DFT. */
+        for (size_t n = 0; n < per; n++) {
+            c[2 * n] = acc[n];
+            c[2 * n + 1] = 0;
+        }
+        CHECK(gsl_fft_complex_radix2_forward(c, 1, per) == 0);
+        double ms_wk = 0;
+        for (size_t k = 1; k < per / 2; k++) {
+            double re = c[2 * k] / per, im = c[2 * k + 1] / per, w = stv_iso2631_wk_abs(k * df);
+            ms_wk += 2 * (re * re + im * im) * w * w;
+        }
+        stv_road_case rc = {.road_class = 'D', .speed = V, .wheelbase = Ls[j], .rider_position = d,
+                            .f_min = (k0 - 0.5) * df, .f_max = (k1 + 0.5) * df};
+        double rms[STV_ROAD_NOUT], wk;
+        CHECK(stv_road_rms(v, NULL, &rc, rms, &wk, NULL) == 0);
+        for (int k = 0; k < STV_ROAD_NOUT; k++) {
+            double sim_rms = sqrt(sum[k] / per);
+            fprintf(stderr, "  vehicle %d out %d: time %.6g spectral %.6g (%+.3f %%)\n", j, k,
+                    sim_rms, rms[k], 100 * (sim_rms / rms[k] - 1));
+            CHECK_REL(sim_rms, rms[k], 0.05);
+        }
+        fprintf(stderr, "  vehicle %d Wk: time %.6g spectral %.6g (%+.3f %%)\n", j, sqrt(ms_wk), wk,
+                100 * (sqrt(ms_wk) / wk - 1));
+        CHECK_REL(sqrt(ms_wk), wk, 0.05);
+    }
+    gsl_rng_free(rng);
+    free(c);
+    free(amp);
+    free(ph);
+    free(acc);
+    free(s.uf);
+    free(s.duf);
+    free(s.ur);
+    free(s.dur);
+}
+
+int main(void)
+{
+    stv_gsl_quiet();
+    RUN(iso8608_classes_should_be_geometric_means_times_four);
+    RUN(temporal_psd_should_carry_the_same_variance_as_the_spatial_one);
+    RUN(wk_should_match_the_iso_2631_table);
+    RUN(road_frf_should_satisfy_the_force_balance);
+    RUN(wheelbase_filtering_should_give_pure_bounce_or_pure_pitch);
+    RUN(rms_should_converge_and_agree_with_adaptive_quadrature);
+    RUN(sweep_should_scale_by_class_and_match_direct_rms);
+    RUN(bad_input_should_be_refused);
+    RUN(time_simulation_should_match_spectral_rms);
+    return check_finish();
+}
