@@ -1,0 +1,211 @@
+/* config.c: the built-in study defaults (the thesis case) and the range and consistency checks. */
+#include "stv/config.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+void stv_config_default(stv_config *cfg)
+{
+    /* memset first: padding is zero too, so two default configs compare equal
+     * with memcmp (the template test relies on it). */
+    memset(cfg, 0, sizeof *cfg);
+    cfg->vehicle = stv_vehicle_thesis();
+    cfg->excitation.force = 10.0;
+    cfg->excitation.frequency_auto = 1;
+    cfg->absorber.mass_ratio = 0.10;
+    cfg->absorber.stiffness_auto = 1;
+    cfg->time.duration = 60.0;
+    cfg->time.samples = 3001;
+    cfg->time.bounce0 = 0.1;
+    cfg->time.pitch0 = 0.05;
+    cfg->frequency.unit = STV_UNIT_RAD_S;
+    cfg->frequency.max_auto = 1;
+    cfg->frequency.points = 2001;
+    cfg->perturbation.levels = 5;
+    cfg->perturbation.mass = 0.5;
+    cfg->perturbation.front_stiffness = 1.0;
+    cfg->perturbation.front_damping = 1.0;
+    cfg->perturbation.absorber_stiffness_min = 0.5;
+    cfg->perturbation.absorber_stiffness_max = 1.5;
+    cfg->perturbation.absorber_mass_ratio_min = 0.05;
+    cfg->perturbation.absorber_mass_ratio_max = 0.25;
+    cfg->perturbation.absorber_retune = 1;
+    cfg->sensitivity.uncertainty = 0.05;
+    cfg->report.width = 1600;
+    cfg->report.height = 1000;
+    cfg->report.drift_tolerance = 1e-6;
+    cfg->road.road_class = 'C';
+    cfg->road.nspeeds = 1;
+    cfg->road.speeds[0] = 20.0;
+    cfg->road.speed_weights[0] = 1.0;
+    cfg->road.wheelbase = 0.0;
+    cfg->road.rider_position = -0.3;
+    cfg->road.f_min = 0.5;
+    cfg->road.f_max = 80.0;
+    cfg->optimize.free_mask = 15u;
+    cfg->optimize.bound_lo = 0.25;
+    cfg->optimize.bound_hi = 4.0;
+    cfg->optimize.stroke_limit = 0.03;
+    cfg->optimize.starts = 6;
+    cfg->optimize.seed = 1u;
+    snprintf(cfg->source, sizeof cfg->source, "(built-in thesis case)");
+}
+
+/* Strict UTF-8 (no overlongs, surrogates or > U+10FFFF) without control
+ * characters: the name ends up in titles, PNG text chunks, JSON and HTML. */
+static int name_is_clean(const char *s)
+{
+    const unsigned char *p = (const unsigned char *)s;
+    while (*p) {
+        unsigned c = *p;
+        if (c < 0x80) {
+            if (c < 0x20 || c == 0x7f) return 0;
+            p++;
+            continue;
+        }
+        int n = c >= 0xf0 ? 3 : c >= 0xe0 ? 2 : c >= 0xc2 ? 1 : -1;
+        if (n < 0 || c > 0xf4) return 0;
+        unsigned cp = c & (0x3fu >> n);
+        for (int i = 1; i <= n; i++) {
+            if ((p[i] & 0xc0) != 0x80) return 0;
+            cp = (cp << 6) | (p[i] & 0x3fu);
+        }
+        if ((n == 2 && cp < 0x800) || (n == 3 && (cp < 0x10000 || cp > 0x10ffff)) ||
+            (cp >= 0xd800 && cp <= 0xdfff) || (cp >= 0x80 && cp < 0xa0))
+            return 0;
+        p += n + 1;
+    }
+    return 1;
+}
+
+typedef struct check {
+    const stv_config *cfg;
+    const int *lines;
+    stv_error *err;
+} check;
+
+static int line_of(const check *c, int key) { return c->lines && key >= 0 ? c->lines[key] : 0; }
+
+static int fail(const check *c, int key, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static int fail(const check *c, int key, const char *fmt, ...)
+{
+    char what[400];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    return stv_error_set(c->err, STV_ERR_INPUT, "%s:%d: %s: %s", c->cfg->source, line_of(c, key),
+                         stv_config_key_at((size_t)key)->name, what);
+}
+
+/* Of two keys whose combination is wrong, blame the one written last: that
+ * is where the reader notices the conflict. */
+static int later(const check *c, int k1, int k2) { return line_of(c, k2) >= line_of(c, k1) ? k2 : k1; }
+
+static int check_key(const check *c, int i)
+{
+    const stv_config_key *k = stv_config_key_at((size_t)i);
+    const char *base = (const char *)c->cfg;
+    const void *at = base + k->offset;
+    int hz = c->cfg->frequency.unit == STV_UNIT_HZ;
+    char why[200];
+    switch (k->type) {
+    case STV_CFG_DOUBLE: {
+        if (k->auto_offset >= 0 && *(const int *)(const void *)(base + k->auto_offset)) return 0;
+        double v = *(const double *)at;
+        if (stv_config_key_range(k, v, hz, why, sizeof why)) return fail(c, i, "%s", why);
+        return 0;
+    }
+    case STV_CFG_INT:
+        if (stv_config_key_range(k, *(const int *)at, 0, why, sizeof why)) return fail(c, i, "%s", why);
+        return 0;
+    case STV_CFG_UINT:
+        if (stv_config_key_range(k, *(const unsigned *)at, 0, why, sizeof why))
+            return fail(c, i, "%s", why);
+        return 0;
+    case STV_CFG_NAME: {
+        const char *s = at;
+        if (!memchr(s, '\0', sizeof c->cfg->vehicle.name)) return fail(c, i, "not terminated");
+        if (!name_is_clean(s))
+            return fail(c, i, "must be UTF-8 text without control characters");
+        return 0;
+    }
+    case STV_CFG_BOOL:
+        if (*(const int *)at != 0 && *(const int *)at != 1) return fail(c, i, "must be 0 or 1");
+        return 0;
+    case STV_CFG_UNIT:
+        if (c->cfg->frequency.unit != STV_UNIT_RAD_S && c->cfg->frequency.unit != STV_UNIT_HZ)
+            return fail(c, i, "must be 'rad/s' or 'Hz'");
+        return 0;
+    case STV_CFG_CLASS:
+        if (c->cfg->road.road_class < 'A' || c->cfg->road.road_class > 'H')
+            return fail(c, i, "must be an ISO 8608 class letter A to H");
+        return 0;
+    case STV_CFG_SPEEDS:
+    case STV_CFG_WEIGHTS: {
+        int n = c->cfg->road.nspeeds;
+        if (n < 1 || n > STV_MAX_SPEEDS)
+            return fail(c, i, "must list 1 to %d values, got %d", STV_MAX_SPEEDS, n);
+        const double *v = at;
+        double sum = 0;
+        for (int j = 0; j < n; j++) {
+            if (stv_config_key_range(k, v[j], 0, why, sizeof why))
+                return fail(c, i, "item %d %s", j + 1, why);
+            sum += v[j];
+        }
+        if (k->type == STV_CFG_WEIGHTS && !(sum > 0))
+            return fail(c, i, "at least one weight must be > 0");
+        return 0;
+    }
+    case STV_CFG_FREE: {
+        unsigned m = c->cfg->optimize.free_mask;
+        if (m == 0 || (m & ~15u)) return fail(c, i, "must free some of kF, kR, cF, cR");
+        return 0;
+    }
+    }
+    return 0;
+}
+
+#define KEY(section, name) stv_config_key_find(section, name)
+
+/* min < max of a pair of keys. */
+static int ordered(const check *c, const char *section, const char *lo_name, const char *hi_name,
+                   double lo, double hi)
+{
+    if (lo < hi) return 0;
+    int klo = KEY(section, lo_name), khi = KEY(section, hi_name);
+    return fail(c, later(c, klo, khi), "%s (%.15g) must be < %s (%.15g)", lo_name, lo, hi_name, hi);
+}
+
+int stv_config_validate_lines(const stv_config *cfg, const int *lines, stv_error *err)
+{
+    check c = {cfg, lines, err};
+    const stv_vehicle *v = &cfg->vehicle;
+    /* The sum first: for a = 1, b = -2 "the wheelbase is negative" says more
+     * than "b must be > 0". */
+    if (isfinite(v->cg_to_front) && isfinite(v->cg_to_rear) &&
+        !(v->cg_to_front + v->cg_to_rear > 0))
+        return fail(&c, later(&c, KEY("vehicle", "cg_to_front"), KEY("vehicle", "cg_to_rear")),
+                    "cg_to_front + cg_to_rear must be > 0 m, got %.15g + %.15g = %.15g",
+                    v->cg_to_front, v->cg_to_rear, v->cg_to_front + v->cg_to_rear);
+    for (size_t i = 0; i < stv_config_key_count(); i++) {
+        int rc = check_key(&c, (int)i);
+        if (rc) return rc;
+    }
+    int rc = ordered(&c, "perturbation", "absorber_stiffness_min", "absorber_stiffness_max",
+                     cfg->perturbation.absorber_stiffness_min,
+                     cfg->perturbation.absorber_stiffness_max);
+    if (!rc)
+        rc = ordered(&c, "perturbation", "absorber_mass_ratio_min", "absorber_mass_ratio_max",
+                     cfg->perturbation.absorber_mass_ratio_min,
+                     cfg->perturbation.absorber_mass_ratio_max);
+    if (!rc) rc = ordered(&c, "road", "f_min", "f_max", cfg->road.f_min, cfg->road.f_max);
+    return rc;
+}
+
+int stv_config_validate(const stv_config *cfg, stv_error *err)
+{
+    return stv_config_validate_lines(cfg, NULL, err);
+}
