@@ -1,0 +1,211 @@
+/* test_absorber.c: Den Hartog closed forms, the min-max search and vehicle tuning, checked independently. */
+#include <complex.h>
+#include <gsl/gsl_integration.h>
+
+#include "check.h"
+#include "stv/absorber.h"
+#include "stv/freqresp.h"
+
+/* |X1/x_st| from a direct complex solve of the 2-DOF primary + absorber
+ * (m = 1, k = 1 so ωp = 1 and x_st = 1), built here by hand. */
+static double direct_ratio(double mu, double f, double zeta, double g)
+{
+    stv_model m = {0};
+    m.n = 2;
+    m.M[0][0] = 1;
+    m.M[1][1] = mu;
+    double kA = mu * f * f, cA = 2 * zeta * mu;
+    m.K[0][0] = 1 + kA;
+    m.K[0][1] = m.K[1][0] = -kA;
+    m.K[1][1] = kA;
+    m.C[0][0] = cA;
+    m.C[0][1] = m.C[1][0] = -cA;
+    m.C[1][1] = cA;
+    double complex F[2] = {1, 0}, X[2];
+    if (stv_frf_solve(&m, g, F, X)) return NAN;
+    return cabs(X[0]);
+}
+
+static void closed_form_should_match_a_direct_two_dof_solve(void)
+{
+    const double mus[3] = {0.05, 0.1, 0.25}, zetas[4] = {0, 0.03, 0.1, 0.5};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 4; j++)
+            for (double g = 0.1; g < 3; g += 0.0731) {
+                double f = 1 / (1 + mus[i]) * (0.9 + 0.05 * j);
+                CHECK_REL(stv_tmd_amplitude_ratio(mus[i], f, zetas[j], g),
+                          direct_ratio(mus[i], f, zetas[j], g), 1e-10);
+            }
+}
+
+static void limits_should_be_the_primary_alone_and_the_locked_absorber(void)
+{
+    for (double g = 0.1; g < 3; g += 0.17) {
+        CHECK_REL(stv_tmd_amplitude_ratio(0, 0.9, 0.1, g), 1 / fabs(1 - g * g), 1e-12);
+        CHECK_REL(stv_tmd_amplitude_ratio(0.1, 0.9, INFINITY, g), 1 / fabs(1 - 1.1 * g * g), 1e-12);
+        CHECK_REL(stv_tmd_amplitude_ratio(0.1, 0.9, 1e7, g), 1 / fabs(1 - 1.1 * g * g), 1e-6);
+    }
+    /* Undamped absorber: the primary stands still at g = f. */
+    CHECK(stv_tmd_amplitude_ratio(0.1, 0.9, 0, 0.9) < 1e-14);
+}
+
+static void every_damping_should_pass_through_den_hartogs_fixed_points(void)
+{
+    /* With f = 1/(1+μ) all curves cross at g² = (1 ∓ √(μ/(2+μ)))/(1+μ)
+     * at height √(1 + 2/μ) (Den Hartog §3.3). */
+    const double mus[3] = {0.05, 0.1, 0.25};
+    for (int i = 0; i < 3; i++) {
+        double mu = mus[i], f = 1 / (1 + mu), s = sqrt(mu / (2 + mu));
+        double gp = sqrt((1 - s) / (1 + mu)), gq = sqrt((1 + s) / (1 + mu));
+        for (double z = 0.01; z < 2; z *= 1.9) {
+            CHECK_REL(stv_tmd_amplitude_ratio(mu, f, z, gp), stv_den_hartog_peak(mu), 1e-10);
+            CHECK_REL(stv_tmd_amplitude_ratio(mu, f, z, gq), stv_den_hartog_peak(mu), 1e-10);
+        }
+        double fo, zo;
+        stv_den_hartog_optimum(mu, &fo, &zo);
+        CHECK_REL(fo, f, 1e-15);
+        CHECK_REL(zo * zo, 3 * mu / (8 * pow(1 + mu, 3)), 1e-14);
+        /* At the optimum the curve is (nearly) flat at the fixed points and
+         * nowhere far above them. */
+        double peak, g_at;
+        CHECK(stv_tmd_peak(mu, fo, zo, 0.3, 2.0, &peak, &g_at, NULL) == 0);
+        CHECK(peak >= stv_den_hartog_peak(mu) * (1 - 1e-9));
+        CHECK_MSG(peak < stv_den_hartog_peak(mu) * 1.02, "mu %g: peak %g vs %g", mu, peak,
+                  stv_den_hartog_peak(mu));
+    }
+}
+
+static void numerical_min_max_should_reach_den_hartogs_peak(void)
+{
+    const double mus[3] = {0.05, 0.1, 0.25};
+    for (int i = 0; i < 3; i++) {
+        stv_tmd_minmax r;
+        CHECK(stv_tmd_minmax_search(mus[i], &r, NULL) == 0);
+        double fo, zo, pdh;
+        stv_den_hartog_optimum(mus[i], &fo, &zo);
+        stv_tmd_peak(mus[i], fo, zo, 0.3, 2.0, &pdh, NULL, NULL);
+        fprintf(stderr, "  mu %.2f: search f %.6f zeta %.6f peak %.6f (restarts %d); DH f %.6f "
+                        "zeta %.6f peak %.6f; sqrt(1+2/mu) %.6f\n",
+                mus[i], r.f, r.zeta, r.peak, r.starts_used, fo, zo, pdh, stv_den_hartog_peak(mus[i]));
+        CHECK_REL(r.peak, stv_den_hartog_peak(mus[i]), 0.01);
+        /* A true min-max can only do as well as Den Hartog's rule or better. */
+        CHECK(r.peak <= pdh * (1 + 1e-9));
+        CHECK_REL(r.f, fo, 0.02);
+        CHECK_REL(r.zeta, zo, 0.15);
+        /* Equal peaks at the optimum. */
+        double a0 = stv_tmd_amplitude_ratio(mus[i], r.f, r.zeta, r.g_peak[0]);
+        double a1 = stv_tmd_amplitude_ratio(mus[i], r.f, r.zeta, r.g_peak[1]);
+        CHECK_REL(a0, a1, 1e-4);
+    }
+    stv_tmd_minmax r;
+    CHECK(stv_tmd_minmax_search(0, &r, NULL) == STV_ERR_INPUT);
+}
+
+static void tuning_on_a_decoupled_vehicle_should_be_the_single_mass_problem(void)
+{
+    /* a = b, kF = kR, no damping: bounce is a single mass m on 2k (first mode
+     * when 2k/m < 2ka²/I). An absorber at the CG tuned by Den Hartog must
+     * give exactly the closed-form curve × F0/(2k). */
+    stv_vehicle v = {.mass = 200, .pitch_inertia = 30, .cg_to_front = 0.7, .cg_to_rear = 0.7,
+                     .front_stiffness = 10000, .rear_stiffness = 10000};
+    stv_absorber_tuning t;
+    CHECK(stv_absorber_tune_den_hartog(&v, 20, 0.0, &t, NULL) == 0);
+    CHECK_REL(t.omega1, sqrt(20000.0 / 200), 1e-12);
+    CHECK_REL(t.modal_mass, 200, 1e-12);
+    CHECK_REL(t.mu, 0.1, 1e-12);
+    /* Attached off the CG, a pure bounce mode still moves it by φ_y. */
+    stv_absorber_tuning t2;
+    CHECK(stv_absorber_tune_den_hartog(&v, 20, 0.4, &t2, NULL) == 0);
+    CHECK_REL(t2.modal_mass, 200, 1e-10);
+    stv_model m;
+    stv_model_with_absorber(&m, &v, &t.absorber, 10.0);
+    for (double g = 0.5; g < 1.6; g += 0.01) {
+        double complex X[3];
+        double complex F[3] = {10, 0, 0};
+        CHECK(stv_frf_solve(&m, g * t.omega1, F, X) == 0);
+        CHECK_REL(cabs(X[0]), 10.0 / 20000 * stv_tmd_amplitude_ratio(0.1, t.f, t.zeta, g), 1e-9);
+    }
+    /* A pitch-first vehicle: modal mass at e is I/e². */
+    stv_vehicle p = v;
+    p.pitch_inertia = 200;
+    CHECK(stv_absorber_tune_den_hartog(&p, 5, 0.5, &t, NULL) == 0);
+    CHECK_REL(t.omega1, sqrt(2 * 10000 * 0.49 / 200), 1e-12);
+    CHECK_REL(t.modal_mass, 200 / 0.25, 1e-10);
+    stv_error err = {0};
+    CHECK(stv_absorber_tune_den_hartog(&p, 5, 0.0, &t, &err) == STV_ERR_NUMERIC);
+    CHECK_STR_CONTAINS(err.msg, "node");
+}
+
+struct qp {
+    const stv_model *m;
+};
+
+static double qag_y2(double w, void *p_)
+{
+    const struct qp *p = p_;
+    double complex F[3] = {p->m->f[0], p->m->f[1], p->m->f[2]}, X[3];
+    stv_frf_solve(p->m, w, F, X);
+    return cabs(X[0]) * cabs(X[0]);
+}
+
+static void tuned_damper_on_the_thesis_vehicle_should_beat_the_undamped_absorber(void)
+{
+    stv_vehicle v = stv_vehicle_thesis();
+    const double w_exc = 2.0481, mA = 0.1 * v.mass, w1 = 3 * 2.7512;
+    stv_absorber_comparison c;
+    CHECK(stv_absorber_compare(&v, 10.0, mA, 0.0, w_exc, 0.0, w1, 3001, &c, NULL) == 0);
+    fprintf(stderr, "  tuned: omega1 %.5f modal mass %.2f kg mu %.4f f %.4f zeta %.4f kA %.2f cA %.2f\n",
+            c.tuned.omega1, c.tuned.modal_mass, c.tuned.mu, c.tuned.f, c.tuned.zeta,
+            c.tuned.absorber.stiffness, c.tuned.absorber.damping);
+    fprintf(stderr, "  peak |Y| (m): none %.5g @%.4f, undamped %.5g @%.4f, tuned %.5g @%.4f\n",
+            c.none_stats.peak, c.none_stats.peak_omega, c.undamped_stats.peak,
+            c.undamped_stats.peak_omega, c.tuned_stats.peak, c.tuned_stats.peak_omega);
+    fprintf(stderr, "  band rms |Y| (m): none %.5g, undamped %.5g, tuned %.5g\n", c.none_stats.rms,
+            c.undamped_stats.rms, c.tuned_stats.rms);
+    CHECK(c.tuned_stats.peak < c.undamped_stats.peak);
+    CHECK(c.tuned_stats.peak < c.none_stats.peak);
+    CHECK(c.tuned_stats.rms < c.undamped_stats.rms);
+    /* The undamped absorber cancels bounce at its tuning (the thesis). */
+    {
+        stv_model m;
+        stv_model_with_absorber(&m, &v, &c.undamped, 10.0);
+        struct qp p = {&m};
+        CHECK(sqrt(qag_y2(w_exc, &p)) < 1e-12 * c.none_stats.peak);
+    }
+    /* Peaks are maxima: neighbours 1e-5 away are not higher; and they are
+     * no lower than any grid point. */
+    const stv_absorber *abs_[3] = {NULL, &c.undamped, &c.tuned.absorber};
+    const stv_band_stats *st[3] = {&c.none_stats, &c.undamped_stats, &c.tuned_stats};
+    double *amps[3] = {c.amp_none, c.amp_undamped, c.amp_tuned};
+    gsl_integration_workspace *ws = gsl_integration_workspace_alloc(1000);
+    for (int k = 0; k < 3; k++) {
+        stv_model m;
+        stv_absorber none = {0};
+        stv_model_with_absorber(&m, &v, abs_[k] ? abs_[k] : &none, 10.0);
+        struct qp p = {&m};
+        double w = st[k]->peak_omega;
+        CHECK(sqrt(qag_y2(w * (1 + 1e-5), &p)) <= st[k]->peak);
+        CHECK(sqrt(qag_y2(w * (1 - 1e-5), &p)) <= st[k]->peak);
+        for (size_t i = 0; i < c.points; i++) CHECK(amps[k][i] <= st[k]->peak * (1 + 1e-12));
+        /* Band RMS against adaptive quadrature. */
+        gsl_function F = {qag_y2, &p};
+        double ms, e;
+        CHECK(gsl_integration_qag(&F, 0, w1, 0, 1e-10, 1000, GSL_INTEG_GAUSS61, ws, &ms, &e) == 0);
+        CHECK_REL(st[k]->rms, sqrt(ms / w1), 1e-6);
+    }
+    gsl_integration_workspace_free(ws);
+    stv_absorber_comparison_free(&c);
+    stv_absorber_comparison_free(&c);
+}
+
+int main(void)
+{
+    stv_gsl_quiet();
+    RUN(closed_form_should_match_a_direct_two_dof_solve);
+    RUN(limits_should_be_the_primary_alone_and_the_locked_absorber);
+    RUN(every_damping_should_pass_through_den_hartogs_fixed_points);
+    RUN(numerical_min_max_should_reach_den_hartogs_peak);
+    RUN(tuning_on_a_decoupled_vehicle_should_be_the_single_mass_problem);
+    RUN(tuned_damper_on_the_thesis_vehicle_should_beat_the_undamped_absorber);
+    return check_finish();
+}
