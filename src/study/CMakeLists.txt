@@ -10,10 +10,11 @@ target_link_libraries(libstv PUBLIC PkgConfig::INIH)
 # regenerated at build time whenever the template changes: one source of truth.
 set(STV_TEMPLATE_INI ${PROJECT_SOURCE_DIR}/templates/study.ini)
 set(STV_TEMPLATE_C ${CMAKE_CURRENT_BINARY_DIR}/study_template.c)
-file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/embed_template.cmake [==[
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embed_template.cmake @ONLY CONTENT [==[
 file(READ "${IN}" hex HEX)
 string(REGEX REPLACE "(..)" "0x\\1," hex "${hex}")
-string(REGEX REPLACE "((0x..,){16})" "\\1\n    " hex "${hex}")
+string(REPEAT "0x..," 16 row)
+string(REGEX REPLACE "(${row})" "\\1\n    " hex "${hex}")
 file(WRITE "${OUT}.tmp" "/* study_template.c: generated from templates/study.ini by src/study/CMakeLists.txt; do not edit. */
 #include \"stv/config.h\"
 
@@ -32,3 +33,6 @@ add_custom_command(OUTPUT ${STV_TEMPLATE_C}
 add_custom_target(stv_study_template DEPENDS ${STV_TEMPLATE_C})
 add_dependencies(libstv stv_study_template)
 target_sources(libstv PRIVATE ${STV_TEMPLATE_C})
+
+# The pipeline: stages run in order from a config into results.
+target_sources(libstv PRIVATE study.c sweeps.c thesis_check.c)

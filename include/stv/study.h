@@ -1,0 +1,86 @@
+/* study.h: the whole study of STUDY.md run from a config into plain results. */
+#ifndef STV_STUDY_H
+#define STV_STUDY_H
+
+#include <stddef.h>
+
+#include "stv/config.h"
+#include "stv/error.h"
+#include "stv/freqresp.h"
+#include "stv/modal.h"
+#include "stv/model.h"
+#include "stv/sensitivity.h"
+#include "stv/timeresp.h"
+
+/* The one-at-a-time perturbation families (thesis ch. 4 and 5). */
+typedef enum stv_sweep_kind {
+    STV_SWEEP_MASS,               /* m, with I scaled alike (constant radius of gyration) */
+    STV_SWEEP_FRONT_STIFFNESS,    /* kF */
+    STV_SWEEP_FRONT_DAMPING,      /* cF */
+    STV_SWEEP_ABSORBER_STIFFNESS, /* kA, × tuned */
+    STV_SWEEP_ABSORBER_MASS,      /* μ, kA re-tuned (or held) */
+    STV_NSWEEPS
+} stv_sweep_kind;
+
+typedef struct stv_sweep_level {
+    double factor;       /* × nominal; for the absorber mass sweep, μ itself */
+    double value;        /* the swept parameter, SI (kg, N/m, N s/m) */
+    stv_model model;
+    stv_modal modal;
+    stv_frf frf;         /* on a grid carrying this level's own poles */
+} stv_sweep_level;
+
+typedef struct stv_sweep {
+    stv_sweep_kind kind;
+    const char *key;     /* "mass", "front_stiffness", ... (file names, JSON) */
+    const char *symbol;  /* "m", "k_F", "k_A", "μ" (figure markup) */
+    const char *unit;    /* "kg", "N/m", "N s/m", "" */
+    int nlevels;
+    stv_sweep_level *level;
+} stv_sweep;
+
+typedef struct stv_timeseries {
+    int n;                        /* coordinates */
+    size_t samples;
+    double *t;                    /* s */
+    double *x[STV_MAX_DOF];       /* m, rad, m */
+    stv_time_method method;       /* which solution produced it */
+    double ode_deviation;         /* max |analytic − ODE| / peak, NaN if not compared */
+} stv_timeseries;
+
+/* One parameter swept 0.5–1.5 × nominal with every sensitivity result
+ * (figures 40 and 41). */
+typedef struct stv_param_sweep {
+    stv_param param;
+    int points;
+    double *x;                              /* parameter values */
+    double *R[STV_MAX_RESULTS];             /* results at each x, same order as sens.r */
+} stv_param_sweep;
+
+typedef struct stv_study {
+    stv_config cfg;               /* as read */
+    double omega;                 /* excitation frequency, resolved, rad/s */
+    int omega_fallback;           /* 1 if `auto` could not use the first undamped ωn */
+    double wmax;                  /* frequency axis max, resolved, rad/s */
+    stv_absorber absorber;        /* resolved (kA tuned when auto) */
+    stv_model model, model_abs;
+    stv_modal modal, modal_abs;
+    stv_frf frf, frf_abs;
+    stv_timeseries time, time_abs;
+    stv_sweep sweep[STV_NSWEEPS];
+    stv_sensitivity sens;
+    stv_param_sweep psweep[2];    /* [0] kF (fig. 40), [1] m (fig. 41) */
+} stv_study;
+
+/* Runs every stage. On failure everything allocated is freed. */
+int stv_study_run(const stv_config *cfg, stv_study *out, stv_error *err);
+void stv_study_free(stv_study *s);
+
+/* A frequency grid over [0, wmax] carrying the poles of md, and the FRF on it. */
+int stv_study_frf(const stv_model *m, const stv_modal *md, double wmax, int points, stv_frf *out,
+                  stv_error *err);
+
+/* Highest finite peak of coordinate j, or NULL. */
+const stv_peak *stv_frf_highest_peak(const stv_frf *f, int j);
+
+#endif

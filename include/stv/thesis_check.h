@@ -1,0 +1,31 @@
+/* thesis_check.h: the thesis's printed numbers beside the computed ones. */
+#ifndef STV_THESIS_CHECK_H
+#define STV_THESIS_CHECK_H
+
+#include "stv/study.h"
+
+#define STV_MAX_CHECKS 24
+
+typedef struct stv_check_item {
+    char quantity[48];    /* e.g. "K[1][2]", "pole 1", "shape ratio mode 1" */
+    char unit[16];
+    char printed[48];     /* as the thesis prints it */
+    char computed[48];    /* ours, formatted alike with more digits */
+    double deviation;     /* see `measure` */
+    const char *measure;  /* "relative", "|Δs|/|s|", "Δ atan(r), rad" */
+    double tolerance;
+    int pass;
+} stv_check_item;
+
+typedef struct stv_check {
+    int nitems;
+    stv_check_item item[STV_MAX_CHECKS];
+    int failures;
+} stv_check;
+
+/* Compares the study's nominal model with the thesis (STUDY.md §3):
+ * matrices within 1e-3 relative (of the largest entry for an off-diagonal),
+ * poles within 5e-4 relative, shape ratios within 1e-3 (see the .c). */
+void stv_thesis_check(const stv_study *s, stv_check *out);
+
+#endif

@@ -1,0 +1,153 @@
+/* cmd_analysis.c: the text commands modes, check, results and init. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli/commands.h"
+#include "stv/outdir.h"
+#include "stv/results_json.h"
+#include "stv/study.h"
+#include "stv/thesis_check.h"
+
+/* Runs the study of -c (or the thesis). Returns an exit code. */
+static int run_study(const stv_cli_opts *o, stv_study *s)
+{
+    stv_config cfg;
+    int rc = stv_cli_config(o, &cfg);
+    if (rc) return rc;
+    stv_error err = {0};
+    if (stv_study_run(&cfg, s, &err)) {
+        fprintf(stderr, "stv: analysis failed: %s\n", err.msg);
+        return 1;
+    }
+    return 0;
+}
+
+static void print_number(double x, const char *fmt)
+{
+    if (isnan(x)) printf("%10s", "-");
+    else if (isinf(x)) printf("%10s", "inf");
+    else printf(fmt, x);
+}
+
+static void print_modal(const stv_modal *md)
+{
+    printf("  %-25s %9s %10s %10s %10s %10s %12s\n", "pole (rad/s)", "damping", "wn rad/s",
+           "wn Hz", "wd rad/s", "tau s", "r_y/r_th m/rad");
+    for (int k = 0; k < md->npoles; k++) {
+        const stv_pole *p = &md->pole[k];
+        char pole[40];
+        snprintf(pole, sizeof pole, "%+.6f %c %.6fi", creal(p->s), cimag(p->s) < 0 ? '-' : '+',
+                 fabs(cimag(p->s)));
+        printf("  %-25s ", pole);
+        print_number(p->zeta, "%9.5f");
+        print_number(p->wn, " %10.5f");
+        print_number(p->wn / (2 * M_PI), " %10.5f");
+        print_number(p->wd, " %10.5f");
+        print_number(p->tau, " %10.4f");
+        if (isinf(creal(p->shape))) printf(" %12s\n", "inf");
+        else if (fabs(cimag(p->shape)) > 1e-6 * fabs(creal(p->shape)))
+            printf(" %+.4f%+.4fi\n", creal(p->shape), cimag(p->shape));
+        else printf(" %12.4f\n", creal(p->shape));
+    }
+    printf("  undamped natural frequencies (K r = w^2 M r):");
+    for (int i = 0; i < md->n; i++) {
+        if (isnan(md->undamped_wn[i])) printf("  imaginary (w^2 < 0)");
+        else printf("  %.5f rad/s (%.5f Hz)", md->undamped_wn[i], md->undamped_wn[i] / (2 * M_PI));
+    }
+    printf("\n");
+    static const struct {
+        unsigned flag;
+        const char *text;
+    } notes[] = {
+        {STV_MODAL_UNSTABLE, "UNSTABLE: a pole has Re s > 0; the motion grows without bound"},
+        {STV_MODAL_RIGID, "rigid-body mode: a zero pole (a spring is missing)"},
+        {STV_MODAL_OVERDAMPED, "over-damped: real poles, no oscillation in that mode"},
+        {STV_MODAL_REPEATED, "repeated poles: time response integrated numerically"},
+        {STV_MODAL_UNDAMPED, "undamped mode: its resonance peak is unbounded"},
+    };
+    for (size_t i = 0; i < sizeof notes / sizeof notes[0]; i++)
+        if (md->flags & notes[i].flag) printf("  note: %s\n", notes[i].text);
+}
+
+int stv_cmd_modes(int argc, char **argv)
+{
+    stv_cli_opts o;
+    stv_study s;
+    int rc = stv_cli_parse(argc, argv, "c", &o);
+    if (rc || (rc = run_study(&o, &s))) return rc;
+    printf("Modes of %s\n", s.cfg.vehicle.name);
+    printf("vehicle (bounce y, pitch theta; ISO 8855, pitch positive nose-down):\n");
+    print_modal(&s.modal);
+    printf("\nwith absorber (mu = %.3g, kA = %.6g N/m, cA = %.6g N s/m, e = %.6g m):\n",
+           s.cfg.absorber.mass_ratio, s.absorber.stiffness, s.absorber.damping, s.absorber.position);
+    if (s.model_abs.n == 3) print_modal(&s.modal_abs);
+    else printf("  (mass ratio 0: no absorber)\n");
+    stv_study_free(&s);
+    return 0;
+}
+
+int stv_cmd_check(int argc, char **argv)
+{
+    stv_cli_opts o;
+    stv_study s;
+    int rc = stv_cli_parse(argc, argv, "c", &o);
+    if (rc || (rc = run_study(&o, &s))) return rc;
+    stv_check c;
+    stv_thesis_check(&s, &c);
+    printf("Thesis check (Berner 2013, ch. 3) for %s\n", s.cfg.vehicle.name);
+    printf("  %-28s %-18s %-30s %-10s %-15s %-9s %s\n", "quantity", "printed", "computed",
+           "deviation", "measure", "tolerance", "");
+    for (int i = 0; i < c.nitems; i++) {
+        const stv_check_item *it = &c.item[i];
+        printf("  %-28s %-18s %-30s %-10.2e %-15s %-9.0e %s\n", it->quantity, it->printed,
+               it->computed, it->deviation, it->measure, it->tolerance, it->pass ? "ok" : "FAIL");
+    }
+    printf("%d of %d within tolerance%s\n", c.nitems - c.failures, c.nitems,
+           c.failures ? ": DRIFT" : "");
+    stv_study_free(&s);
+    return c.failures ? 1 : 0;
+}
+
+int stv_cmd_results(int argc, char **argv)
+{
+    stv_cli_opts o;
+    stv_study s;
+    int rc = stv_cli_parse(argc, argv, "co", &o);
+    if (rc || (rc = run_study(&o, &s))) return rc;
+    const char *dir = o.outdir ? o.outdir : "out";
+    stv_check c;
+    stv_thesis_check(&s, &c);
+    stv_buf json = {0};
+    stv_error err = {0};
+    char path[STV_PATH_MAX], tmp[STV_PATH_MAX];
+    snprintf(path, sizeof path, "%s/results.json", dir);
+    snprintf(tmp, sizeof tmp, "%s/.results.json.tmp-%ld", dir, (long)getpid());
+    /* Written beside its final name and renamed: a reader never sees half a file. */
+    rc = stv_results_json(&s, &c, &json, &err);
+    if (!rc) rc = stv_mkdir_p(dir, &err);
+    if (!rc) rc = stv_write_file(tmp, json.data, json.len, &err);
+    if (!rc && rename(tmp, path) != 0) {
+        rc = stv_error_set(&err, STV_ERR_IO, "%s: cannot rename into place: %s", path, strerror(errno));
+        remove(tmp);
+    }
+    stv_buf_free(&json);
+    stv_study_free(&s);
+    if (rc) {
+        fprintf(stderr, "stv results: %s\n", err.msg);
+        return rc == STV_ERR_INPUT ? 2 : 1;
+    }
+    return 0;
+}
+
+int stv_cmd_init(int argc, char **argv)
+{
+    stv_cli_opts o;
+    int rc = stv_cli_parse(argc, argv, "", &o);
+    if (rc) return rc;
+    fputs(stv_config_template(), stdout);
+    return fflush(stdout) == 0 ? 0 : 1;
+}

@@ -1,0 +1,329 @@
+/* results_json.c: results.json and the config echo, built with cJSON. */
+#include "stv/results_json.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* cJSON writes NaN and inf as null; say it on purpose, not by accident. */
+static cJSON *num(double x)
+{
+    return isfinite(x) ? cJSON_CreateNumber(x) : cJSON_CreateNull();
+}
+
+static void add_num(cJSON *o, const char *k, double x)
+{
+    cJSON_AddItemToObject(o, k, num(x));
+}
+
+static void add_num_or_auto(cJSON *o, const char *k, double x, int is_auto)
+{
+    if (is_auto) cJSON_AddStringToObject(o, k, "auto");
+    else add_num(o, k, x);
+}
+
+static cJSON *complex_pair(double complex z)
+{
+    cJSON *a = cJSON_CreateArray();
+    cJSON_AddItemToArray(a, num(creal(z)));
+    cJSON_AddItemToArray(a, num(cimag(z)));
+    return a;
+}
+
+void *stv_config_to_json(const stv_config *c)
+{
+    cJSON *root = cJSON_CreateObject(), *o;
+    o = cJSON_AddObjectToObject(root, "vehicle");
+    cJSON_AddStringToObject(o, "name", c->vehicle.name);
+    add_num(o, "mass", c->vehicle.mass);
+    add_num(o, "pitch_inertia", c->vehicle.pitch_inertia);
+    add_num(o, "cg_to_front", c->vehicle.cg_to_front);
+    add_num(o, "cg_to_rear", c->vehicle.cg_to_rear);
+    add_num(o, "front_stiffness", c->vehicle.front_stiffness);
+    add_num(o, "rear_stiffness", c->vehicle.rear_stiffness);
+    add_num(o, "front_damping", c->vehicle.front_damping);
+    add_num(o, "rear_damping", c->vehicle.rear_damping);
+    o = cJSON_AddObjectToObject(root, "excitation");
+    add_num(o, "force", c->excitation.force);
+    add_num_or_auto(o, "frequency", c->excitation.frequency, c->excitation.frequency_auto);
+    o = cJSON_AddObjectToObject(root, "absorber");
+    add_num(o, "mass_ratio", c->absorber.mass_ratio);
+    add_num_or_auto(o, "stiffness", c->absorber.stiffness, c->absorber.stiffness_auto);
+    add_num(o, "damping", c->absorber.damping);
+    add_num(o, "position", c->absorber.position);
+    o = cJSON_AddObjectToObject(root, "time");
+    add_num(o, "duration", c->time.duration);
+    add_num(o, "samples", c->time.samples);
+    add_num(o, "bounce0", c->time.bounce0);
+    add_num(o, "pitch0", c->time.pitch0);
+    add_num(o, "bounce_rate0", c->time.bounce_rate0);
+    add_num(o, "pitch_rate0", c->time.pitch_rate0);
+    o = cJSON_AddObjectToObject(root, "frequency");
+    cJSON_AddStringToObject(o, "unit", c->frequency.unit == STV_UNIT_HZ ? "Hz" : "rad/s");
+    add_num_or_auto(o, "max_rad_s", c->frequency.max, c->frequency.max_auto);
+    add_num(o, "points", c->frequency.points);
+    o = cJSON_AddObjectToObject(root, "perturbation");
+    add_num(o, "levels", c->perturbation.levels);
+    add_num(o, "mass", c->perturbation.mass);
+    add_num(o, "front_stiffness", c->perturbation.front_stiffness);
+    add_num(o, "front_damping", c->perturbation.front_damping);
+    add_num(o, "absorber_stiffness_min", c->perturbation.absorber_stiffness_min);
+    add_num(o, "absorber_stiffness_max", c->perturbation.absorber_stiffness_max);
+    add_num(o, "absorber_mass_ratio_min", c->perturbation.absorber_mass_ratio_min);
+    add_num(o, "absorber_mass_ratio_max", c->perturbation.absorber_mass_ratio_max);
+    cJSON_AddBoolToObject(o, "absorber_retune", c->perturbation.absorber_retune);
+    o = cJSON_AddObjectToObject(root, "sensitivity");
+    add_num(o, "uncertainty", c->sensitivity.uncertainty);
+    o = cJSON_AddObjectToObject(root, "report");
+    add_num(o, "width", c->report.width);
+    add_num(o, "height", c->report.height);
+    add_num(o, "drift_tolerance", c->report.drift_tolerance);
+    o = cJSON_AddObjectToObject(root, "road");
+    char cls[2] = {c->road.road_class, 0};
+    cJSON_AddStringToObject(o, "class", cls);
+    cJSON *sp = cJSON_AddArrayToObject(o, "speeds"), *sw = cJSON_AddArrayToObject(o, "speed_weights");
+    for (int i = 0; i < c->road.nspeeds; i++) {
+        cJSON_AddItemToArray(sp, num(c->road.speeds[i]));
+        cJSON_AddItemToArray(sw, num(c->road.speed_weights[i]));
+    }
+    add_num(o, "wheelbase", c->road.wheelbase);
+    add_num(o, "rider_position", c->road.rider_position);
+    add_num(o, "f_min", c->road.f_min);
+    add_num(o, "f_max", c->road.f_max);
+    o = cJSON_AddObjectToObject(root, "optimize");
+    cJSON *fr = cJSON_AddArrayToObject(o, "free");
+    static const char *names[4] = {"kF", "kR", "cF", "cR"};
+    for (int i = 0; i < 4; i++)
+        if (c->optimize.free_mask & (1u << i)) cJSON_AddItemToArray(fr, cJSON_CreateString(names[i]));
+    add_num(o, "bound_lo", c->optimize.bound_lo);
+    add_num(o, "bound_hi", c->optimize.bound_hi);
+    add_num(o, "stroke_limit", c->optimize.stroke_limit);
+    add_num(o, "starts", c->optimize.starts);
+    add_num(o, "seed", c->optimize.seed);
+    return root;
+}
+
+int stv_config_digest(const stv_config *cfg, char hex[STV_SHA256_HEX_SIZE])
+{
+    cJSON *j = stv_config_to_json(cfg);
+    char *txt = j ? cJSON_PrintUnformatted(j) : NULL;
+    cJSON_Delete(j);
+    if (!txt) return STV_ERR_NOMEM;
+    stv_sha256_hex(txt, strlen(txt), hex);
+    free(txt);
+    return 0;
+}
+
+static cJSON *matrix_json(const double (*a)[STV_MAX_DOF], int n)
+{
+    cJSON *rows = cJSON_CreateArray();
+    for (int i = 0; i < n; i++) {
+        cJSON *r = cJSON_CreateArray();
+        for (int j = 0; j < n; j++) cJSON_AddItemToArray(r, num(a[i][j]));
+        cJSON_AddItemToArray(rows, r);
+    }
+    return rows;
+}
+
+static const char *coord_names[STV_MAX_DOF] = {"bounce", "pitch", "absorber"};
+
+static cJSON *peaks_json(const stv_frf *f)
+{
+    cJSON *o = cJSON_CreateObject();
+    for (int j = 0; j < f->n; j++) {
+        cJSON *a = cJSON_AddArrayToObject(o, coord_names[j]);
+        for (int k = 0; k < f->npeaks[j]; k++) {
+            cJSON *p = cJSON_CreateObject();
+            add_num(p, "frequency_rad_s", f->peaks[j][k].omega);
+            add_num(p, "frequency_hz", f->peaks[j][k].omega / (2 * M_PI));
+            add_num(p, "amplitude", f->peaks[j][k].amplitude);
+            /* JSON has no inf: an undamped resonance says so instead. */
+            if (isinf(f->peaks[j][k].amplitude)) cJSON_AddBoolToObject(p, "unbounded", 1);
+            cJSON_AddItemToArray(a, p);
+        }
+    }
+    return o;
+}
+
+/* The modal block shared by the nominal, absorber and every sweep level. */
+static void add_modal(cJSON *o, const stv_modal *md)
+{
+    cJSON *poles = cJSON_AddArrayToObject(o, "poles");
+    for (int k = 0; k < md->npoles; k++) cJSON_AddItemToArray(poles, complex_pair(md->pole[k].s));
+    cJSON *wn = cJSON_AddArrayToObject(o, "natural_frequencies_rad_s");
+    cJSON *wnhz = cJSON_AddArrayToObject(o, "natural_frequencies_hz");
+    cJSON *z = cJSON_AddArrayToObject(o, "damping_ratios");
+    cJSON *sh = cJSON_AddArrayToObject(o, "shape_ratios");
+    /* Per mode k = k-th pole with Im s > 0; an over-damped mode has none: null. */
+    for (int k = 0; k < md->n; k++) {
+        const stv_pole *p = stv_modal_mode(md, k);
+        cJSON_AddItemToArray(wn, p ? num(p->wn) : cJSON_CreateNull());
+        cJSON_AddItemToArray(wnhz, p ? num(p->wn / (2 * M_PI)) : cJSON_CreateNull());
+        cJSON_AddItemToArray(z, p ? num(p->zeta) : cJSON_CreateNull());
+        cJSON_AddItemToArray(sh, p && md->n >= 2 ? num(creal(p->shape)) : cJSON_CreateNull());
+    }
+    cJSON *un = cJSON_AddArrayToObject(o, "undamped_natural_frequencies_rad_s");
+    for (int k = 0; k < md->n; k++) cJSON_AddItemToArray(un, num(md->undamped_wn[k]));
+    cJSON *fl = cJSON_AddObjectToObject(o, "flags");
+    cJSON_AddBoolToObject(fl, "unstable", md->flags & STV_MODAL_UNSTABLE);
+    cJSON_AddBoolToObject(fl, "rigid_body", md->flags & STV_MODAL_RIGID);
+    cJSON_AddBoolToObject(fl, "overdamped", md->flags & STV_MODAL_OVERDAMPED);
+    cJSON_AddBoolToObject(fl, "repeated", md->flags & STV_MODAL_REPEATED);
+    cJSON_AddBoolToObject(fl, "undamped", md->flags & STV_MODAL_UNDAMPED);
+}
+
+static cJSON *pole_table(const stv_modal *md)
+{
+    cJSON *a = cJSON_CreateArray();
+    for (int k = 0; k < md->npoles; k++) {
+        const stv_pole *p = &md->pole[k];
+        cJSON *r = cJSON_CreateObject();
+        cJSON_AddItemToObject(r, "pole", complex_pair(p->s));
+        add_num(r, "natural_frequency_rad_s", p->wn);
+        add_num(r, "natural_frequency_hz", p->wn / (2 * M_PI));
+        add_num(r, "damping_ratio", p->zeta);
+        add_num(r, "damped_frequency_rad_s", p->wd);
+        add_num(r, "damped_frequency_hz", p->wd / (2 * M_PI));
+        add_num(r, "time_constant_s", p->tau);
+        cJSON_AddItemToObject(r, "shape_ratio", complex_pair(p->shape));
+        cJSON *v = cJSON_AddArrayToObject(r, "eigenvector");
+        for (int i = 0; i < md->npoles; i++) cJSON_AddItemToArray(v, complex_pair(md->v[k][i]));
+        cJSON_AddItemToArray(a, r);
+    }
+    return a;
+}
+
+static cJSON *sweeps_json(const stv_study *s)
+{
+    cJSON *o = cJSON_CreateObject();
+    for (int k = 0; k < STV_NSWEEPS; k++) {
+        const stv_sweep *sw = &s->sweep[k];
+        cJSON *sj = cJSON_AddObjectToObject(o, sw->key);
+        cJSON_AddStringToObject(sj, "unit", sw->kind == STV_SWEEP_ABSORBER_MASS ? "kg" : sw->unit);
+        cJSON *lv = cJSON_AddArrayToObject(sj, "levels");
+        for (int i = 0; i < sw->nlevels; i++) {
+            cJSON *l = cJSON_CreateObject();
+            add_num(l, sw->kind == STV_SWEEP_ABSORBER_MASS ? "mass_ratio" : "factor", sw->level[i].factor);
+            add_num(l, "value", sw->level[i].value);
+            add_modal(l, &sw->level[i].modal);
+            cJSON_AddItemToObject(l, "peaks", peaks_json(&sw->level[i].frf));
+            cJSON_AddItemToArray(lv, l);
+        }
+    }
+    return o;
+}
+
+static cJSON *sensitivities_json(const stv_sensitivity *se)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON *par = cJSON_AddObjectToObject(o, "parameters");
+    for (int p = 0; p < STV_NPARAMS; p++) {
+        cJSON *pj = cJSON_AddObjectToObject(par, stv_param_key((stv_param)p));
+        add_num(pj, "value", se->x[p]);
+        add_num(pj, "uncertainty", se->ux[p]);
+        cJSON_AddStringToObject(pj, "unit", stv_param_unit((stv_param)p));
+    }
+    cJSON *res = cJSON_AddArrayToObject(o, "results");
+    for (int i = 0; i < se->nresults; i++) {
+        const stv_sens_result *r = &se->r[i];
+        cJSON *rj = cJSON_CreateObject();
+        cJSON_AddStringToObject(rj, "result", r->key);
+        cJSON_AddStringToObject(rj, "unit", r->unit);
+        add_num(rj, "value", r->value);
+        add_num(rj, "uncertainty", r->u);
+        cJSON *th = cJSON_AddObjectToObject(rj, "theta");
+        cJSON *fd = cJSON_AddObjectToObject(rj, "theta_central_difference");
+        cJSON *S = cJSON_AddObjectToObject(rj, "normalized");
+        for (int p = 0; p < STV_NPARAMS; p++) {
+            add_num(th, stv_param_key((stv_param)p), r->theta[p]);
+            add_num(fd, stv_param_key((stv_param)p), r->theta_fd[p]);
+            add_num(S, stv_param_key((stv_param)p), r->S[p]);
+        }
+        cJSON_AddItemToArray(res, rj);
+    }
+    return o;
+}
+
+static cJSON *check_json(const stv_check *c)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddBoolToObject(o, "pass", c->failures == 0);
+    cJSON *items = cJSON_AddArrayToObject(o, "items");
+    for (int i = 0; i < c->nitems; i++) {
+        const stv_check_item *it = &c->item[i];
+        cJSON *j = cJSON_CreateObject();
+        cJSON_AddStringToObject(j, "quantity", it->quantity);
+        cJSON_AddStringToObject(j, "printed", it->printed);
+        cJSON_AddStringToObject(j, "computed", it->computed);
+        add_num(j, "deviation", it->deviation);
+        cJSON_AddStringToObject(j, "measure", it->measure);
+        add_num(j, "tolerance", it->tolerance);
+        cJSON_AddBoolToObject(j, "pass", it->pass);
+        cJSON_AddItemToArray(items, j);
+    }
+    return o;
+}
+
+static cJSON *time_json(const stv_timeseries *ts)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "method", ts->method == STV_TIME_ANALYTIC ? "analytic" : "ode");
+    add_num(o, "ode_deviation_of_peak", ts->ode_deviation);
+    cJSON *pk = cJSON_AddObjectToObject(o, "peak_abs");
+    for (int j = 0; j < ts->n; j++) {
+        double m = 0;
+        for (size_t k = 0; k < ts->samples; k++) m = fmax(m, fabs(ts->x[j][k]));
+        add_num(pk, coord_names[j], m);
+    }
+    return o;
+}
+
+int stv_results_json(const stv_study *s, const stv_check *check, stv_buf *out, stv_error *err)
+{
+    cJSON *root = cJSON_CreateObject();
+    if (!root) return stv_error_set(err, STV_ERR_NOMEM, "out of memory for results.json");
+    cJSON_AddStringToObject(root, "software", "stv " STV_VERSION);
+    char digest[STV_SHA256_HEX_SIZE] = "";
+    stv_config_digest(&s->cfg, digest);
+    cJSON_AddStringToObject(root, "config_digest", digest);
+    cJSON_AddStringToObject(root, "vehicle", s->cfg.vehicle.name);
+    cJSON_AddStringToObject(root, "convention",
+                            "ISO 8855: z up, pitch positive nose-down; front deflection y - a*theta");
+    add_num(root, "excitation_frequency_rad_s", s->omega);
+    cJSON_AddBoolToObject(root, "excitation_frequency_fallback", s->omega_fallback);
+    add_num(root, "frequency_axis_max_rad_s", s->wmax);
+    cJSON *mats = cJSON_AddObjectToObject(root, "matrices");
+    cJSON_AddItemToObject(mats, "M", matrix_json(s->model.M, s->model.n));
+    cJSON_AddItemToObject(mats, "C", matrix_json(s->model.C, s->model.n));
+    cJSON_AddItemToObject(mats, "K", matrix_json(s->model.K, s->model.n));
+    add_modal(root, &s->modal);
+    cJSON_AddItemToObject(root, "pole_table", pole_table(&s->modal));
+    cJSON_AddItemToObject(root, "peaks", peaks_json(&s->frf));
+    cJSON_AddItemToObject(root, "time_response", time_json(&s->time));
+
+    cJSON *ab = cJSON_AddObjectToObject(root, "absorber");
+    add_num(ab, "mass", s->absorber.mass);
+    add_num(ab, "stiffness", s->absorber.stiffness);
+    add_num(ab, "damping", s->absorber.damping);
+    add_num(ab, "position", s->absorber.position);
+    add_num(ab, "primary_bounce_at_excitation",
+            stv_frf_amplitude(&s->model_abs, STV_BOUNCE, s->omega));
+    add_num(ab, "bare_bounce_at_excitation", stv_frf_amplitude(&s->model, STV_BOUNCE, s->omega));
+    add_modal(ab, &s->modal_abs);
+    cJSON_AddItemToObject(ab, "peaks", peaks_json(&s->frf_abs));
+    if (s->time_abs.n) cJSON_AddItemToObject(ab, "time_response", time_json(&s->time_abs));
+
+    cJSON_AddItemToObject(root, "sweeps", sweeps_json(s));
+    cJSON_AddItemToObject(root, "sensitivities", sensitivities_json(&s->sens));
+    if (check) cJSON_AddItemToObject(root, "thesis_check", check_json(check));
+    cJSON_AddItemToObject(root, "config", stv_config_to_json(&s->cfg));
+
+    char *txt = cJSON_Print(root);
+    cJSON_Delete(root);
+    if (!txt) return stv_error_set(err, STV_ERR_NOMEM, "out of memory printing results.json");
+    stv_buf_adds(out, txt);
+    stv_buf_addc(out, '\n');
+    free(txt);
+    return stv_buf_failed(out) ? stv_error_set(err, STV_ERR_NOMEM, "out of memory for results.json") : 0;
+}

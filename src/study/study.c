@@ -1,0 +1,212 @@
+/* study.c: runs the stages of STUDY.md §2 in order: config -> models -> results. */
+#include "stv/study.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "study/sweeps.h"
+
+const stv_peak *stv_frf_highest_peak(const stv_frf *f, int j)
+{
+    const stv_peak *best = NULL;
+    for (int k = 0; k < f->npeaks[j]; k++)
+        if (isfinite(f->peaks[j][k].amplitude) &&
+            (!best || f->peaks[j][k].amplitude > best->amplitude))
+            best = &f->peaks[j][k];
+    return best;
+}
+
+int stv_study_frf(const stv_model *m, const stv_modal *md, double wmax, int points, stv_frf *out,
+                  stv_error *err)
+{
+    double extra[2 * STV_MAX_STATE], *grid;
+    size_t ne = 0, n;
+    for (int k = 0; k < md->npoles; k++) {
+        extra[ne++] = md->pole[k].wn;
+        extra[ne++] = md->pole[k].wd;
+    }
+    int rc = stv_frf_grid(wmax, (size_t)points, extra, ne, &grid, &n, err);
+    if (rc) return rc;
+    rc = stv_frf_compute(m, grid, n, out, err);
+    free(grid);
+    return rc;
+}
+
+/* `auto` excitation: the first undamped natural frequency. A rigid-body or
+ * unstable system has none that is positive: take the first positive one,
+ * else the first mode's |s|, else 1 rad/s, and say so (omega_fallback). */
+static void resolve_excitation(stv_study *s)
+{
+    const stv_config *c = &s->cfg;
+    if (!c->excitation.frequency_auto) {
+        s->omega = c->excitation.frequency;
+        return;
+    }
+    for (int i = 0; i < s->model.n; i++)
+        if (s->modal.undamped_wn[i] > 0) {
+            s->omega = s->modal.undamped_wn[i];
+            s->omega_fallback = i > 0;
+            return;
+        }
+    s->omega_fallback = 1;
+    const stv_pole *p = stv_modal_mode(&s->modal, 0);
+    s->omega = p ? p->wn : 1.0;
+}
+
+static void resolve_axis(stv_study *s)
+{
+    if (!s->cfg.frequency.max_auto) {
+        s->wmax = s->cfg.frequency.max;
+        return;
+    }
+    double top = 0;
+    for (int k = 0; k < s->modal.npoles; k++) top = fmax(top, s->modal.pole[k].wn);
+    for (int k = 0; k < s->modal_abs.npoles; k++) top = fmax(top, s->modal_abs.pole[k].wn);
+    top = fmax(top, s->omega);
+    s->wmax = top > 0 ? 3 * top : 10.0;
+}
+
+static void free_timeseries(stv_timeseries *ts)
+{
+    free(ts->t);
+    for (int j = 0; j < STV_MAX_DOF; j++) free(ts->x[j]);
+    memset(ts, 0, sizeof *ts);
+}
+
+/* Time response from the configured initial state; the closed form is
+ * cross-checked against integration and the deviation kept for the report. */
+static int time_response(const stv_model *m, const stv_modal *md, const stv_time_case *tc,
+                         const stv_config *c, stv_timeseries *ts, stv_error *err)
+{
+    memset(ts, 0, sizeof *ts);
+    ts->n = m->n;
+    ts->samples = (size_t)c->time.samples;
+    ts->t = malloc(ts->samples * sizeof(double));
+    double *ode[STV_MAX_DOF] = {0};
+    int ok = ts->t != NULL;
+    for (int j = 0; j < m->n && ok; j++) {
+        ts->x[j] = malloc(ts->samples * sizeof(double));
+        ode[j] = malloc(ts->samples * sizeof(double));
+        ok = ts->x[j] && ode[j];
+    }
+    int rc = ok ? 0 : stv_error_set(err, STV_ERR_NOMEM, "out of memory for the time response");
+    if (!rc) {
+        for (size_t k = 0; k < ts->samples; k++)
+            ts->t[k] = c->time.duration * (double)k / (double)(ts->samples - 1);
+        rc = stv_time_response(m, md, tc, ts->t, ts->samples, ts->x, &ts->method, err);
+    }
+    ts->ode_deviation = NAN;
+    if (!rc && ts->method == STV_TIME_ANALYTIC &&
+        stv_time_integrate(m, tc, ts->t, ts->samples, ode, NULL) == 0) {
+        double worst = 0, peak = 0;
+        for (int j = 0; j < m->n; j++)
+            for (size_t k = 0; k < ts->samples; k++) {
+                worst = fmax(worst, fabs(ts->x[j][k] - ode[j][k]));
+                peak = fmax(peak, fabs(ode[j][k]));
+            }
+        ts->ode_deviation = peak > 0 ? worst / peak : 0;
+    }
+    for (int j = 0; j < STV_MAX_DOF; j++) free(ode[j]);
+    if (rc) free_timeseries(ts);
+    return rc;
+}
+
+static int param_sweep(const stv_study *s, stv_param p, stv_param_sweep *ps, stv_error *err)
+{
+    enum { POINTS = 41 };
+    memset(ps, 0, sizeof *ps);
+    ps->param = p;
+    ps->points = POINTS;
+    ps->x = malloc(POINTS * sizeof(double));
+    int ok = ps->x != NULL;
+    for (int i = 0; i < s->sens.nresults && ok; i++) ok = (ps->R[i] = malloc(POINTS * sizeof(double))) != NULL;
+    if (!ok) return stv_error_set(err, STV_ERR_NOMEM, "out of memory for the sensitivity sweep");
+    const double x0 = stv_param_get(&s->cfg.vehicle, p);
+    for (int k = 0; k < POINTS; k++) {
+        stv_vehicle v = s->cfg.vehicle;
+        ps->x[k] = x0 * (0.5 + (double)k / (POINTS - 1));
+        stv_param_set(&v, p, ps->x[k]);
+        double vals[STV_MAX_RESULTS];
+        int n = stv_sensitivity_results(&v, s->cfg.excitation.force, s->frf.omega, s->frf.points,
+                                        vals, STV_MAX_RESULTS);
+        /* A level where a mode turns over-damped, or a peak vanishes, gives
+         * fewer results: keep the curve with a gap rather than mislabel it. */
+        for (int i = 0; i < s->sens.nresults; i++) ps->R[i][k] = n == s->sens.nresults ? vals[i] : NAN;
+    }
+    return 0;
+}
+
+static void free_param_sweep(stv_param_sweep *ps)
+{
+    free(ps->x);
+    for (int i = 0; i < STV_MAX_RESULTS; i++) free(ps->R[i]);
+    memset(ps, 0, sizeof *ps);
+}
+
+int stv_study_run(const stv_config *cfg, stv_study *out, stv_error *err)
+{
+    memset(out, 0, sizeof *out);
+    out->cfg = *cfg;
+    const stv_config *c = &out->cfg;
+    const double F0 = c->excitation.force;
+    int rc;
+
+    stv_model_vehicle(&out->model, &c->vehicle, F0);
+    if ((rc = stv_modal_analyze(&out->model, &out->modal, err))) goto fail;
+    resolve_excitation(out);
+
+    out->absorber = (stv_absorber){
+        .mass = c->absorber.mass_ratio * c->vehicle.mass,
+        .damping = c->absorber.damping,
+        .position = c->absorber.position,
+    };
+    out->absorber.stiffness = c->absorber.stiffness_auto
+                                  ? stv_absorber_tuned_stiffness(out->absorber.mass, out->omega)
+                                  : c->absorber.stiffness;
+    stv_model_with_absorber(&out->model_abs, &c->vehicle, &out->absorber, F0);
+    if ((rc = stv_modal_analyze(&out->model_abs, &out->modal_abs, err))) goto fail;
+    resolve_axis(out);
+
+    if ((rc = stv_study_frf(&out->model, &out->modal, out->wmax, c->frequency.points, &out->frf, err)) ||
+        (rc = stv_study_frf(&out->model_abs, &out->modal_abs, out->wmax, c->frequency.points,
+                            &out->frf_abs, err)))
+        goto fail;
+
+    stv_time_case tc = {.omega = out->omega,
+                        .x0 = {c->time.bounce0, c->time.pitch0},
+                        .v0 = {c->time.bounce_rate0, c->time.pitch_rate0}};
+    if ((rc = time_response(&out->model, &out->modal, &tc, c, &out->time, err))) goto fail;
+    /* The absorber starts unstretched and at rest: xA(0) = y0 − e θ0. */
+    tc.x0[2] = c->time.bounce0 - out->absorber.position * c->time.pitch0;
+    if (out->model_abs.n == 3 &&
+        (rc = time_response(&out->model_abs, &out->modal_abs, &tc, c, &out->time_abs, err)))
+        goto fail;
+
+    for (int k = 0; k < STV_NSWEEPS; k++)
+        if ((rc = stv_sweep_run(out, (stv_sweep_kind)k, &out->sweep[k], err))) goto fail;
+
+    /* Sensitivity peaks are located on a plain grid (no pole frequencies), so
+     * perturbed and nominal systems see the same sampling. */
+    if ((rc = stv_sensitivity_compute(&c->vehicle, F0, out->frf.omega, out->frf.points,
+                                      c->sensitivity.uncertainty, &out->sens, err)))
+        goto fail;
+    if ((rc = param_sweep(out, STV_P_KF, &out->psweep[0], err)) ||
+        (rc = param_sweep(out, STV_P_MASS, &out->psweep[1], err)))
+        goto fail;
+    return 0;
+fail:
+    stv_study_free(out);
+    return rc;
+}
+
+void stv_study_free(stv_study *s)
+{
+    if (!s) return;
+    stv_frf_free(&s->frf);
+    stv_frf_free(&s->frf_abs);
+    free_timeseries(&s->time);
+    free_timeseries(&s->time_abs);
+    for (int k = 0; k < STV_NSWEEPS; k++) stv_sweep_free(&s->sweep[k]);
+    for (int k = 0; k < 2; k++) free_param_sweep(&s->psweep[k]);
+}
