@@ -121,6 +121,7 @@ enum {
     STV_CFG_HI_OPEN = 2,  /* the value must be < hi (else <= hi) */
     STV_CFG_NONZERO = 4,  /* 0 is rejected too */
     STV_CFG_IN_UNIT = 8,  /* read in the [frequency] unit, stored in rad/s */
+    STV_CFG_LATE = 16,    /* range checked after the whole file (depends on other keys) */
 };
 
 #define STV_CONFIG_MAX_KEYS 64     /* bound on the table size (line arrays) */

@@ -176,7 +176,9 @@ static int ordered(const check *c, const char *section, const char *lo_name, con
 {
     if (lo < hi) return 0;
     int klo = KEY(section, lo_name), khi = KEY(section, hi_name);
-    return fail(c, later(c, klo, khi), "%s (%.15g) must be < %s (%.15g)", lo_name, lo, hi_name, hi);
+    if (later(c, klo, khi) == klo)
+        return fail(c, klo, "must be < %s (%.15g), got %.15g", hi_name, hi, lo);
+    return fail(c, khi, "must be > %s (%.15g), got %.15g", lo_name, lo, hi);
 }
 
 int stv_config_validate_lines(const stv_config *cfg, const int *lines, stv_error *err)

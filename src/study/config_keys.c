@@ -23,10 +23,11 @@ static const stv_config_key keys[] = {
     {"vehicle", "mass", STV_CFG_DOUBLE, OFF(vehicle.mass), NOAUTO, 0, BIG, STV_CFG_LO_OPEN, "kg"},
     {"vehicle", "pitch_inertia", STV_CFG_DOUBLE, OFF(vehicle.pitch_inertia), NOAUTO, 0, BIG,
      STV_CFG_LO_OPEN, "kg m^2"},
+    /* LATE: a + b <= 0 is reported before a or b alone (config.c). */
     {"vehicle", "cg_to_front", STV_CFG_DOUBLE, OFF(vehicle.cg_to_front), NOAUTO, 0, FAR,
-     STV_CFG_LO_OPEN, "m"},
+     STV_CFG_LO_OPEN | STV_CFG_LATE, "m"},
     {"vehicle", "cg_to_rear", STV_CFG_DOUBLE, OFF(vehicle.cg_to_rear), NOAUTO, 0, FAR,
-     STV_CFG_LO_OPEN, "m"},
+     STV_CFG_LO_OPEN | STV_CFG_LATE, "m"},
     {"vehicle", "front_stiffness", STV_CFG_DOUBLE, OFF(vehicle.front_stiffness), NOAUTO, -BIG,
      BIG, 0, "N/m"},
     {"vehicle", "rear_stiffness", STV_CFG_DOUBLE, OFF(vehicle.rear_stiffness), NOAUTO, -BIG, BIG,
@@ -56,7 +57,7 @@ static const stv_config_key keys[] = {
 
     {"frequency", "unit", STV_CFG_UNIT, OFF(frequency.unit), NOAUTO, 0, 0, 0, ""},
     {"frequency", "max", STV_CFG_DOUBLE, OFF(frequency.max), AUTO(frequency.max_auto), 0, 1e6,
-     STV_CFG_LO_OPEN | STV_CFG_IN_UNIT, "rad/s"},
+     STV_CFG_LO_OPEN | STV_CFG_IN_UNIT | STV_CFG_LATE, "rad/s"},
     {"frequency", "points", STV_CFG_INT, OFF(frequency.points), NOAUTO, 16, 1e6, 0, ""},
 
     {"perturbation", "levels", STV_CFG_INT, OFF(perturbation.levels), NOAUTO, 2, 50, 0, ""},
@@ -226,6 +227,10 @@ void stv_config_suggest(const char *section, const char *key, char *out, size_t 
  * wrote (0.1, not 0.10000000000000001) and Hz values converted back exactly. */
 static void shortest(double x, char *out, size_t n)
 {
+    if (x == floor(x) && fabs(x) < 1e15) {
+        snprintf(out, n, "%.0f", x); /* 50, not 5e+01 */
+        return;
+    }
     for (int p = 1; p <= 15; p++) {
         snprintf(out, n, "%.*g", p, x);
         if (strtod(out, NULL) == x) return;
@@ -265,7 +270,7 @@ int stv_config_key_range(const stv_config_key *k, double v, int hz, char *why, s
         return 1;
     }
     if ((k->flags & STV_CFG_NONZERO) && v == 0) {
-        snprintf(why, n, "must be non-zero%s%s, got 0", sp, unit);
+        snprintf(why, n, "must be non-zero, got 0");
         return 1;
     }
     return 0;

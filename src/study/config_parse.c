@@ -284,8 +284,8 @@ static int set_value(parse_ctx *c, const stv_config_key *k, const char *value)
         if (is_auto && !strcasecmp(value, "auto")) return *is_auto = 1, 1;
         double v = 0;
         if (!parse_double(c, k->name, value, &v)) return 0;
-        /* The unit may come later in the file: IN_UNIT keys are checked after. */
-        if (!(k->flags & STV_CFG_IN_UNIT) && stv_config_key_range(k, v, 0, why, sizeof why))
+        /* LATE keys depend on others (the unit may come later in the file). */
+        if (!(k->flags & STV_CFG_LATE) && stv_config_key_range(k, v, 0, why, sizeof why))
             return fail(c, k->name, "%s", why);
         memcpy(at, &v, sizeof v);
         if (is_auto) *is_auto = 0;
@@ -378,9 +378,11 @@ static int finish(parse_ctx *c)
     if (c->key_line[kw]) {
         if (c->nweights != cfg->road.nspeeds) {
             c->lineno = c->key_line[kw] > c->key_line[ks] ? c->key_line[kw] : c->key_line[ks];
-            return fail(c, c->key_line[kw] >= c->key_line[ks] ? "speed_weights" : "speeds",
-                        "speed_weights has %d values but speeds has %d", c->nweights,
-                        cfg->road.nspeeds);
+            if (c->key_line[kw] >= c->key_line[ks])
+                return fail(c, "speed_weights", "must list as many values as speeds (%d), got %d",
+                            cfg->road.nspeeds, c->nweights);
+            return fail(c, "speeds", "must list as many values as speed_weights (%d), got %d",
+                        c->nweights, cfg->road.nspeeds);
         }
     } else {
         for (int i = 0; i < STV_MAX_SPEEDS; i++) cfg->road.speed_weights[i] = i < cfg->road.nspeeds;
