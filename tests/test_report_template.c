@@ -2,6 +2,54 @@
 #include "check.h"
 #include "stv/template.h"
 
+/* Allocation-failure injection: this test program defines malloc and
+ * friends over glibc's, so the library's calls land here. Off under ASan
+ * (it owns malloc); under valgrind the replacement is replaced in turn,
+ * which the test notices and reports as skipped. */
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+#define OOM_INJECTION 1
+extern void *__libc_malloc(size_t n);
+extern void *__libc_calloc(size_t k, size_t n);
+extern void *__libc_realloc(void *p, size_t n);
+extern void __libc_free(void *p);
+static long oom_countdown = -1;   /* allocations left before one fails; -1: none will */
+static long oom_live;             /* blocks allocated and not yet freed */
+static long oom_calls;
+
+static int oom_should_fail(void)
+{
+    oom_calls++;
+    return oom_countdown >= 0 && oom_countdown-- == 0;
+}
+
+void *malloc(size_t n)
+{
+    void *p = oom_should_fail() ? NULL : __libc_malloc(n);
+    oom_live += p != NULL;
+    return p;
+}
+
+void *calloc(size_t k, size_t n)
+{
+    void *p = oom_should_fail() ? NULL : __libc_calloc(k, n);
+    oom_live += p != NULL;
+    return p;
+}
+
+void *realloc(void *q, size_t n)
+{
+    void *p = oom_should_fail() ? NULL : __libc_realloc(q, n);
+    oom_live += p != NULL && q == NULL;
+    return p;
+}
+
+void free(void *p)
+{
+    oom_live -= p != NULL;
+    __libc_free(p);
+}
+#endif
+
 /* Renders tmpl with ctx; returns a malloc'd copy of the output, or NULL and fills err. */
 static char *render_opts(const char *tmpl, const stv_tval *ctx, const stv_template_opts *o,
                          stv_error *err)
@@ -415,6 +463,66 @@ static void the_table_helper_should_give_cells_and_named_columns(void)
     stv_tval_free(o);
 }
 
+#ifdef OOM_INJECTION
+/* Builds a context of every kind and renders it; 0 on success, else the
+ * failure seen (a failed tree or a render error). */
+static int build_and_render(void)
+{
+    static const char tmpl[] = "{{name}} {{#rows}}<tr>{{#cells}}<td>{{.}}</td>{{/cells}}</tr>{{/rows}}"
+                               "{{#t.rows}}{{f}}{{/t.rows}}{{^none}}-{{/none}}{{a.b}}";
+    const char *cols[] = { "f", "g" };
+    const double cells[] = { 1, 2, 3, 4, 5, 6 };
+    int rc = STV_ERR_NOMEM;
+    stv_tval *o = stv_tval_object();
+    stv_tval_set_str(o, "name", "<Yamaha>");
+    stv_tval_set_fmt(stv_tval_set_object(o, "a"), "b", "%d", 7);
+    stv_tval *rows = stv_tval_set_list(o, "rows");
+    for (int i = 0; i < 3; i++) {
+        stv_tval *c = stv_tval_set_list(stv_tval_list_push_object(rows), "cells");
+        stv_tval_list_push_num(c, i);
+        stv_tval_list_push_str(c, "x&y");
+    }
+    stv_tval_set_table(o, "t", 3, 2, cols, cells, NULL);
+    if (!stv_tval_failed(o)) {
+        stv_buf b = {0};
+        stv_error e = {0};
+        rc = stv_template_render(tmpl, sizeof tmpl - 1, o, &b, &e);
+        stv_buf_free(&b);
+    }
+    stv_tval_free(o);
+    return rc;
+}
+#endif
+
+static void every_allocation_failure_should_be_reported_and_leak_nothing(void)
+{
+#ifdef OOM_INJECTION
+    long calls = oom_calls;
+    long live = oom_live;
+    CHECK(build_and_render() == 0);
+    if (oom_calls == calls) {
+        fprintf(stderr, "  skipped: malloc is replaced by the runner (valgrind?)\n");
+        return;
+    }
+    CHECK(oom_live == live);
+    int failures = 0, k;
+    for (k = 0; k < 100000; k++) {
+        oom_countdown = k;
+        int rc = build_and_render();
+        int injected = oom_countdown < 0;
+        oom_countdown = -1;
+        CHECK_MSG(oom_live == live, "failing allocation %d leaked %ld blocks", k, oom_live - live);
+        if (!injected) { CHECK(rc == 0); break; }   /* k is past the last allocation */
+        CHECK_MSG(rc == STV_ERR_NOMEM, "failing allocation %d gave %d", k, rc);
+        failures++;
+    }
+    CHECK(failures > 20);
+    fprintf(stderr, "  %d allocations failed one at a time, each reported, none leaked\n", failures);
+#else
+    fprintf(stderr, "  skipped: allocation-failure injection needs glibc without ASan\n");
+#endif
+}
+
 int main(void)
 {
     RUN(variables_should_escape_html_special_characters_by_default);
@@ -448,5 +556,6 @@ int main(void)
     RUN(builder_calls_on_null_should_fail_harmlessly);
     RUN(a_failure_deep_in_the_tree_should_mark_the_root);
     RUN(the_table_helper_should_give_cells_and_named_columns);
+    RUN(every_allocation_failure_should_be_reported_and_leak_nothing);
     return check_finish();
 }
