@@ -50,7 +50,8 @@ int stv_tval_failed(const stv_tval *v);
 
 /* Object members; return 0 on success. Numbers: stv_tval_set_num uses the
  * shortest text that reads back equal ("nan"/"inf" spelled out);
- * stv_tval_set_fmt takes a printf format for the caller's own precision. */
+ * stv_tval_set_fmt takes a printf format for the caller's own precision.
+ * Both make a NUM, which sections treat as truthy even when it reads "0". */
 int stv_tval_set_str(stv_tval *obj, const char *key, const char *s);
 int stv_tval_set_num(stv_tval *obj, const char *key, double x);
 int stv_tval_set_fmt(stv_tval *obj, const char *key, const char *fmt, ...)

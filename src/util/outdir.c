@@ -156,7 +156,8 @@ static int make_sibling(const char *dir, const char *tag, char *out, stv_error *
 {
     char parent[STV_PATH_MAX], base[STV_PATH_MAX];
     split_dir(dir, parent, base);
-    int n = snprintf(out, STV_PATH_MAX, "%s/.%s.%s-XXXXXX", parent, base, tag);
+    const char *sep = parent[strlen(parent) - 1] == '/' ? "" : "/";   /* parent "/" */
+    int n = snprintf(out, STV_PATH_MAX, "%s%s.%s.%s-XXXXXX", parent, sep, base, tag);
     if (n < 0 || n >= STV_PATH_MAX)
         return stv_error_set(err, STV_ERR_INPUT, "%.64s...: path too long", dir);
     if (!mkdtemp(out)) {
