@@ -4,7 +4,7 @@
 
 /* Coordinates (ISO 8855, z up, pitch positive nose-down): x = (y, θ) for the
  * vehicle, x = (y, θ, xA) with the absorber. Everything in SI. */
-enum { STV_BOUNCE = 0, STV_PITCH = 1, STV_ABSORBER = 2 };
+enum { STV_DOF_BOUNCE = 0, STV_DOF_PITCH = 1, STV_DOF_ABSORBER = 2 };
 #define STV_MAX_DOF 3
 #define STV_MAX_STATE (2 * STV_MAX_DOF)
 

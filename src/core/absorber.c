@@ -283,7 +283,7 @@ static double bounce_amp(double w, void *p_)
         p->failed = 1;
         return INFINITY;
     }
-    return cabs(X[STV_BOUNCE]);
+    return cabs(X[STV_DOF_BOUNCE]);
 }
 
 int stv_absorber_band(const stv_vehicle *v, const stv_absorber *a, double force, double w0,

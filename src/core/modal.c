@@ -133,7 +133,7 @@ int stv_modal_analyze(const stv_model *m, stv_modal *out, stv_error *err)
         } else {
             normalize_vector(out->v[k], nn);
         }
-        double complex ry = out->v[k][STV_BOUNCE], rt = out->v[k][STV_PITCH];
+        double complex ry = out->v[k][STV_DOF_BOUNCE], rt = out->v[k][STV_DOF_PITCH];
         p->shape = cabs(rt) > 1e-14 * cabs(ry) ? ry / rt : INFINITY;
         if (re > 0) out->flags |= STV_MODAL_UNSTABLE;
         if (p->wn == 0) out->flags |= STV_MODAL_RIGID;

@@ -308,8 +308,8 @@ int stv_results_json(const stv_study *s, const stv_check *check, stv_buf *out, s
     add_num(ab, "damping", s->absorber.damping);
     add_num(ab, "position", s->absorber.position);
     add_num(ab, "primary_bounce_at_excitation",
-            stv_frf_amplitude(&s->model_abs, STV_BOUNCE, s->omega));
-    add_num(ab, "bare_bounce_at_excitation", stv_frf_amplitude(&s->model, STV_BOUNCE, s->omega));
+            stv_frf_amplitude(&s->model_abs, STV_DOF_BOUNCE, s->omega));
+    add_num(ab, "bare_bounce_at_excitation", stv_frf_amplitude(&s->model, STV_DOF_BOUNCE, s->omega));
     add_modal(ab, &s->modal_abs);
     cJSON_AddItemToObject(ab, "peaks", peaks_json(&s->frf_abs));
     if (s->time_abs.n) cJSON_AddItemToObject(ab, "time_response", time_json(&s->time_abs));
