@@ -32,6 +32,7 @@ typedef struct stv_drift {
     stv_drift_row *rows;
     int beyond;            /* rows beyond the tolerance */
     int missing;           /* keys present on one side only */
+    void *baseline_json;   /* the parsed baseline (private to src/report/drift.c) */
 } stv_drift;
 
 typedef struct stv_report_input {

@@ -1,4 +1,4 @@
-/* cmd_report.c: placeholder until the report pipeline lands. */
+/* cmd_report.c: placeholder until the figure builders and the HTML report land. */
 #include <stdio.h>
 
 #include "cli/commands.h"
@@ -6,11 +6,5 @@
 int stv_cmd_report(int argc, char **argv)
 {
     fprintf(stderr, "stv report: not built yet\n");
-    return 1;
-}
-
-int stv_cmd_optimize(int argc, char **argv)
-{
-    fprintf(stderr, "stv optimize: not built yet\n");
     return 1;
 }

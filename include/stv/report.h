@@ -1,0 +1,36 @@
+/* report.h: `stv report`: the whole study into an output folder, atomically. */
+#ifndef STV_REPORT_H
+#define STV_REPORT_H
+
+#include "stv/config.h"
+#include "stv/error.h"
+
+typedef struct stv_report_options {
+    const char *outdir;       /* default "out" */
+    int jobs;                 /* rendering threads; 0 = number of cores */
+    int width, height;        /* figure size; 0 = from the config */
+    int embed;                /* figures inlined as data URIs */
+    int progress;             /* "[12/41] fig12-...png" lines on stderr */
+    const char *baseline;     /* previous results.json, or NULL */
+} stv_report_options;
+
+/* Where the time went (wall clock, ms), for the benchmark. */
+typedef struct stv_report_stats {
+    double numerics_ms;       /* stv_study_run and the thesis check */
+    double figures_ms;        /* building specs, rendering, encoding, writing (wall) */
+    double render_ms;         /* summed over threads: layout + draw + readback */
+    double encode_ms;         /* summed over threads: PNG encoding */
+    double html_ms;           /* results.json, drift, report.html */
+    double total_ms;
+    int figures;
+    int drift_beyond;         /* numbers beyond the drift tolerance */
+} stv_report_stats;
+
+/* Runs everything and commits the folder. Returns 0; STV_ERR_INPUT for bad
+ * input (nothing touched); another code on failure (the previous folder
+ * intact, no temporary folder left). A drift beyond tolerance is not a
+ * failure here: the report is written and stats->drift_beyond says so. */
+int stv_report_run(const stv_config *cfg, const stv_report_options *opt, stv_report_stats *stats,
+                   stv_error *err);
+
+#endif

@@ -1,0 +1,279 @@
+/* report.c: study -> figures (in parallel) + data + results.json + HTML, in a temp folder. */
+#include "stv/report.h"
+
+#include <errno.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "report/drift.h"
+#include "stv/digest.h"
+#include "stv/figures.h"
+#include "stv/outdir.h"
+#include "stv/render.h"
+#include "stv/report_html.h"
+#include "stv/results_json.h"
+#include "stv/study.h"
+#include "stv/thesis_check.h"
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+}
+
+/* One figure's output, filled by whichever thread rendered it. */
+typedef struct figure_job {
+    char base[96];            /* figNN-slug */
+    char src[128], csv[128];  /* paths relative to the report */
+    stv_buf png;              /* kept only with --embed */
+    char *data_uri;           /* --embed */
+    int rc;
+    stv_error err;
+} figure_job;
+
+typedef struct render_pool {
+    const stv_study *study;
+    const stv_outdir *od;
+    const stv_report_options *opt;
+    stv_figure_style style;
+    figure_job *jobs;
+    int njobs;
+    atomic_int next;          /* next figure to take */
+    atomic_int done;
+    atomic_int failed;        /* stop taking work once one fails */
+    pthread_mutex_t lock;     /* progress lines and the summed timings */
+    double render_ms, encode_ms;
+} render_pool;
+
+static int render_one(render_pool *p, stv_renderer *r, int i, stv_buf *csv)
+{
+    figure_job *j = &p->jobs[i];
+    stv_figure *fig = NULL;
+    char path[STV_PATH_MAX];
+    stv_buf_reset(csv);
+    int rc = stv_figures_build(p->study, i, &p->style, &fig, csv, &j->err);
+    if (!rc) rc = stv_figure_status(fig, &j->err);
+    if (!rc) rc = stv_render_png_buf(r, fig, &j->png, &j->err);
+    if (!rc) rc = stv_outdir_path(p->od, j->src, path, sizeof path, &j->err);
+    if (!rc) rc = stv_write_file(path, j->png.data, j->png.len, &j->err);
+    if (!rc) rc = stv_outdir_path(p->od, j->csv, path, sizeof path, &j->err);
+    if (!rc) rc = stv_write_file(path, csv->data ? csv->data : "", csv->len, &j->err);
+    if (!rc && stv_buf_failed(csv)) rc = stv_error_set(&j->err, STV_ERR_NOMEM, "out of memory");
+    stv_figure_free(fig);
+    if (rc) stv_error_wrap(&j->err, "%s", j->base);
+    if (!p->opt->embed) stv_buf_free(&j->png);
+    return rc;
+}
+
+static void *render_worker(void *arg)
+{
+    render_pool *p = arg;
+    stv_renderer *r = NULL;
+    stv_error err = {0};
+    stv_buf csv = {0};
+    /* One GL context per thread, created once and reused for every figure it takes. */
+    if (stv_renderer_open(&r, NULL, &err)) {
+        int i = atomic_fetch_add(&p->next, 1);
+        if (i < p->njobs) {
+            p->jobs[i].rc = err.code ? err.code : STV_ERR_GL;
+            p->jobs[i].err = err;
+        }
+        atomic_store(&p->failed, 1);
+        return NULL;
+    }
+    for (;;) {
+        if (atomic_load(&p->failed) || stv_interrupted()) break;
+        int i = atomic_fetch_add(&p->next, 1);
+        if (i >= p->njobs) break;
+        if ((p->jobs[i].rc = render_one(p, r, i, &csv))) {
+            atomic_store(&p->failed, 1);
+            break;
+        }
+        stv_render_stats st = stv_renderer_stats(r);
+        pthread_mutex_lock(&p->lock);
+        p->render_ms += st.layout_ms + st.draw_ms + st.readback_ms;
+        p->encode_ms += st.encode_ms;
+        int done = atomic_fetch_add(&p->done, 1) + 1;
+        if (p->opt->progress) fprintf(stderr, "[%d/%d] %s.png\n", done, p->njobs, p->jobs[i].base);
+        pthread_mutex_unlock(&p->lock);
+    }
+    stv_buf_free(&csv);
+    stv_renderer_close(r);
+    return NULL;
+}
+
+static int cores(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n > 0 ? (int)n : 1;
+}
+
+static int render_figures(render_pool *p, stv_error *err)
+{
+    int nthreads = p->opt->jobs > 0 ? p->opt->jobs : cores();
+    if (nthreads > p->njobs) nthreads = p->njobs;
+    pthread_t th[256];
+    int started = 0;
+    for (; started < nthreads && started < 256; started++)
+        if (pthread_create(&th[started], NULL, render_worker, p)) break;
+    if (started == 0) return stv_error_set(err, STV_ERR_NOMEM, "cannot start a rendering thread");
+    for (int i = 0; i < started; i++) pthread_join(th[i], NULL);
+    for (int i = 0; i < p->njobs; i++)
+        if (p->jobs[i].rc) {
+            *err = p->jobs[i].err;
+            return p->jobs[i].rc;
+        }
+    if (stv_interrupted())
+        return stv_error_set(err, STV_ERR_IO, "interrupted by signal %d", stv_interrupted());
+    if (atomic_load(&p->done) != p->njobs)
+        return stv_error_set(err, STV_ERR_GL, "rendering stopped after %d of %d figures",
+                             atomic_load(&p->done), p->njobs);
+    return 0;
+}
+
+static char *data_uri(const stv_buf *png)
+{
+    static const char tbl[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    const char *prefix = "data:image/png;base64,";
+    size_t n = png->len, plen = strlen(prefix), olen = plen + 4 * ((n + 2) / 3) + 1;
+    char *out = malloc(olen), *o;
+    if (!out) return NULL;
+    memcpy(out, prefix, plen);
+    o = out + plen;
+    const unsigned char *s = (const unsigned char *)png->data;
+    size_t i = 0;
+    for (; i + 2 < n; i += 3) {
+        unsigned v = (unsigned)s[i] << 16 | (unsigned)s[i + 1] << 8 | s[i + 2];
+        *o++ = tbl[v >> 18 & 63]; *o++ = tbl[v >> 12 & 63]; *o++ = tbl[v >> 6 & 63]; *o++ = tbl[v & 63];
+    }
+    if (i < n) {
+        unsigned v = (unsigned)s[i] << 16 | (i + 1 < n ? (unsigned)s[i + 1] << 8 : 0);
+        *o++ = tbl[v >> 18 & 63];
+        *o++ = tbl[v >> 12 & 63];
+        *o++ = i + 1 < n ? tbl[v >> 6 & 63] : '=';
+        *o++ = '=';
+    }
+    *o = '\0';
+    return out;
+}
+
+static int write_text(const stv_outdir *od, const char *rel, const stv_buf *b, stv_error *err)
+{
+    char path[STV_PATH_MAX];
+    int rc = stv_outdir_path(od, rel, path, sizeof path, err);
+    return rc ? rc : stv_write_file(path, b->data ? b->data : "", b->len, err);
+}
+
+int stv_report_run(const stv_config *cfg, const stv_report_options *opt, stv_report_stats *stats,
+                   stv_error *err)
+{
+    memset(stats, 0, sizeof *stats);
+    const double t0 = now_ms();
+    stv_study study;
+    stv_check check;
+    stv_outdir od;
+    stv_drift drift = {0};
+    stv_buf json = {0}, html = {0};
+    render_pool pool = {0};
+    stv_report_figure *rf = NULL;
+    char digest[STV_SHA256_HEX_SIZE] = "";
+    int rc, have_study = 0, have_outdir = 0;
+
+    if ((rc = stv_study_run(cfg, &study, err))) {
+        stv_error_wrap(err, "analysis failed");
+        return rc;
+    }
+    have_study = 1;
+    stv_thesis_check(&study, &check);
+    stv_config_digest(cfg, digest);
+    stats->numerics_ms = now_ms() - t0;
+
+    /* The baseline is read before anything is written: a bad one changes nothing. */
+    if (opt->baseline &&
+        (rc = stv_drift_load(&drift, opt->baseline, cfg->report.drift_tolerance, err)))
+        goto done;
+
+    if ((rc = stv_outdir_begin(&od, opt->outdir ? opt->outdir : "out", err))) goto done;
+    have_outdir = 1;
+    stv_outdir_watch_signals(&od, NULL);
+
+    const double t1 = now_ms();
+    pool.study = &study;
+    pool.od = &od;
+    pool.opt = opt;
+    pool.style = (stv_figure_style){.width = opt->width ? opt->width : cfg->report.width,
+                                    .height = opt->height ? opt->height : cfg->report.height,
+                                    .source = digest};
+    pool.njobs = stv_figures_count();
+    pool.jobs = calloc((size_t)pool.njobs, sizeof *pool.jobs);
+    rf = calloc((size_t)pool.njobs, sizeof *rf);
+    if (!pool.jobs || !rf) {
+        rc = stv_error_set(err, STV_ERR_NOMEM, "out of memory");
+        goto done;
+    }
+    pthread_mutex_init(&pool.lock, NULL);
+    for (int i = 0; i < pool.njobs; i++) {
+        figure_job *j = &pool.jobs[i];
+        stv_figures_basename(stv_figures_entry(i), j->base, sizeof j->base);
+        snprintf(j->src, sizeof j->src, "figures/%s.png", j->base);
+        snprintf(j->csv, sizeof j->csv, "data/%s.csv", j->base);
+    }
+    rc = render_figures(&pool, err);
+    pthread_mutex_destroy(&pool.lock);
+    stats->figures_ms = now_ms() - t1;
+    stats->render_ms = pool.render_ms;
+    stats->encode_ms = pool.encode_ms;
+    stats->figures = atomic_load(&pool.done);
+    if (rc) goto done;
+
+    const double t2 = now_ms();
+    for (int i = 0; i < pool.njobs; i++) {
+        figure_job *j = &pool.jobs[i];
+        if (opt->embed && !(j->data_uri = data_uri(&j->png))) {
+            rc = stv_error_set(err, STV_ERR_NOMEM, "out of memory embedding %s", j->base);
+            goto done;
+        }
+        rf[i] = (stv_report_figure){.entry = stv_figures_entry(i),
+                                    .src = opt->embed ? j->data_uri : j->src,
+                                    .csv = j->csv,
+                                    .width = pool.style.width,
+                                    .height = pool.style.height};
+    }
+    if ((rc = stv_results_json(&study, &check, &json, err))) goto done;
+    if (opt->baseline && (rc = stv_drift_compare(&drift, json.data, err))) goto done;
+    stats->drift_beyond = drift.beyond;
+    stv_report_input in = {.study = &study, .check = &check, .digest = digest,
+                           .figures = rf, .nfigures = pool.njobs,
+                           .drift = opt->baseline ? &drift : NULL};
+    if ((rc = stv_report_html(&in, &html, err))) goto done;
+    if ((rc = write_text(&od, "results.json", &json, err)) ||
+        (rc = write_text(&od, "report.html", &html, err)))
+        goto done;
+    if (stv_interrupted()) {
+        rc = stv_error_set(err, STV_ERR_IO, "interrupted by signal %d", stv_interrupted());
+        goto done;
+    }
+    rc = stv_outdir_commit(&od, err);
+    stats->html_ms = now_ms() - t2;
+done:
+    if (have_outdir) stv_outdir_abort(&od);
+    if (pool.jobs)
+        for (int i = 0; i < pool.njobs; i++) {
+            stv_buf_free(&pool.jobs[i].png);
+            free(pool.jobs[i].data_uri);
+        }
+    free(pool.jobs);
+    free(rf);
+    stv_buf_free(&json);
+    stv_buf_free(&html);
+    stv_drift_free(&drift);
+    if (have_study) stv_study_free(&study);
+    stats->total_ms = now_ms() - t0;
+    return rc;
+}
