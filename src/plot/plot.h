@@ -1,0 +1,252 @@
+/* plot.h: internals shared by the files of src/plot (figure data, text,
+ * geometry, GL backend seams). Not a public header. */
+#ifndef STV_PLOT_INTERNAL_H
+#define STV_PLOT_INTERNAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "stv/buf.h"
+#include "stv/error.h"
+#include "stv/figure.h"
+
+/* ------------------------------------------------------- figure data */
+
+enum stv__series_kind { STV__LINE, STV__SCATTER, STV__STEM, STV__BARS, STV__FILL, STV__HLINE, STV__VLINE };
+
+typedef struct stv__series {
+    int kind;              /* STV__* */
+    char *label;           /* owned; NULL = not in legend */
+    stv_color color;       /* resolved (never the zero default) */
+    float width;           /* points */
+    stv_dash dash;
+    stv_marker marker;
+    float marker_size;     /* points */
+    float edge_width;      /* points (scatter) */
+    int hollow;
+    int mark_every;
+    int y2;
+    int z;
+    double baseline;       /* stems */
+    double group_width;    /* bars */
+    int bar_index;         /* bars: index of this series among the bars */
+    size_t n;
+    double *x, *y, *y_lo;  /* owned copies; y_lo only for fills (NULL = 0);
+                              bars have x = 0..n-1 */
+} stv__series;
+
+enum stv__shape_kind { STV__TEXT, STV__SEGMENT, STV__ARROW, STV__ARC, STV__RECT, STV__CIRCLE,
+                       STV__POLYGON, STV__SPRING, STV__DAMPER, STV__GROUND };
+
+typedef struct stv__shape {
+    int kind;              /* STV__TEXT.. */
+    stv_shape_desc d;      /* resolved defaults */
+    stv_text_desc t;       /* texts */
+    char *text;            /* owned */
+    double p[6];           /* coordinates, meaning per kind */
+    size_t n;              /* polygon */
+    double *x, *y;         /* owned */
+} stv__shape;
+
+typedef struct stv__axis {
+    char *label;
+    stv_scale scale;
+    int fixed_lo, fixed_hi;
+    double lo, hi;
+    int include_zero;
+    double margin;         /* < 0: default */
+    int no_grid;
+    char **tick_labels;    /* owned */
+    size_t n_tick_labels;
+    int enabled;
+} stv__axis;
+
+struct stv_axes {
+    stv_figure *fig;
+    int index;             /* creation order */
+    int row, col, rowspan, colspan;
+    char *title;
+    stv__axis x, y, y2;
+    stv_legend_pos legend;
+    char *legend_title;
+    int legend_columns;
+    int frameless, equal_aspect;
+    stv__series *series;
+    size_t n_series, cap_series;
+    stv__shape *shapes;
+    size_t n_shapes, cap_shapes;
+    int cycle;             /* next default colour */
+    int n_bars;            /* bar series so far */
+};
+
+struct stv_figure {
+    int width, height;
+    float dpi, font_size;
+    char *title, *footer, *source;
+    int rows, cols;
+    stv_color background;
+    stv_axes **axes;       /* creation order */
+    size_t n_axes, cap_axes;
+    stv__shape *texts;     /* figure-level texts, pixel coordinates */
+    size_t n_texts, cap_texts;
+    int err_code;          /* sticky first error */
+    char err_msg[256];
+};
+
+int stv__fig_fail(stv_figure *f, int code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+
+/* ----------------------------------------------------- style constants */
+
+/* Proportions in points or in units of the font size, after matplotlib's
+ * defaults so our figures read like well-made matplotlib ones. */
+#define STV__TICK_LEN_PT 3.5f
+#define STV__TICK_PAD_PT 3.5f
+#define STV__LABEL_PAD_PT 4.0f
+#define STV__TITLE_PAD_PT 6.0f
+#define STV__SPINE_PT 0.8f
+#define STV__GRID_PT 0.6f
+#define STV__INK STV_RGB(0x262626)
+#define STV__GRID_COLOR STV_RGB(0xdcdcdc)
+#define STV__MINOR_GRID_COLOR STV_RGB(0xefefef)
+
+/* ------------------------------------------------------------- text */
+
+typedef struct stv__font stv__font;
+
+typedef struct stv__text_ext {
+    float w;               /* advance width, px */
+    float ascent;          /* ink above the baseline, px (>= 0) */
+    float descent;         /* ink below the baseline, px (>= 0) */
+} stv__text_ext;
+
+/* A rasterized glyph in the CPU atlas. */
+typedef struct stv__glyph {
+    int ax, ay, w, h;      /* atlas rectangle */
+    int left, top;         /* bitmap offset from the pen (top: up) */
+} stv__glyph;
+
+int stv__font_open(stv__font **out, const char *pattern, stv_error *err);
+void stv__font_close(stv__font *f);
+
+/* Measures markup (raw = 1: literal) at size px. Line metrics (ascent/
+ * descent) are the font's, so labels of one axis line up. */
+void stv__text_measure(stv__font *f, const char *s, float px, int raw, stv__text_ext *e);
+
+/* Calls fn for every glyph with the pen position (x right, y baseline,
+ * both relative to the text origin, y down). Rasterizes into the atlas. */
+typedef void (*stv__glyph_fn)(void *ctx, const stv__glyph *g, float pen_x, float pen_y);
+int stv__text_glyphs(stv__font *f, const char *s, float px, int raw, stv__glyph_fn fn, void *ctx);
+
+/* The CPU atlas (8-bit coverage) and its dirty rows [dirty_y0, dirty_y1). */
+typedef struct stv__atlas {
+    uint8_t *pixels;
+    int w, h;
+    int dirty_y0, dirty_y1;
+    int shelf_x, shelf_y, shelf_h;
+    int generation;        /* bumped when the atlas is cleared */
+} stv__atlas;
+stv__atlas *stv__font_atlas(stv__font *f);
+/* Called before the atlas is cleared (full), so pending draws are flushed. */
+void stv__font_on_full(stv__font *f, void (*fn)(void *), void *ctx);
+
+/* -------------------------------------------------------- geometry */
+
+typedef struct stv__vtx {
+    float x, y, u, v;
+    uint8_t c[4];
+} stv__vtx;
+
+typedef struct stv__geom {
+    stv__vtx *v;
+    size_t n, cap;
+    int failed;
+    float white_u, white_v;  /* atlas texel that is fully opaque */
+    size_t triangles;        /* statistics */
+} stv__geom;
+
+typedef struct stv__rgba8 {
+    uint8_t c[4];
+} stv__rgba8;
+
+stv__rgba8 stv__rgba(stv_color c, float alpha);
+
+void stv__tri(stv__geom *g, float x0, float y0, float x1, float y1, float x2, float y2,
+              stv__rgba8 c);
+/* Axis-aligned rectangle, hard edges (pixel-snapped boxes, spines, ticks). */
+void stv__rect(stv__geom *g, float x, float y, float w, float h, stv__rgba8 c);
+/* Antialiased stroke of a polyline (xy pairs, px) of width px, with a dash
+ * pattern (lengths px, NULL = solid, nd entries) and optional closing. */
+void stv__stroke(stv__geom *g, const float *xy, size_t n, float width, stv__rgba8 c,
+                 const float *dash, int nd, int closed);
+/* Antialiased fill of a convex polygon (xy pairs). */
+void stv__fill_convex(stv__geom *g, const float *xy, size_t n, stv__rgba8 c);
+/* Filled and/or stroked marker centred at (x, y), size px (diameter). */
+void stv__marker(stv__geom *g, stv_marker m, float x, float y, float size, stv__rgba8 fill,
+                 stv__rgba8 edge, float edge_w);
+/* Textured quad (glyph) with corners p0..p3 and atlas uv rect. */
+void stv__quad_uv(stv__geom *g, const float p[8], float u0, float v0, float u1, float v1,
+                  stv__rgba8 c);
+
+/* Dash pattern of a style for a line width (px): fills out[], returns count. */
+int stv__dash_pattern(stv_dash d, float width_px, float out[4]);
+
+/* ------------------------------------------------------- layout glue */
+
+/* Legend geometry shared by layout (size, placement) and renderer (entries). */
+typedef struct stv__legend_metrics {
+    float font_px, row_h, handle_w, handle_pad, pad, col_gap, title_h;
+    int rows, cols;
+    float col_w[16];
+    float w, h;
+} stv__legend_metrics;
+int stv__legend_measure(stv__font *font, const stv_axes *ax, float ppt, float font_pt,
+                        int columns, stv__legend_metrics *m);
+
+int stv__layout(const stv_figure *f, stv__font *font, stv_figure_layout **out, stv_error *err);
+
+/* ---------------------------------------------------------- painter */
+
+/* What paint.c needs from the renderer: a geometry batch, the font, and
+ * two hooks (flush pending triangles; change the clip rectangle, which
+ * flushes). Keeps paint.c free of GL. */
+typedef struct stv__painter {
+    stv__geom *geom;
+    stv__font *font;
+    void *ctx;
+    void (*flush)(void *ctx);
+    void (*clip)(void *ctx, int x, int y, int w, int h); /* pixels, top-left origin */
+    double text_ms;        /* time spent in text (statistics) */
+} stv__painter;
+
+int stv__paint(stv__painter *p, const stv_figure *f, const stv_figure_layout *L, stv_error *err);
+
+/* --------------------------------------------------------- GL backend */
+
+/* The only seam that knows OSMesa or EGL: make a context current on this
+ * thread (rendering goes into FBOs, so no window surface is needed). */
+typedef struct stv__gl_backend {
+    const char *name;
+    int (*create)(void **ctx, stv_error *err);
+    int (*make_current)(void *ctx, stv_error *err);
+    void *(*get_proc)(const char *name);
+    void (*destroy)(void *ctx);
+} stv__gl_backend;
+
+extern const stv__gl_backend stv__gl_backend_default;
+
+/* ------------------------------------------------------------- PNG */
+
+typedef struct stv__png_desc {
+    const uint8_t *rgba;   /* bottom-up rows (GL order), 4 bytes per pixel */
+    int width, height;
+    int level;             /* zlib level */
+    const char *title, *software, *source;
+} stv__png_desc;
+
+/* Encodes to a FILE* (fp) or appends to buf (when fp is NULL). */
+int stv__png_write(const stv__png_desc *d, void *fp, stv_buf *buf, stv_error *err);
+
+/* Monotonic time in ms. */
+double stv__now_ms(void);
+
+#endif

@@ -1,0 +1,371 @@
+/* render.c: the renderer object: GL context (through the backend seam),
+ * framebuffers, the glyph atlas texture, batching, readback and encoding. */
+#define GL_GLEXT_PROTOTYPES 0
+#include <GL/gl.h>
+#include <GL/glext.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <errno.h>
+
+#include "plot/plot.h"
+#include "stv/render.h"
+
+/* GL >= 3.0 entry points, fetched through the backend (not linked). */
+typedef struct gl_fns {
+    PFNGLGENFRAMEBUFFERSPROC GenFramebuffers;
+    PFNGLDELETEFRAMEBUFFERSPROC DeleteFramebuffers;
+    PFNGLBINDFRAMEBUFFERPROC BindFramebuffer;
+    PFNGLFRAMEBUFFERRENDERBUFFERPROC FramebufferRenderbuffer;
+    PFNGLCHECKFRAMEBUFFERSTATUSPROC CheckFramebufferStatus;
+    PFNGLGENRENDERBUFFERSPROC GenRenderbuffers;
+    PFNGLDELETERENDERBUFFERSPROC DeleteRenderbuffers;
+    PFNGLBINDRENDERBUFFERPROC BindRenderbuffer;
+    PFNGLRENDERBUFFERSTORAGEMULTISAMPLEPROC RenderbufferStorageMultisample;
+    PFNGLBLITFRAMEBUFFERPROC BlitFramebuffer;
+} gl_fns;
+
+struct stv_renderer {
+    const stv__gl_backend *be;
+    void *glctx;
+    gl_fns gl;
+    stv__font *font;
+    int samples, level, max_w, max_h;
+    int fb_w, fb_h;              /* allocated framebuffer size */
+    GLuint fbo_ms, rb_ms, fbo, rb;
+    GLuint tex;                  /* glyph atlas */
+    int tex_generation;
+    stv__geom geom;
+    int clip[4];                 /* current scissor, top-left origin */
+    int cur_h;                   /* height of the figure being drawn */
+    uint8_t *pixels;             /* readback, bottom-up RGBA */
+    size_t pixels_cap;
+    stv_render_stats stats;
+    char gl_name[128];
+    int gl_error;
+};
+
+static int load_fns(stv_renderer *r, stv_error *err)
+{
+#define LOAD(name)                                                                     \
+    do {                                                                               \
+        *(void **)&r->gl.name = r->be->get_proc("gl" #name);                           \
+        if (!r->gl.name) return stv_error_set(err, STV_ERR_GL, "gl: missing gl" #name); \
+    } while (0)
+    LOAD(GenFramebuffers);
+    LOAD(DeleteFramebuffers);
+    LOAD(BindFramebuffer);
+    LOAD(FramebufferRenderbuffer);
+    LOAD(CheckFramebufferStatus);
+    LOAD(GenRenderbuffers);
+    LOAD(DeleteRenderbuffers);
+    LOAD(BindRenderbuffer);
+    LOAD(RenderbufferStorageMultisample);
+    LOAD(BlitFramebuffer);
+#undef LOAD
+    return 0;
+}
+
+static void free_fbos(stv_renderer *r)
+{
+    if (r->fbo_ms) r->gl.DeleteFramebuffers(1, &r->fbo_ms);
+    if (r->fbo) r->gl.DeleteFramebuffers(1, &r->fbo);
+    if (r->rb_ms) r->gl.DeleteRenderbuffers(1, &r->rb_ms);
+    if (r->rb) r->gl.DeleteRenderbuffers(1, &r->rb);
+    r->fbo_ms = r->fbo = r->rb_ms = r->rb = 0;
+    r->fb_w = r->fb_h = 0;
+}
+
+/* Framebuffers are kept at the largest size seen; a smaller figure uses
+ * the lower-left corner (viewport), so 41 same-size figures allocate once. */
+static int ensure_fbos(stv_renderer *r, int w, int h, stv_error *err)
+{
+    if (w <= r->fb_w && h <= r->fb_h) return 0;
+    int nw = w > r->fb_w ? w : r->fb_w, nh = h > r->fb_h ? h : r->fb_h;
+    free_fbos(r);
+    r->gl.GenRenderbuffers(1, &r->rb);
+    r->gl.BindRenderbuffer(GL_RENDERBUFFER, r->rb);
+    r->gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_RGBA8, nw, nh);
+    r->gl.GenFramebuffers(1, &r->fbo);
+    r->gl.BindFramebuffer(GL_FRAMEBUFFER, r->fbo);
+    r->gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, r->rb);
+    if (r->gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+        free_fbos(r);
+        return stv_error_set(err, STV_ERR_GL, "gl: cannot create a %dx%d framebuffer", nw, nh);
+    }
+    if (r->samples > 1) {
+        r->gl.GenRenderbuffers(1, &r->rb_ms);
+        r->gl.BindRenderbuffer(GL_RENDERBUFFER, r->rb_ms);
+        r->gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, r->samples, GL_RGBA8, nw, nh);
+        r->gl.GenFramebuffers(1, &r->fbo_ms);
+        r->gl.BindFramebuffer(GL_FRAMEBUFFER, r->fbo_ms);
+        r->gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, r->rb_ms);
+        if (r->gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+            free_fbos(r);
+            return stv_error_set(err, STV_ERR_GL, "gl: cannot create a %dx%d multisample framebuffer", nw, nh);
+        }
+    }
+    r->fb_w = nw;
+    r->fb_h = nh;
+    return 0;
+}
+
+void stv_renderer_close(stv_renderer *r)
+{
+    if (!r) return;
+    if (r->glctx && r->be->make_current(r->glctx, NULL) == 0) {
+        if (r->fbo || r->fbo_ms) free_fbos(r);
+        if (r->tex) glDeleteTextures(1, &r->tex);
+    }
+    if (r->glctx) r->be->destroy(r->glctx);
+    stv__font_close(r->font);
+    free(r->geom.v);
+    free(r->pixels);
+    free(r);
+}
+
+int stv_renderer_open(stv_renderer **out, const stv_render_options *opt, stv_error *err)
+{
+    *out = NULL;
+    stv_render_options z = { 0 };
+    if (!opt) opt = &z;
+    stv_renderer *r = calloc(1, sizeof *r);
+    if (!r) return stv_error_set(err, STV_ERR_NOMEM, "render: out of memory");
+    r->be = &stv__gl_backend_default;
+    r->samples = opt->samples > 0 ? opt->samples : 4;
+    r->level = opt->png_level >= 1 && opt->png_level <= 9 ? opt->png_level : 4;
+    r->max_w = opt->max_width > 0 ? opt->max_width : 8192;
+    r->max_h = opt->max_height > 0 ? opt->max_height : 8192;
+    int rc = stv__font_open(&r->font, opt->font, err);
+    if (rc) goto fail;
+    rc = r->be->create(&r->glctx, err);
+    if (rc) goto fail;
+    if ((rc = r->be->make_current(r->glctx, err))) goto fail;
+    if ((rc = load_fns(r, err))) goto fail;
+    const char *name = (const char *)glGetString(GL_RENDERER);
+    snprintf(r->gl_name, sizeof r->gl_name, "%s (%s)", name ? name : "?", r->be->name);
+    GLint maxs = 1;
+    glGetIntegerv(GL_MAX_SAMPLES, &maxs);
+    if (r->samples > maxs) r->samples = maxs;
+    if (r->samples < 1) r->samples = 1;
+    GLint maxrb = 0;
+    glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &maxrb);
+    if (maxrb > 0 && r->max_w > maxrb) r->max_w = maxrb;
+    if (maxrb > 0 && r->max_h > maxrb) r->max_h = maxrb;
+    stv__atlas *a = stv__font_atlas(r->font);
+    glGenTextures(1, &r->tex);
+    glBindTexture(GL_TEXTURE_2D, r->tex);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_ALPHA8, a->w, a->h, 0, GL_ALPHA, GL_UNSIGNED_BYTE, a->pixels);
+    a->dirty_y0 = a->h;
+    a->dirty_y1 = 0;
+    r->tex_generation = a->generation;
+    r->geom.white_u = 2.0f / (float)a->w;
+    r->geom.white_v = 2.0f / (float)a->h;
+    if (glGetError() != GL_NO_ERROR) {
+        rc = stv_error_set(err, STV_ERR_GL, "gl: setting up the glyph texture failed");
+        goto fail;
+    }
+    *out = r;
+    return 0;
+fail:
+    stv_renderer_close(r);
+    return rc;
+}
+
+/* Uploads changed atlas rows, then draws and empties the batch. */
+static void flush(void *p)
+{
+    stv_renderer *r = p;
+    stv__atlas *a = stv__font_atlas(r->font);
+    if (a->dirty_y1 > a->dirty_y0) {
+        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, a->dirty_y0, a->w, a->dirty_y1 - a->dirty_y0, GL_ALPHA,
+                        GL_UNSIGNED_BYTE, a->pixels + (size_t)a->dirty_y0 * (size_t)a->w);
+        a->dirty_y0 = a->h;
+        a->dirty_y1 = 0;
+    }
+    if (!r->geom.n) return;
+    stv__vtx *v = r->geom.v;
+    glVertexPointer(2, GL_FLOAT, sizeof *v, &v->x);
+    glTexCoordPointer(2, GL_FLOAT, sizeof *v, &v->u);
+    glColorPointer(4, GL_UNSIGNED_BYTE, sizeof *v, v->c);
+    glDrawArrays(GL_TRIANGLES, 0, (GLsizei)r->geom.n);
+    r->geom.n = 0;
+}
+
+static void set_clip(void *p, int x, int y, int w, int h)
+{
+    stv_renderer *r = p;
+    if (r->clip[0] == x && r->clip[1] == y && r->clip[2] == w && r->clip[3] == h) return;
+    flush(r);
+    r->clip[0] = x;
+    r->clip[1] = y;
+    r->clip[2] = w;
+    r->clip[3] = h;
+    glScissor(x, r->cur_h - (y + h), w < 0 ? 0 : w, h < 0 ? 0 : h);
+}
+
+/* Draws f into the framebuffer and reads it back into r->pixels. */
+static int render(stv_renderer *r, const stv_figure *f, stv_error *err)
+{
+    if (!f) return stv_error_set(err, STV_ERR_INPUT, "render: NULL figure");
+    int rc = stv_figure_status(f, err);
+    if (rc) {
+        stv_error_wrap(err, "render: figure \"%s\"", f->title ? f->title : "(untitled)");
+        return rc;
+    }
+    int W = f->width, H = f->height;
+    if (W > r->max_w || H > r->max_h)
+        return stv_error_set(err, STV_ERR_INPUT, "render: %dx%d is larger than the %dx%d limit", W, H, r->max_w, r->max_h);
+    memset(&r->stats, 0, sizeof r->stats);
+    double t0 = stv__now_ms();
+    stv_figure_layout *L;
+    if ((rc = stv__layout(f, r->font, &L, err))) return rc;
+    double t1 = stv__now_ms();
+    r->stats.layout_ms = t1 - t0;
+    if ((rc = r->be->make_current(r->glctx, err)) || (rc = ensure_fbos(r, W, H, err))) {
+        stv_figure_layout_free(L);
+        return rc;
+    }
+    while (glGetError() != GL_NO_ERROR) {}
+    r->gl.BindFramebuffer(GL_FRAMEBUFFER, r->samples > 1 ? r->fbo_ms : r->fbo);
+    glViewport(0, 0, W, H);
+    glMatrixMode(GL_PROJECTION);
+    glLoadIdentity();
+    glOrtho(0, W, H, 0, -1, 1);  /* pixel coordinates, y down */
+    glMatrixMode(GL_MODELVIEW);
+    glLoadIdentity();
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glEnable(GL_TEXTURE_2D);
+    glBindTexture(GL_TEXTURE_2D, r->tex);
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+    glEnableClientState(GL_COLOR_ARRAY);
+    if (r->samples > 1) glEnable(GL_MULTISAMPLE);
+    glDisable(GL_SCISSOR_TEST);
+    glClearColor(f->background.r, f->background.g, f->background.b, 1);
+    glClear(GL_COLOR_BUFFER_BIT);
+    glEnable(GL_SCISSOR_TEST);
+    r->cur_h = H;
+    r->clip[0] = r->clip[1] = 0;
+    r->clip[2] = W;
+    r->clip[3] = H;
+    glScissor(0, 0, W, H);
+    stv__atlas *a = stv__font_atlas(r->font);
+    if (a->generation != r->tex_generation) r->tex_generation = a->generation;
+    stv__font_on_full(r->font, flush, r);
+    r->geom.n = 0;
+    r->geom.failed = 0;
+    r->geom.triangles = 0;
+    stv__painter p = { &r->geom, r->font, r, flush, set_clip, 0 };
+    rc = stv__paint(&p, f, L, err);
+    stv_figure_layout_free(L);
+    flush(r);
+    stv__font_on_full(r->font, NULL, NULL);
+    glFinish();
+    double t2 = stv__now_ms();
+    r->stats.draw_ms = t2 - t1;
+    r->stats.text_ms = p.text_ms;
+    r->stats.triangles = r->geom.triangles;
+    if (rc) return rc;
+    if (r->samples > 1) {
+        glDisable(GL_SCISSOR_TEST);
+        r->gl.BindFramebuffer(GL_READ_FRAMEBUFFER, r->fbo_ms);
+        r->gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, r->fbo);
+        r->gl.BlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    }
+    r->gl.BindFramebuffer(GL_READ_FRAMEBUFFER, r->fbo);
+    size_t need = (size_t)W * (size_t)H * 4;
+    if (need > r->pixels_cap) {
+        uint8_t *np = realloc(r->pixels, need);
+        if (!np) return stv_error_set(err, STV_ERR_NOMEM, "render: out of memory for %dx%d pixels", W, H);
+        r->pixels = np;
+        r->pixels_cap = need;
+    }
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glReadPixels(0, 0, W, H, GL_RGBA, GL_UNSIGNED_BYTE, r->pixels);
+    GLenum e = glGetError();
+    r->stats.readback_ms = stv__now_ms() - t2;
+    if (e != GL_NO_ERROR) return stv_error_set(err, STV_ERR_GL, "gl: error 0x%x while rendering", (unsigned)e);
+    return 0;
+}
+
+static int encode(stv_renderer *r, const stv_figure *f, FILE *fp, stv_buf *buf, stv_error *err)
+{
+    double t0 = stv__now_ms();
+    size_t before = buf ? buf->len : 0;
+    stv__png_desc d = { r->pixels, f->width, f->height, r->level, f->title, "stv " STV_VERSION, f->source };
+    int rc = stv__png_write(&d, fp, buf, err);
+    r->stats.encode_ms = stv__now_ms() - t0;
+    if (buf) r->stats.png_bytes = buf->len - before;
+    return rc;
+}
+
+int stv_render_png_buf(stv_renderer *r, const stv_figure *f, stv_buf *out, stv_error *err)
+{
+    if (!r || !out) return stv_error_set(err, STV_ERR_INPUT, "render: NULL renderer or buffer");
+    int rc = render(r, f, err);
+    return rc ? rc : encode(r, f, NULL, out, err);
+}
+
+int stv_render_png_file(stv_renderer *r, const stv_figure *f, const char *path, stv_error *err)
+{
+    if (!r || !path) return stv_error_set(err, STV_ERR_INPUT, "render: NULL renderer or path");
+    int rc = render(r, f, err);
+    if (rc) return rc;
+    FILE *fp = fopen(path, "wb");
+    if (!fp) return stv_error_set(err, STV_ERR_IO, "%s: %s", path, strerror(errno));
+    rc = encode(r, f, fp, NULL, err);
+    long size = ftell(fp);
+    if (fclose(fp) != 0 && !rc) rc = stv_error_set(err, STV_ERR_IO, "%s: %s", path, strerror(errno));
+    if (rc) { remove(path); return rc; }
+    r->stats.png_bytes = size > 0 ? (size_t)size : 0;
+    return 0;
+}
+
+int stv_render_rgb(stv_renderer *r, const stv_figure *f, unsigned char **rgb, int *width, int *height,
+                   stv_error *err)
+{
+    *rgb = NULL;
+    if (!r) return stv_error_set(err, STV_ERR_INPUT, "render: NULL renderer");
+    int rc = render(r, f, err);
+    if (rc) return rc;
+    int W = f->width, H = f->height;
+    unsigned char *o = malloc((size_t)W * (size_t)H * 3);
+    if (!o) return stv_error_set(err, STV_ERR_NOMEM, "render: out of memory");
+    for (int y = 0; y < H; y++) {
+        const uint8_t *src = r->pixels + (size_t)(H - 1 - y) * (size_t)W * 4;
+        unsigned char *dst = o + (size_t)y * (size_t)W * 3;
+        for (int x = 0; x < W; x++) {
+            dst[3 * x] = src[4 * x];
+            dst[3 * x + 1] = src[4 * x + 1];
+            dst[3 * x + 2] = src[4 * x + 2];
+        }
+    }
+    *rgb = o;
+    *width = W;
+    *height = H;
+    return 0;
+}
+
+int stv_renderer_layout(stv_renderer *r, const stv_figure *f, stv_figure_layout **out, stv_error *err)
+{
+    if (!r) return stv_error_set(err, STV_ERR_INPUT, "render: NULL renderer");
+    return stv__layout(f, r->font, out, err);
+}
+
+stv_render_stats stv_renderer_stats(const stv_renderer *r)
+{
+    stv_render_stats z = { 0 };
+    return r ? r->stats : z;
+}
+
+const char *stv_renderer_gl_name(const stv_renderer *r) { return r ? r->gl_name : ""; }
