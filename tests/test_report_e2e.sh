@@ -1,0 +1,57 @@
+# test_report_e2e.sh: `stv report` end to end: every output checked, twice for identical bytes,
+# tidy on the HTML, and headless Chromium showing the figures.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+source "$here/browser.sh"
+PY=/usr/bin/python3
+work="$STV_TEST_OUT/e2e"
+rm -rf "$work"
+mkdir -p "$work"
+
+"$STV" report -q -j2 -o "$work/a"
+"$STV" report -q -j2 -o "$work/b"
+echo "two runs: comparing every byte"
+diff -r "$work/a" "$work/b"
+
+"$PY" "$here/e2e_check.py" "$work/a" 1600 1000
+
+echo "results.json equals what stv results writes"
+"$STV" results -o "$work/r"
+cmp "$work/r/results.json" "$work/a/results.json"
+
+echo "tidy -errors"
+tidy -errors -q "$work/a/report.html"
+
+echo "a smaller size is honoured"
+"$STV" report -q -j2 --size 800x500 -o "$work/small"
+"$PY" "$here/e2e_check.py" "$work/small" 800 500
+
+echo "--embed writes one self-contained page"
+"$STV" report -q -j2 --embed -o "$work/embed"
+grep -q 'src="data:image/png;base64,' "$work/embed/report.html"
+! grep -q 'src="figures/' "$work/embed/report.html"
+
+echo "headless Chromium loads every figure"
+stv_probe_page "$work/a/report.html" "$work/a/probe.html"
+dom=$(stv_chromium --dump-dom "file://$work/a/probe.html")
+probe=$(printf '%s' "$dom" | grep -o 'data-probe="[^"]*"' | head -1)
+echo "  $probe"
+n=$(printf '%s' "$probe" | sed -n 's/.*images=\([0-9]*\).*/\1/p')
+loaded=$(printf '%s' "$probe" | sed -n 's/.*loaded=\([0-9]*\).*/\1/p')
+[ "${n:-0}" -ge 41 ] && [ "$n" = "$loaded" ]
+
+echo "and a screenshot shows them: bounce green and pitch blue pixels on the page"
+stv_chromium --window-size=1280,6000 --screenshot="$work/shot.png" "file://$work/a/report.html" >/dev/null
+"$PY" - "$work/shot.png" <<'PY'
+import sys
+from PIL import Image
+img = Image.open(sys.argv[1]).convert("RGB")
+def near(c, ref, tol=40):
+    return all(abs(a - b) <= tol for a, b in zip(c, ref))
+cols = img.getcolors(img.width * img.height)
+green = sum(n for n, c in cols if near(c, (0x2c, 0xa0, 0x2c)))
+blue = sum(n for n, c in cols if near(c, (0x1f, 0x77, 0xb4)))
+print(f"  screenshot {img.size}: {green} green, {blue} blue pixels")
+sys.exit(0 if green > 500 and blue > 500 else 1)
+PY
+echo ok

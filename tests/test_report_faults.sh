@@ -1,0 +1,66 @@
+# test_report_faults.sh: a failed or interrupted `stv report` leaves the previous report intact
+# and no temporary folder behind: -o naming a file, a full disk, SIGINT and SIGTERM, a bad baseline.
+set -uo pipefail
+work="$STV_TEST_OUT/faults"
+rm -rf "$work"
+mkdir -p "$work"
+fail=0
+say() { printf '%s\n' "$*"; }
+bad() { say "FAIL: $*"; fail=1; }
+digest() { (cd "$1" && find . -type f | sort | xargs -r sha256sum) | sha256sum; }
+no_temps() { ! ls -a "$1" | grep -q '^\.[^.].*\.\(tmp\|old\)-'; }
+
+say "-o naming a regular file: exit 2, the file untouched"
+echo "precious" > "$work/file"
+"$STV" report -q -o "$work/file" 2> "$work/err"; rc=$?
+[ $rc -eq 2 ] || bad "exit $rc, expected 2"
+grep -q "file" "$work/err" || bad "message does not name the file: $(cat "$work/err")"
+[ "$(cat "$work/file")" = precious ] || bad "the file was changed"
+no_temps "$work" || bad "temporary folder left behind"
+
+say "a previous report to protect"
+"$STV" report -q -j2 --size 400x250 -o "$work/out" || bad "first report failed"
+before=$(digest "$work/out")
+
+say "bad baseline: exit 2, nothing touched"
+echo "{ not json" > "$work/baseline.json"
+"$STV" report -q -o "$work/out" --baseline "$work/baseline.json" 2> "$work/err"; rc=$?
+[ $rc -eq 2 ] || bad "exit $rc, expected 2: $(cat "$work/err")"
+[ "$(digest "$work/out")" = "$before" ] || bad "previous report changed"
+
+for sig in INT TERM; do
+    say "SIG$sig in the middle of a run"
+    "$STV" report -q -j1 -o "$work/out" 2> "$work/err" &
+    pid=$!
+    # Wait until the run is under way (its temporary folder exists), then interrupt it.
+    for _ in $(seq 1 200); do
+        ls -a "$work" | grep -q '^\.out\.tmp-' && break
+        sleep 0.02
+    done
+    sleep 0.1
+    kill -"$sig" $pid
+    wait $pid; rc=$?
+    [ $rc -ne 0 ] || bad "SIG$sig: exit 0, expected a failure"
+    [ "$(digest "$work/out")" = "$before" ] || bad "SIG$sig: previous report changed"
+    no_temps "$work" || bad "SIG$sig: temporary folder left behind: $(ls -a "$work")"
+    grep -qi "interrupt\|signal" "$work/err" || bad "SIG$sig: no clear message: $(cat "$work/err")"
+done
+
+say "a full disk (a small tmpfs)"
+mnt="$work/tiny"
+mkdir -p "$mnt"
+if mount -t tmpfs -o size=1500k tmpfs "$mnt" 2>/dev/null; then
+    "$STV" report -q -j2 --size 400x250 -o "$mnt/out" || bad "small report on tmpfs failed"
+    before_tiny=$(digest "$mnt/out")
+    "$STV" report -q -j2 --size 3000x2000 -o "$mnt/out" 2> "$work/err"; rc=$?
+    [ $rc -ne 0 ] || bad "full disk: exit 0"
+    grep -q "No space left on device" "$work/err" || bad "full disk: unclear message: $(cat "$work/err")"
+    [ "$(digest "$mnt/out")" = "$before_tiny" ] || bad "full disk: previous report changed"
+    no_temps "$mnt" || bad "full disk: temporary folder left behind"
+    umount "$mnt"
+else
+    say "  (skipped: cannot mount a tmpfs here)"
+fi
+
+[ $fail -eq 0 ] && say ok
+exit $fail
