@@ -8,6 +8,7 @@ if [ -z "$clang" ]; then
     exit 1
 fi
 build="$STV_BUILD_DIR/fuzz-build"
+mkdir -p "$build"
 cmake -S "$STV_SOURCE_DIR" -B "$build" -DCMAKE_C_COMPILER="$clang" -DSTV_FUZZ=ON \
     -DBUILD_TESTING=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo > "$build.log" 2>&1 || { cat "$build.log"; exit 1; }
 cmake --build "$build" --target fuzz_template fuzz_config -j2 >> "$build.log" 2>&1 || { tail -50 "$build.log"; exit 1; }
