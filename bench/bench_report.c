@@ -1,0 +1,49 @@
+/* bench_report.c: times the full `stv report` (thesis case) N times and prints the median
+ * with its split: numerics, figures (wall), rendering and encoding (summed over threads), HTML. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "stv/config.h"
+#include "stv/report.h"
+
+static int cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median(double *v, int n)
+{
+    qsort(v, (size_t)n, sizeof *v, cmp);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+int main(int argc, char **argv)
+{
+    int runs = argc > 1 ? atoi(argv[1]) : 7, jobs = argc > 2 ? atoi(argv[2]) : 2;
+    const char *out = argc > 3 ? argv[3] : "/tmp/stv-bench-report";
+    if (runs < 1 || runs > 1000) runs = 7;
+    stv_gsl_quiet();
+    stv_config cfg;
+    stv_config_default(&cfg);
+    double total[1000], num[1000], fig[1000], ren[1000], enc[1000], html[1000];
+    for (int i = 0; i < runs; i++) {
+        stv_report_stats st;
+        stv_error err = {0};
+        stv_report_options opt = {.outdir = out, .jobs = jobs};
+        if (stv_report_run(&cfg, &opt, &st, &err)) {
+            fprintf(stderr, "bench_report: %s\n", err.msg);
+            return 1;
+        }
+        total[i] = st.total_ms; num[i] = st.numerics_ms; fig[i] = st.figures_ms;
+        ren[i] = st.render_ms; enc[i] = st.encode_ms; html[i] = st.html_ms;
+    }
+    printf("stv report, thesis case, 41 figures %dx%d, -j%d, %d runs (median ms):\n", cfg.report.width,
+           cfg.report.height, jobs, runs);
+    printf("  total %.1f  numerics %.1f  figures(wall) %.1f  [render %.1f + encode %.1f summed over "
+           "threads]  json+html+commit %.1f\n",
+           median(total, runs), median(num, runs), median(fig, runs), median(ren, runs),
+           median(enc, runs), median(html, runs));
+    return 0;
+}
