@@ -6,6 +6,7 @@
 set -euo pipefail
 build=${1:-build}
 runs=${2:-7}
+cmake --build "$build" --target stv bench_report -j2 > /dev/null
 out=$(mktemp -d)
 "$build/bench/bench_report" "$runs" 2 "$out/stv" | tee "$out/stv.txt"
 # Whole-process wall time of the command a user runs, too.
