@@ -21,7 +21,7 @@ int stv_frf_solve(const stv_model *m, double omega, const double complex *F, dou
             double im = omega * m->C[i][j];
             D[2 * (i * n + j)] = re;
             D[2 * (i * n + j) + 1] = im;
-            scale = fmax(scale, hypot(re, im));
+            scale = fmax(scale, fabs(re) + fabs(im)); /* cheaper than hypot, same role */
         }
     for (int i = 0; i < n; i++) {
         b[2 * i] = creal(F[i]);
@@ -37,7 +37,7 @@ int stv_frf_solve(const stv_model *m, double omega, const double complex *F, dou
      * undamped resonance. GSL would return inf/NaN or EDOM; say so plainly. */
     for (int i = 0; i < n; i++) {
         gsl_complex u = gsl_matrix_complex_get(&A.matrix, (size_t)i, (size_t)i);
-        if (!(hypot(GSL_REAL(u), GSL_IMAG(u)) > 64 * GSL_DBL_EPSILON * scale))
+        if (!(fabs(GSL_REAL(u)) + fabs(GSL_IMAG(u)) > 64 * GSL_DBL_EPSILON * scale))
             return STV_ERR_NUMERIC;
     }
     if (gsl_linalg_complex_LU_solve(&A.matrix, &perm, &bv.vector, &xv.vector))

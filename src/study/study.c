@@ -114,7 +114,12 @@ static int time_response(const stv_model *m, const stv_modal *md, const stv_time
 
 static int param_sweep(const stv_study *s, stv_param p, stv_param_sweep *ps, stv_error *err)
 {
-    enum { POINTS = 41 };
+    /* 41 parameter values; each locates its peaks on a 401-point grid (then
+     * refines them to 1e-12), a fifth of the figure grid: plenty to bracket
+     * peaks whose half-power width is ~2ζω ≈ 50 grid steps here. */
+    enum { POINTS = 41, GRID = 401 };
+    double grid[GRID];
+    for (int k = 0; k < GRID; k++) grid[k] = s->wmax * k / (GRID - 1);
     memset(ps, 0, sizeof *ps);
     ps->param = p;
     ps->points = POINTS;
@@ -128,8 +133,8 @@ static int param_sweep(const stv_study *s, stv_param p, stv_param_sweep *ps, stv
         ps->x[k] = x0 * (0.5 + (double)k / (POINTS - 1));
         stv_param_set(&v, p, ps->x[k]);
         double vals[STV_MAX_RESULTS];
-        int n = stv_sensitivity_results(&v, s->cfg.excitation.force, s->frf.omega, s->frf.points,
-                                        vals, STV_MAX_RESULTS);
+        int n = stv_sensitivity_results(&v, s->cfg.excitation.force, grid, GRID, vals,
+                                        STV_MAX_RESULTS);
         /* A level where a mode turns over-damped, or a peak vanishes, gives
          * fewer results: keep the curve with a gap rather than mislabel it. */
         for (int i = 0; i < s->sens.nresults; i++) ps->R[i][k] = n == s->sens.nresults ? vals[i] : NAN;
