@@ -164,19 +164,31 @@ static void path_push(path *p, double x, double y)
     p->n++;
 }
 
-/* Liang-Barsky in doubles: clips (x0,y0)-(x1,y1) to r; 0 if outside. */
+/* Liang-Barsky in doubles: clips (x0,y0)-(x1,y1) to r; 0 if outside.
+ * Clipped ends are computed from the boundary they lie on (x = edge, y
+ * from the slope), not as p0 + t d, which cancels to garbage when the
+ * endpoints are 1e300 apart. */
 static int clip_seg(double *x0, double *y0, double *x1, double *y1, const double r[4])
 {
     double t0 = 0, t1 = 1, dx = *x1 - *x0, dy = *y1 - *y0;
     double p[4] = { -dx, dx, -dy, dy }, q[4] = { *x0 - r[0], r[2] - *x0, *y0 - r[1], r[3] - *y0 };
+    int e0 = -1, e1 = -1;
     for (int i = 0; i < 4; i++) {
         if (p[i] == 0) { if (q[i] < 0) return 0; continue; }
         double t = q[i] / p[i];
-        if (p[i] < 0) { if (t > t1) return 0; if (t > t0) t0 = t; }
-        else { if (t < t0) return 0; if (t < t1) t1 = t; }
+        if (p[i] < 0) { if (t > t1) return 0; if (t > t0) { t0 = t; e0 = i; } }
+        else { if (t < t0) return 0; if (t < t1) { t1 = t; e1 = i; } }
     }
-    double ax = *x0 + t0 * dx, ay = *y0 + t0 * dy, bx = *x0 + t1 * dx, by = *y0 + t1 * dy;
-    *x0 = ax; *y0 = ay; *x1 = bx; *y1 = by;
+    double ox = *x0, oy = *y0, pt[2][2] = { { ox, oy }, { *x1, *y1 } };
+    int edge[2] = { e0, e1 };
+    for (int k = 0; k < 2; k++) {
+        int e = edge[k];
+        if (e < 0) continue;
+        double b = e == 0 ? r[0] : e == 1 ? r[2] : e == 2 ? r[1] : r[3];
+        if (e < 2) { pt[k][0] = b; pt[k][1] = oy + (b - ox) * (dy / dx); }
+        else { pt[k][1] = b; pt[k][0] = ox + (b - oy) * (dx / dy); }
+    }
+    *x0 = pt[0][0]; *y0 = pt[0][1]; *x1 = pt[1][0]; *y1 = pt[1][1];
     return 1;
 }
 

@@ -68,8 +68,19 @@ int stv_ticks_linear(double lo, double hi, int max_ticks, stv_ticks *t)
         }
     }
     if (step == 0) step = range;
+    int limit = max_ticks;
+    if (count_in(lo, hi, step) < 2) {
+        /* a short axis (max 2 or 3) would get a single tick: take the next
+         * smaller nice step, which gives at least two */
+        for (double s = step; s > range * 1e-6;) {
+            double m = s / pow(10, floor(log10(s) + 1e-9));
+            s = fabs(m - 5) < 1e-6 ? s / 2 : fabs(m - 2.5) < 1e-6 ? s / 1.25 : fabs(m - 2) < 1e-6 ? s / 2 : s / 2;
+            if (count_in(lo, hi, s) >= 2) { step = s; break; }
+        }
+        limit = STV_MAX_TICKS;
+    }
     double a = ceil(lo / step - 1e-9);
-    for (int i = 0; i < max_ticks; i++) {
+    for (int i = 0; i < limit; i++) {
         double v = (a + i) * step;
         if (v > hi + step * 1e-9) break;
         if (fabs(v) < step * 1e-9) v = 0;  /* no -0 or 1e-17 at zero */
