@@ -1,5 +1,6 @@
 /* test_absorber.c: Den Hartog closed forms, the min-max search and vehicle tuning, checked independently. */
 #include <complex.h>
+#include <gsl/gsl_math.h> /* M_PI (not in strict C11) */
 #include <gsl/gsl_integration.h>
 
 #include "check.h"

@@ -1,5 +1,6 @@
 /* test_road.c: ISO 8608 road input, Wk weighting, road FRFs and RMS, checked independently. */
 #include <complex.h>
+#include <gsl/gsl_math.h> /* M_PI (not in strict C11) */
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_fft_complex.h>
 #include <gsl/gsl_integration.h>

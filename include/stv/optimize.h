@@ -75,16 +75,21 @@ typedef struct stv_opt_result {
 } stv_opt_result;
 
 /* Multistart Nelder-Mead (GSL nmsimplex2). Each freed parameter is searched
- * in log space through a sine map onto its bounds,
- *     ln(p/p_nom) = ln lo + (ln hi − ln lo)(1 + sin z)/2,
- * so any z is inside the bounds (no clamping, smooth). The stroke limit is an
- * exact L1 penalty, J/J_nom + 100 Σ max(0, s/limit − 1): with a weight above
- * the Lagrange multiplier the penalized minimum is the constrained one, not a
- * nearby infeasible point as with a quadratic penalty; the kink it puts on
- * the constraint boundary is handled by restarting the simplex from its best
- * point until the value stops improving. Starts: the nominal (clamped into
- * the bounds), then uniform in log space within the bounds (mt19937, seed).
- * STV_ERR_INPUT if nothing is freed or the problem is malformed. */
+ * in log space as its position t in [0, 1] between the bounds,
+ *     ln(p/p_nom) = ln lo + (ln hi − ln lo) t;
+ * outside [0, 1] the vehicle uses the clamped t and the distance outside is
+ * added to the objective (no flat spot at a bound, unlike a sine map).
+ * The stroke limit is handled by an augmented Lagrangian (Nocedal & Wright
+ * §17.4) on g = s/limit − 1 <= 0: J/J_nom + Σ (max(0, λ + ρg)² − λ²)/(2ρ),
+ * ρ = 1000, multipliers updated λ ← max(0, λ + ρg) until the excess is
+ * <= 1e-8 relative and λ has settled; ρ ×10 when the excess does not drop.
+ * Unlike a plain penalty its optimum is feasible at finite ρ; a large ρ from
+ * the start keeps the first subproblem near the feasible set (a small one lets
+ * it wander into an infeasible basin at very soft springs). Each subproblem
+ * restarts the simplex from its best point until it stops improving. Starts:
+ * the nominal (clamped into the bounds), then uniform in log space within
+ * the bounds (mt19937, seed). STV_ERR_INPUT if nothing is freed or the
+ * problem is malformed. */
 int stv_optimize(const stv_opt_problem *p, stv_opt_result *out, stv_error *err);
 
 /* Objective along one freed parameter through a point (the optimum), the

@@ -1,5 +1,6 @@
 /* iso2631.c: the ISO 2631-1 Wk frequency weighting for vertical whole-body vibration. */
 #include <complex.h>
+#include <gsl/gsl_math.h> /* M_PI (not in strict C11) */
 #include <math.h>
 
 #include "stv/road.h"

@@ -2,6 +2,7 @@
 #include "stv/road.h"
 
 #include <ctype.h>
+#include <gsl/gsl_math.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -63,7 +64,22 @@ int stv_road_frf(const stv_road_system *sys, double omega, double complex H[STV_
     /* Virtual work: δ(y − aθ) f_F + δ(y + bθ) f_R. */
     F[0] = zf * uf + zr * ur;
     F[1] = -a * zf * uf + b * zr * ur;
-    if (stv_frf_solve(&sys->model, omega, F, X)) return STV_ERR_NUMERIC;
+    if (sys->model.n == 2) {
+        /* Cramer's rule: this runs ~10⁷ times in an optimization, and the
+         * general LU of stv_frf_solve costs several times more for 2×2. */
+        const stv_model *m = &sys->model;
+        double complex d00 = m->K[0][0] - omega * omega * m->M[0][0] + I * omega * m->C[0][0];
+        double complex d01 = m->K[0][1] - omega * omega * m->M[0][1] + I * omega * m->C[0][1];
+        double complex d10 = m->K[1][0] - omega * omega * m->M[1][0] + I * omega * m->C[1][0];
+        double complex d11 = m->K[1][1] - omega * omega * m->M[1][1] + I * omega * m->C[1][1];
+        double complex det = d00 * d11 - d01 * d10;
+        double scale = cabs(d00 * d11) + cabs(d01 * d10);
+        if (!(cabs(det) > 64 * 2.220446049250313e-16 * scale)) return STV_ERR_NUMERIC;
+        X[0] = (F[0] * d11 - d01 * F[1]) / det;
+        X[1] = (d00 * F[1] - d10 * F[0]) / det;
+    } else if (stv_frf_solve(&sys->model, omega, F, X)) {
+        return STV_ERR_NUMERIC;
+    }
     H[STV_ROAD_BOUNCE] = X[0];
     H[STV_ROAD_PITCH] = X[1];
     H[STV_ROAD_ACCEL] = -omega * omega * (X[0] - sys->rider_position * X[1]);
