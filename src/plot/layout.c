@@ -179,8 +179,9 @@ static void fill_ticks(const ctx *c, axis_work *w, float length, float tick_px)
             if (o->log) stv_ticks_log(lo, hi, max, &t);
             else stv_ticks_linear(lo, hi, max, &t);
             float prev_end = -INFINITY;
-            int ok = 1;
-            for (size_t i = 0; i < t.n; i++) {
+            int ok = 1, rev = o->lo > o->hi;
+            for (size_t j = 0; j < t.n; j++) {
+                size_t i = rev ? t.n - 1 - j : j; /* walk in screen order */
                 char lab[48];
                 stv_tick_label(&t, o->log, t.v[i], lab, sizeof lab);
                 stv__text_ext e = measure(c, lab, tick_px, 0);
@@ -619,6 +620,8 @@ int stv__layout(const stv_figure *f, stv__font *font, stv_figure_layout **out, s
             stv__text_ext e = measure(&c, ax->title, fs * 1.2f, 0);
             float expo = fmaxf(p->y.exp_h, p->y2.exp_h);
             float y = al->plot.y - STV__TITLE_PAD_PT * c.ppt - (expo ? expo + fs * 0.3f : 0) - p->title_h;
+            /* panels of one row share the top decoration: titles line up */
+            if (!ax->frameless && y > al->cell.y) y = al->cell.y;
             al->title_box = rect(al->plot.x + (al->plot.w - e.w) * 0.5f, y, e.w, p->title_h);
         }
         if (p->n_legend) {

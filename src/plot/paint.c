@@ -98,6 +98,14 @@ static void text_anchor(pctx *c, const char *s, float px, int raw, float x, floa
     float a = rot_deg * (float)(PI / 180.0);
     float cs = cosf(a), sn = sinf(a);
     if (rot_deg == 90) { cs = 0; sn = 1; }
+    if (rot_deg == 0) {
+        /* keep unrotated annotations inside the figure */
+        float pad = px * 0.35f;
+        if (x + dx + e.w + pad > (float)c->W) dx = (float)c->W - pad - e.w - x;
+        if (x + dx < pad) dx = pad - x;
+        if (y + dy - e.ascent < pad) dy = pad + e.ascent - y;
+        if (y + dy + e.descent + pad > (float)c->H) dy = (float)c->H - pad - e.descent - y;
+    }
     if (box) {
         float pad = px * 0.3f;
         float bx[4][2] = { { dx - pad, dy - e.ascent - pad }, { dx + e.w + pad, dy - e.ascent - pad },
@@ -584,7 +592,7 @@ static void paint_grid(pctx *c, const stv_axes *ax, const stv_axes_layout *al)
 {
     stv_rect p = al->plot;
     float gw = snap_w(STV__GRID_PT * c->ppt);
-    if (!ax->x.no_grid) {
+    if (!ax->x.no_grid && !ax->x.n_tick_labels) { /* no grid between categories */
         for (size_t i = 0; i < al->x.n_minor; i++)
             hard_rect(c, roundf(al->x.minor_pos[i] - gw / 2), p.y, gw, p.h, STV__MINOR_GRID_COLOR);
         for (size_t i = 0; i < al->x.n_ticks; i++)

@@ -129,6 +129,30 @@ int stv_ticks_log(double lo, double hi, int max_ticks, stv_ticks *t)
                     if (v >= lo * (1 - 1e-9) && v <= hi * (1 + 1e-9) && t->n_minor < STV_MAX_TICKS * 2)
                         t->minor[t->n_minor++] = v;
                 }
+            if (k == 1 && ndec == 2) {
+                /* only two labelled decades: label 2 and 5 too (if they
+                 * fit), so the scale can be read: 0.02 0.05 0.1 0.2 0.5 1 */
+                size_t extra = 0;
+                for (size_t i = 0; i < t->n_minor; i++) {
+                    double m = t->minor[i] / pow(10, floor(log10(t->minor[i]) + 1e-9));
+                    extra += fabs(m - 2) < 1e-6 || fabs(m - 5) < 1e-6;
+                }
+                if (t->n + extra <= (size_t)max_ticks) {
+                    size_t nm = 0;
+                    for (size_t i = 0; i < t->n_minor; i++) {
+                        double m = t->minor[i] / pow(10, floor(log10(t->minor[i]) + 1e-9));
+                        if (fabs(m - 2) < 1e-6 || fabs(m - 5) < 1e-6) t->v[t->n++] = t->minor[i];
+                        else t->minor[nm++] = t->minor[i];
+                    }
+                    t->n_minor = nm;
+                    for (size_t i = 1; i < t->n; i++) /* ascending */
+                        for (size_t j = i; j > 0 && t->v[j] < t->v[j - 1]; j--) {
+                            double x = t->v[j];
+                            t->v[j] = t->v[j - 1];
+                            t->v[j - 1] = x;
+                        }
+                }
+            }
             if (k == 2) /* the skipped decades become minor ticks too */
                 for (int d = start - 1; d <= d1; d += 2)
                     if (d >= d0 && t->n_minor < STV_MAX_TICKS * 2) t->minor[t->n_minor++] = pow(10, d);
