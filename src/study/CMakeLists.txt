@@ -36,3 +36,6 @@ target_sources(libstv PRIVATE ${STV_TEMPLATE_C})
 
 # The pipeline: stages run in order from a config into results.
 target_sources(libstv PRIVATE study.c sweeps.c thesis_check.c)
+
+# The 41 study figures: catalogue and builders (figures*.c).
+target_sources(libstv PRIVATE figures.c figures_background.c figures_modal.c figures_frequency.c figures_absorber.c figures_sensitivity.c)

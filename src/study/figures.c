@@ -1,0 +1,351 @@
+/* figures.c: the catalogue of the 41 study figures, dispatch to their builders, and the helpers they share. */
+#include "study/figures_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* One row per thesis figure. `title` overrides the caption in the figure's
+ * own title where the catalogue caption carries an editorial remark. */
+typedef struct fig_row {
+    stv_figure_entry e;
+    const char *title;
+    stv__fig_builder build;
+} fig_row;
+
+#define ROW(num, slug, cap, sec, fn) { { num, slug, cap, sec }, NULL, fn }
+
+static const fig_row catalogue[] = {
+    ROW(1, "springs", "Springs", "background", stv__fig_springs),
+    ROW(2, "dampers", "Dampers", "background", stv__fig_dampers),
+    ROW(3, "absorber-resonance", "Dynamic Vibration Absorber Resonance", "background",
+        stv__fig_absorber_resonance),
+    ROW(4, "half-car-model", "Half-Car Model", "model", stv__fig_schematic),
+    ROW(5, "dynamic-response", "System Dynamic Response", "modal", stv__fig_time_response),
+    ROW(6, "poles", "Poles in S-Plane", "modal", stv__fig_poles),
+    ROW(7, "mode-1", "1st Mode", "modal", stv__fig_mode),
+    ROW(8, "mode-2", "2nd Mode", "modal", stv__fig_mode),
+    ROW(9, "mode-3", "3rd Mode", "modal", stv__fig_mode),
+    ROW(10, "mode-4", "4th Mode", "modal", stv__fig_mode),
+    ROW(11, "amplitude-bounce", "Amplitude in Bounce Mode", "frequency", stv__fig_frf_nominal),
+    ROW(12, "amplitude-pitch", "Amplitude in Pitch Mode", "frequency", stv__fig_frf_nominal),
+    /* The thesis prints figure 12's caption again under figure 13. */
+    { { 13, "phase-bounce",
+        "Phase Angle in Bounce Mode (corrected: the thesis repeats the caption of Figure 12 here)",
+        "frequency" },
+      "Phase Angle in Bounce Mode", stv__fig_frf_nominal },
+    ROW(14, "phase-pitch", "Phase Angle in Pitch Mode", "frequency", stv__fig_frf_nominal),
+    ROW(15, "mass-amplitude-bounce", "Mass Perturbation for Amp in Bounce Mode", "perturbation",
+        stv__fig_frf_perturbation),
+    ROW(16, "mass-amplitude-pitch", "Mass Perturbation for Amp in Pitch Mode", "perturbation",
+        stv__fig_frf_perturbation),
+    ROW(17, "mass-phase-bounce", "Mass Perturbation for Phase in Bounce Mode", "perturbation",
+        stv__fig_frf_perturbation),
+    ROW(18, "mass-phase-pitch", "Mass Perturbation for Phase in Pitch Mode", "perturbation",
+        stv__fig_frf_perturbation),
+    ROW(19, "spring-amplitude-bounce", "Spring Perturbation for Amp in Bounce Mode",
+        "perturbation", stv__fig_frf_perturbation),
+    ROW(20, "spring-amplitude-pitch", "Spring Perturbation for Amp in Pitch Mode", "perturbation",
+        stv__fig_frf_perturbation),
+    ROW(21, "spring-phase-bounce", "Spring Perturbation for Phase in Bounce Mode", "perturbation",
+        stv__fig_frf_perturbation),
+    ROW(22, "spring-phase-pitch", "Spring Perturbation for Phase in Pitch Mode", "perturbation",
+        stv__fig_frf_perturbation),
+    ROW(23, "damper-amplitude-bounce", "Damper Perturbation for Amp in Bounce Mode",
+        "perturbation", stv__fig_frf_perturbation),
+    ROW(24, "damper-amplitude-pitch", "Damper Perturbation for Amp in Pitch Mode", "perturbation",
+        stv__fig_frf_perturbation),
+    ROW(25, "damper-phase-bounce", "Damper Perturbation for Phase in Bounce Mode", "perturbation",
+        stv__fig_frf_perturbation),
+    ROW(26, "damper-phase-pitch", "Damper Perturbation for Phase in Pitch Mode", "perturbation",
+        stv__fig_frf_perturbation),
+    ROW(27, "dynamic-response-absorber", "Dynamic Response of System with Absorber", "absorber",
+        stv__fig_time_response_absorber),
+    ROW(28, "absorber-spring-amplitude-bounce",
+        "Absorber Spring Perturbation for Amp in Primary Bounce Mode", "absorber",
+        stv__fig_frf_absorber),
+    ROW(29, "absorber-spring-amplitude-pitch",
+        "Absorber Spring Perturbation for Amp in Primary Pitch Mode", "absorber",
+        stv__fig_frf_absorber),
+    ROW(30, "absorber-spring-amplitude-secondary",
+        "Absorber Spring Perturbation for Amp in Secondary Bounce Mode", "absorber",
+        stv__fig_frf_absorber),
+    ROW(31, "absorber-spring-phase-bounce",
+        "Absorber Spring Perturbation for Phase in Primary Bounce Mode", "absorber",
+        stv__fig_frf_absorber),
+    ROW(32, "absorber-spring-phase-pitch",
+        "Absorber Spring Perturbation for Phase in Primary Pitch Mode", "absorber",
+        stv__fig_frf_absorber),
+    /* The thesis drops "Spring" from this one caption of the series. */
+    ROW(33, "absorber-spring-phase-secondary",
+        "Absorber Spring Perturbation for Phase in Secondary Bounce Mode", "absorber",
+        stv__fig_frf_absorber),
+    ROW(34, "absorber-mass-amplitude-bounce",
+        "Absorber Mass Perturbation for Amp in Primary Bounce Mode", "absorber",
+        stv__fig_frf_absorber),
+    ROW(35, "absorber-mass-amplitude-pitch",
+        "Absorber Mass Perturbation for Amp in Primary Pitch Mode", "absorber",
+        stv__fig_frf_absorber),
+    ROW(36, "absorber-mass-amplitude-secondary",
+        "Absorber Mass Perturbation for Amp in Secondary Bounce Mode", "absorber",
+        stv__fig_frf_absorber),
+    ROW(37, "absorber-mass-phase-bounce",
+        "Absorber Mass Perturbation for Phase in Primary Bounce Mode", "absorber",
+        stv__fig_frf_absorber),
+    ROW(38, "absorber-mass-phase-pitch",
+        "Absorber Mass Perturbation for Phase in Primary Pitch Mode", "absorber",
+        stv__fig_frf_absorber),
+    ROW(39, "absorber-mass-phase-secondary",
+        "Absorber Mass Perturbation for Phase in Secondary Bounce Mode", "absorber",
+        stv__fig_frf_absorber),
+    ROW(40, "front-spring-sensitivity", "Front Spring Sensitivity", "sensitivity",
+        stv__fig_sensitivity),
+    /* stv_study's m sweep changes m alone, as the analytic θ_m does. */
+    ROW(41, "mass-sensitivity", "Mass Sensitivity (m varied with I held fixed)", "sensitivity",
+        stv__fig_sensitivity),
+};
+
+#define NFIGS ((int)(sizeof catalogue / sizeof catalogue[0]))
+
+int stv_figures_count(void) { return NFIGS; }
+
+const stv_figure_entry *stv_figures_entry(int i)
+{
+    return i >= 0 && i < NFIGS ? &catalogue[i].e : NULL;
+}
+
+void stv_figures_basename(const stv_figure_entry *e, char *buf, size_t size)
+{
+    if (!buf || !size) return;
+    if (!e) {
+        buf[0] = '\0';
+        return;
+    }
+    snprintf(buf, size, "fig%02d-%s", e->number, e->slug);
+}
+
+int stv_figures_build(const stv_study *s, int i, const stv_figure_style *st, stv_figure **fig,
+                      stv_buf *csv, stv_error *err)
+{
+    if (fig) *fig = NULL;
+    if (!s || !st || !fig || !csv)
+        return stv_error_set(err, STV_ERR_INPUT, "stv_figures_build: NULL argument");
+    if (i < 0 || i >= NFIGS)
+        return stv_error_set(err, STV_ERR_INPUT, "figure index %d out of range 0..%d", i, NFIGS - 1);
+    stv__figctx c = { .s = s, .e = &catalogue[i].e, .st = st, .csv = csv, .err = err };
+    int rc = catalogue[i].build(&c);
+    if (!rc) rc = stv__fig_finish(&c);
+    if (rc) {
+        stv_figure_free(c.fig);
+        stv_error_wrap(err, "figure %d (%s)", c.e->number, c.e->slug);
+        return rc;
+    }
+    *fig = c.fig;
+    return 0;
+}
+
+/* ------------------------------------------------------------ figure shell */
+
+int stv__fig_new(stv__figctx *c, int rows, int cols)
+{
+    const fig_row *row = (const fig_row *)c->e;   /* e is the first member of its row */
+    char title[256];
+    snprintf(title, sizeof title, "Figure %d: %s", c->e->number, row->title ? row->title : c->e->caption);
+    return stv_figure_create(&c->fig,
+                             &(stv_figure_desc){ .width = c->st->width, .height = c->st->height,
+                                                 .title = title,
+                                                 .footer = c->s->cfg.vehicle.name,
+                                                 .source = c->st->source,
+                                                 .rows = rows, .cols = cols },
+                             c->err);
+}
+
+int stv__fig_finish(stv__figctx *c)
+{
+    if (!c->fig) return stv_error_set(c->err, STV_ERR_INPUT, "builder made no figure");
+    int rc = stv_figure_status(c->fig, c->err);
+    if (rc) return rc;
+    if (stv_buf_failed(c->csv)) return stv_error_set(c->err, STV_ERR_NOMEM, "out of memory for the CSV");
+    return 0;
+}
+
+int stv__fig_note_center(stv_axes *ax, const char *text)
+{
+    return stv_fig_text(ax, 0.5, 0.5, text,
+                        &(stv_text_desc){ .coord = STV_COORD_AXES, .halign = STV_ALIGN_CENTER,
+                                          .valign = STV_ALIGN_MIDDLE, .box = 1, .size = 12 });
+}
+
+int stv__fig_note(stv_axes *ax, double ax_x, double ax_y, stv_align halign, stv_align valign,
+                  const char *text)
+{
+    return stv_fig_text(ax, ax_x, ax_y, text,
+                        &(stv_text_desc){ .coord = STV_COORD_AXES, .halign = halign,
+                                          .valign = valign, .box = 1, .size = 8.5f });
+}
+
+int stv__fig_empty(stv__figctx *c, const char *why)
+{
+    int rc = stv__fig_new(c, 1, 1);
+    if (rc) return rc;
+    stv_axes *ax = stv_fig_axes(c->fig, 0, 0, &(stv_axes_desc){ .frameless = 1 });
+    stv__fig_note_center(ax, why);
+    /* The CSV still names what would be there, so a reader sees it is empty on purpose. */
+    stv__csv_text(c->csv, 0, "note [text]");
+    stv__csv_end(c->csv);
+    stv__csv_text(c->csv, 0, why);
+    stv__csv_end(c->csv);
+    return 0;
+}
+
+/* ------------------------------------------------------------ units */
+
+double stv__freq_scale(const stv_study *s)
+{
+    return s->cfg.frequency.unit == STV_UNIT_HZ ? 1.0 / (2.0 * M_PI) : 1.0;
+}
+
+const char *stv__freq_axis_label(const stv_study *s)
+{
+    return s->cfg.frequency.unit == STV_UNIT_HZ ? "f [Hz]" : "ω [rad/s]";
+}
+
+const char *stv__freq_unit(const stv_study *s)
+{
+    return s->cfg.frequency.unit == STV_UNIT_HZ ? "Hz" : "rad/s";
+}
+
+const char *stv__freq_csv_header(const stv_study *s)
+{
+    return s->cfg.frequency.unit == STV_UNIT_HZ ? "frequency [Hz]" : "frequency [rad/s]";
+}
+
+void stv__fmt_value(char *buf, size_t size, double v)
+{
+    if (!isfinite(v))
+        snprintf(buf, size, "%s", isnan(v) ? "n/a" : v > 0 ? "∞" : "−∞");
+    else if (fabs(v) >= 100)
+        snprintf(buf, size, "%.0f", v);
+    else
+        snprintf(buf, size, "%.4g", v);
+    /* A typographic minus, as the tick labels use. */
+    if (buf[0] == '-' && size > 4) {
+        size_t n = strlen(buf);
+        if (n + 3 < size) {
+            memmove(buf + 3, buf + 1, n);
+            memcpy(buf, "\xE2\x88\x92", 3);
+        }
+    }
+}
+
+/* ------------------------------------------------------------ families */
+
+int stv__level_is_nominal(const stv_study *s, const stv_sweep *sw, int i)
+{
+    double f = sw->level[i].factor;
+    if (sw->kind == STV_SWEEP_ABSORBER_MASS)
+        return fabs(f - s->cfg.absorber.mass_ratio) <= 1e-9 * fmax(1.0, fabs(f));
+    return fabs(f - 1.0) <= 1e-9;
+}
+
+static double level_absorber_stiffness(const stv_sweep_level *lv)
+{
+    return lv->model.n == 3 ? lv->model.K[2][2] : 0.0;
+}
+
+void stv__level_label(const stv_study *s, const stv_sweep *sw, int i, char *buf, size_t size)
+{
+    const stv_sweep_level *lv = &sw->level[i];
+    char v[32], k[32];
+    const char *nominal = stv__level_is_nominal(s, sw, i)
+                              ? (sw->kind == STV_SWEEP_ABSORBER_STIFFNESS ? " (tuned)" : " (nominal)")
+                              : "";
+    if (sw->kind == STV_SWEEP_ABSORBER_MASS) {
+        snprintf(v, sizeof v, "%.3g", lv->factor);
+        stv__fmt_value(k, sizeof k, level_absorber_stiffness(lv));
+        snprintf(buf, size, "μ = %s, k_A = %s N/m%s", v, k, nominal);
+        return;
+    }
+    stv__fmt_value(v, sizeof v, lv->value);
+    snprintf(buf, size, "%s = %s %s (×%g)%s", sw->symbol, v, sw->unit, lv->factor, nominal);
+}
+
+void stv__level_csv_label(const stv_sweep *sw, int i, char *buf, size_t size)
+{
+    const stv_sweep_level *lv = &sw->level[i];
+    if (sw->kind == STV_SWEEP_ABSORBER_MASS)
+        snprintf(buf, size, "μ = %.6g (m_A = %.6g kg; k_A = %.6g N/m)", lv->factor, lv->value,
+                 level_absorber_stiffness(lv));
+    else
+        snprintf(buf, size, "%s = %.6g %s", sw->symbol, lv->value, sw->unit);
+}
+
+/* ------------------------------------------------------------ CSV */
+
+void stv__csv_text(stv_buf *b, int col, const char *text)
+{
+    if (col > 0) stv_buf_addc(b, ',');
+    stv_buf_add_csv(b, text ? text : "");
+}
+
+void stv__csv_num(stv_buf *b, int col, double v)
+{
+    if (col > 0) stv_buf_addc(b, ',');
+    stv_buf_add_double(b, v);
+}
+
+void stv__csv_end(stv_buf *b) { stv_buf_adds(b, "\r\n"); }
+
+/* ------------------------------------------------------------ y limits */
+
+void stv__ylimit_add(stv__ylimit *l, const double *y, size_t n)
+{
+    if (l->failed) return;
+    if (l->n + n > l->cap) {
+        size_t cap = l->cap ? l->cap : 1024;
+        while (cap < l->n + n) cap *= 2;
+        double *v = realloc(l->vals, cap * sizeof *v);
+        if (!v) {
+            l->failed = 1;
+            return;
+        }
+        l->vals = v;
+        l->cap = cap;
+    }
+    for (size_t i = 0; i < n; i++) {
+        if (isfinite(y[i]))
+            l->vals[l->n++] = y[i];
+        else
+            l->nonfinite = 1;   /* inf, or NaN where the dynamic stiffness is singular */
+    }
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+double stv__ylimit_top(stv__ylimit *l, int *clipped)
+{
+    if (clipped) *clipped = 0;
+    if (l->failed || l->n == 0) return NAN;
+    qsort(l->vals, l->n, sizeof *l->vals, cmp_double);
+    double top = l->vals[l->n - 1];
+    double p99 = l->vals[(size_t)floor(0.99 * (double)(l->n - 1))];
+    /* A damped peak, however sharp, is shown whole; only an unbounded one
+     * (an undamped resonance: inf on the grid, or grid points so close to
+     * the pole that the top is orders above the bulk) is cut. */
+    if ((l->nonfinite || top > 1e3 * p99) && p99 > 0 && 1.5 * p99 < top) {
+        if (clipped) *clipped = 1;
+        return 1.5 * p99;
+    }
+    return top;
+}
+
+void stv__ylimit_free(stv__ylimit *l)
+{
+    free(l->vals);
+    memset(l, 0, sizeof *l);
+}

@@ -1,0 +1,339 @@
+/* figures_modal.c: time response (figure 5, and the panels of 27), poles in the s-plane (6) and the eigenvectors of poles 1-4 (7-10). */
+#include "study/figures_internal.h"
+
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ------------------------------------------------------------ time response */
+
+int stv__fig_time_panels(stv__figctx *c, const stv_timeseries *ts, const stv_timeseries *ref)
+{
+    static const char *const ylabel[3] = { "y [m]", "θ [rad]", "x_A [m]" };
+    static const char *const csvname[3] = { "y [m]", "θ [rad]", "x_A [m]" };
+    static const char *const csvref[3] = { "y without absorber [m]", "θ without absorber [rad]", "" };
+    const stv_study *s = c->s;
+    const stv_config *cfg = &s->cfg;
+    const int n = ts->n < 3 ? ts->n : 3;
+    if (ref && (ref->samples != ts->samples || !ref->t)) ref = NULL;
+    int rc = stv__fig_new(c, n, 1);
+    if (rc) return rc;
+    if (!ts->t || ts->samples == 0 || n < 1) return stv_error_set(c->err, STV_ERR_INPUT, "no time response");
+
+    char w[32];
+    stv__fmt_value(w, sizeof w, s->omega * stv__freq_scale(s));
+    for (int j = 0; j < n; j++) {
+        char title[160], xlabel[160];
+        const stv__coord_info *ci = stv__coord(j);
+        if (j == STV__Y)
+            snprintf(title, sizeof title, "bounce y(t), from y_0 = %g m, dy/dt = %g m/s", cfg->time.bounce0,
+                     cfg->time.bounce_rate0);
+        else if (j == STV__TH)
+            snprintf(title, sizeof title, "pitch θ(t) (nose-down positive), from θ_0 = %g rad, dθ/dt = %g rad/s",
+                     cfg->time.pitch0, cfg->time.pitch_rate0);
+        else
+            snprintf(title, sizeof title, "absorber x_A(t), from rest, unstretched (x_A = %g m)",
+                     ts->x[j][0]);
+        snprintf(xlabel, sizeof xlabel, "t [s]   (force %g N sin ωt at the CG, %s = %s %s; %s)",
+                 cfg->excitation.force, cfg->frequency.unit == STV_UNIT_HZ ? "f" : "ω", w,
+                 stv__freq_unit(s), ts->method == STV_TIME_ODE ? "numerical integration" : "closed form");
+        stv_axes *ax = stv_fig_axes(
+            c->fig, j, 0,
+            &(stv_axes_desc){ .title = title,
+                              .x = { .label = j == n - 1 ? xlabel : NULL, .fixed = 1, .min = ts->t[0],
+                                     .max = ts->t[ts->samples - 1] },
+                              .y = { .label = ylabel[j] },
+                              .legend = ref && j < ref->n ? STV_LEGEND_BEST : STV_LEGEND_NONE });
+        if (ref && j < ref->n)
+            stv_fig_line(ax, ref->t, ref->x[j], ref->samples,
+                         &(stv_line_desc){ .label = "without absorber", .color = STV_GRAY,
+                                           .width = 1.0f, .alpha = 0.8f, .z = 0 });
+        stv_fig_line(ax, ts->t, ts->x[j], ts->samples,
+                     &(stv_line_desc){ .label = ref ? "with absorber" : NULL, .color = ci->color,
+                                       .width = 1.6f, .z = 1 });
+    }
+
+    stv__csv_text(c->csv, 0, "t [s]");
+    for (int j = 0; j < n; j++) stv__csv_text(c->csv, 1 + j, csvname[j]);
+    const int nr = ref ? (ref->n < 2 ? ref->n : 2) : 0;
+    for (int j = 0; j < nr; j++) stv__csv_text(c->csv, 1 + n + j, csvref[j]);
+    stv__csv_end(c->csv);
+    for (size_t k = 0; k < ts->samples; k++) {
+        stv__csv_num(c->csv, 0, ts->t[k]);
+        for (int j = 0; j < n; j++) stv__csv_num(c->csv, 1 + j, ts->x[j][k]);
+        for (int j = 0; j < nr; j++) stv__csv_num(c->csv, 1 + n + j, ref->x[j][k]);
+        stv__csv_end(c->csv);
+    }
+    return 0;
+}
+
+int stv__fig_time_response(stv__figctx *c)
+{
+    return stv__fig_time_panels(c, &c->s->time, NULL);
+}
+
+/* ------------------------------------------------------------ s-plane */
+
+typedef struct view {
+    double x0, x1, y0, y1;
+} view;
+
+/* Where the ray from the origin along (dx, dy) leaves the view (the origin
+ * is inside). Returns the ray parameter. */
+static double ray_exit(const view *v, double dx, double dy)
+{
+    double t = INFINITY;
+    if (dx > 0) t = fmin(t, v->x1 / dx);
+    if (dx < 0) t = fmin(t, v->x0 / dx);
+    if (dy > 0) t = fmin(t, v->y1 / dy);
+    if (dy < 0) t = fmin(t, v->y0 / dy);
+    return t;
+}
+
+/* Position of a point on the view's border as a fraction of the perimeter
+ * (top edge, then left edge downwards), to keep guide labels apart. */
+static double border_pos(const view *v, double x, double y)
+{
+    double w = v->x1 - v->x0, h = v->y1 - v->y0;
+    if (fabs(y - v->y1) <= 1e-9 * h) return (v->x1 - x) / w;          /* top: 0..1 */
+    return 1 + (v->y1 - y) / h;                                       /* left: 1..2 */
+}
+
+static void guide_zeta(stv_axes *ax, const view *v)
+{
+    static const double zetas[] = { 0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7 };
+    double kept[16];
+    int nk = 0;
+    const stv_color guide = STV_RGB(0x999999);
+    for (size_t i = 0; i < sizeof zetas / sizeof zetas[0]; i++) {
+        double z = zetas[i], dx = -z, dy = sqrt(1 - z * z);
+        double t = ray_exit(v, dx, dy);
+        if (!isfinite(t) || t <= 0) continue;
+        double ex = dx * t, ey = dy * t;
+        /* Guides whose labels would touch a kept one are left out: in a view
+         * tall and narrow (poles near the axis) the big ζ all leave near 0. */
+        double pos = border_pos(v, ex, ey);
+        int close = 0;
+        for (int k = 0; k < nk; k++) close |= fabs(pos - kept[k]) < 0.07;
+        if (close || nk >= 16) continue;
+        kept[nk++] = pos;
+        double xs[3] = { dx * t, 0, dx * t }, ys[3] = { dy * t, 0, -dy * t };
+        stv_fig_line(ax, xs, ys, 3, &(stv_line_desc){ .color = guide, .width = 0.8f,
+                                                     .dash = STV_DASH_DASHED, .z = -2 });
+        char label[32];
+        snprintf(label, sizeof label, "ζ = %g", z);
+        /* Just inside the border, along the ray. */
+        double lx = ex * 0.97, ly = ey * 0.97;
+        int top = fabs(ey - v->y1) <= 1e-9 * (v->y1 - v->y0);
+        stv_fig_text(ax, lx, ly, label,
+                     &(stv_text_desc){ .size = 7.5f, .color = STV_RGB(0x666666),
+                                       .halign = top ? STV_ALIGN_RIGHT : STV_ALIGN_LEFT,
+                                       .valign = top ? STV_ALIGN_TOP : STV_ALIGN_BOTTOM });
+    }
+}
+
+static void guide_wn(const stv_study *s, stv_axes *ax, const view *v, double wn_max)
+{
+    const double k = stv__freq_scale(s);
+    stv_ticks t;
+    if (stv_ticks_linear(0, wn_max * k, 5, &t)) return;
+    const stv_color guide = STV_RGB(0x999999);
+    enum { N = 721 };
+    double *xs = malloc(2 * N * sizeof *xs);
+    if (!xs) return;
+    double *ys = xs + N;
+    for (size_t i = 0; i < t.n; i++) {
+        double r = t.v[i] / k;
+        if (!(r > 0) || r > hypot(fmax(fabs(v->x0), fabs(v->x1)), fmax(fabs(v->y0), fabs(v->y1))))
+            continue;
+        for (int p = 0; p < N; p++) {
+            double a = 2 * M_PI * p / (N - 1);
+            double x = r * cos(a), y = r * sin(a);
+            int in = x >= v->x0 && x <= v->x1 && y >= v->y0 && y <= v->y1;
+            xs[p] = in ? x : NAN;
+            ys[p] = in ? y : NAN;
+        }
+        stv_fig_line(ax, xs, ys, N, &(stv_line_desc){ .color = guide, .width = 0.8f,
+                                                     .dash = STV_DASH_DOTTED, .z = -2 });
+        /* Label on the upper arc near the left edge of the view. */
+        double lx = v->x0 + 0.015 * (v->x1 - v->x0);
+        if (fabs(lx) >= r) lx = -r * 0.7;
+        double ly = sqrt(fmax(r * r - lx * lx, 0));
+        if (ly > v->y1 || lx < v->x0) continue;
+        char val[32], label[48];
+        stv__fmt_value(val, sizeof val, t.v[i]);
+        snprintf(label, sizeof label, "ω_n = %s %s", val, stv__freq_unit(s));
+        if (s->cfg.frequency.unit == STV_UNIT_HZ) snprintf(label, sizeof label, "f_n = %s Hz", val);
+        stv_fig_text(ax, lx, ly, label,
+                     &(stv_text_desc){ .size = 7.5f, .color = STV_RGB(0x666666),
+                                       .valign = STV_ALIGN_BOTTOM });
+    }
+    free(xs);
+}
+
+static void add_poles(stv_axes *ax, const stv_modal *md, const char *label, stv_color col,
+                      float size)
+{
+    double x[STV_MAX_STATE], y[STV_MAX_STATE];
+    for (int k = 0; k < md->npoles; k++) {
+        x[k] = creal(md->pole[k].s);
+        y[k] = cimag(md->pole[k].s);
+    }
+    stv_fig_scatter(ax, x, y, (size_t)md->npoles,
+                    &(stv_scatter_desc){ .label = label, .color = col, .marker = STV_MARKER_CROSS,
+                                         .size = size, .edge_width = 2.0f, .z = 5 });
+}
+
+int stv__fig_poles(stv__figctx *c)
+{
+    const stv_study *s = c->s;
+    const stv_modal *mds[2] = { &s->modal, s->model_abs.n == 3 ? &s->modal_abs : NULL };
+    int rc = stv__fig_new(c, 1, 1);
+    if (rc) return rc;
+
+    double re0 = 0, re1 = 0, im = 0, wn_max = 0;
+    for (int m = 0; m < 2; m++)
+        for (int k = 0; mds[m] && k < mds[m]->npoles; k++) {
+            double complex p = mds[m]->pole[k].s;
+            re0 = fmin(re0, creal(p));
+            re1 = fmax(re1, creal(p));
+            im = fmax(im, fabs(cimag(p)));
+            wn_max = fmax(wn_max, cabs(p));
+        }
+    double span = re1 - re0;
+    if (!(span > 0)) span = 0.1 * fmax(im, 1.0);
+    if (!(im > 0)) im = 0.6 * span;
+    view v = { re0 - 0.3 * span, re1 + 0.12 * span, -1.18 * im, 1.18 * im };
+
+    stv_axes *ax = stv_fig_axes(
+        c->fig, 0, 0,
+        &(stv_axes_desc){ .title = "poles s = −ζω_n ± iω_n√(1−ζ^2), with guides of constant ζ and ω_n",
+                          .x = { .label = "Re s [rad/s]", .fixed = 1, .min = v.x0, .max = v.x1 },
+                          .y = { .label = "Im s [rad/s]", .fixed = 1, .min = v.y0, .max = v.y1 },
+                          .legend = STV_LEGEND_LOWER_LEFT });
+    stv_fig_hline(ax, 0, &(stv_line_desc){ .color = STV_RGB(0x444444), .width = 0.8f });
+    stv_fig_vline(ax, 0, &(stv_line_desc){ .color = STV_RGB(0x444444), .width = 0.8f });
+    guide_zeta(ax, &v);
+    guide_wn(s, ax, &v, wn_max * 1.15);
+    add_poles(ax, &s->modal, "vehicle", STV_BLACK, 11);
+    if (mds[1]) {
+        char lab[96];
+        snprintf(lab, sizeof lab, "with absorber (μ = %g)", s->cfg.absorber.mass_ratio);
+        add_poles(ax, mds[1], lab, STV_RED, 9);
+    }
+    /* The vehicle's poles in the upper half labelled to their left (the
+     * region right of them is the axis and the unstable side). */
+    for (int k = 0; k < s->modal.npoles; k++) {
+        const stv_pole *p = &s->modal.pole[k];
+        if (cimag(p->s) < 0) continue;
+        char w[32], z[32], label[96];
+        stv__fmt_value(w, sizeof w, p->wn * stv__freq_scale(s));
+        snprintf(z, sizeof z, "%.3g", p->zeta);
+        snprintf(label, sizeof label, "s_%d: ω_n = %s %s, ζ = %s ", k + 1, w, stv__freq_unit(s),
+                 isfinite(p->zeta) ? z : "n/a");
+        stv_fig_text(ax, creal(p->s) - 0.03 * span, cimag(p->s), label,
+                     &(stv_text_desc){ .size = 8.0f, .halign = STV_ALIGN_RIGHT,
+                                       .valign = STV_ALIGN_MIDDLE, .box = 1 });
+    }
+    if (s->modal.flags & STV_MODAL_UNSTABLE)
+        stv__fig_note(ax, 0.99, 0.98, STV_ALIGN_RIGHT, STV_ALIGN_TOP, "unstable: a pole with Re s > 0");
+
+    stv__csv_text(c->csv, 0, "model (0 vehicle; 1 with absorber) [-]");
+    stv__csv_text(c->csv, 1, "pole index [-]");
+    stv__csv_text(c->csv, 2, "Re s [rad/s]");
+    stv__csv_text(c->csv, 3, "Im s [rad/s]");
+    stv__csv_text(c->csv, 4, "natural frequency [rad/s]");
+    stv__csv_text(c->csv, 5, "damping ratio [-]");
+    stv__csv_end(c->csv);
+    for (int m = 0; m < 2; m++)
+        for (int k = 0; mds[m] && k < mds[m]->npoles; k++) {
+            const stv_pole *p = &mds[m]->pole[k];
+            stv__csv_num(c->csv, 0, m);
+            stv__csv_num(c->csv, 1, k + 1);
+            stv__csv_num(c->csv, 2, creal(p->s));
+            stv__csv_num(c->csv, 3, cimag(p->s));
+            stv__csv_num(c->csv, 4, p->wn);
+            stv__csv_num(c->csv, 5, p->zeta);
+            stv__csv_end(c->csv);
+        }
+    return 0;
+}
+
+/* ------------------------------------------------------------ modes */
+
+static void fmt_complex(char *buf, size_t size, double complex z)
+{
+    char re[48], im[48];
+    snprintf(re, sizeof re, "%.4g", creal(z));
+    snprintf(im, sizeof im, "%.4g", fabs(cimag(z)));
+    if (re[0] == '-') snprintf(re, sizeof re, "−%.4g", -creal(z));
+    if (cimag(z) == 0)
+        snprintf(buf, size, "%s", re);
+    else
+        snprintf(buf, size, "%s %s %si", re, cimag(z) < 0 ? "−" : "+", im);
+}
+
+int stv__fig_mode(stv__figctx *c)
+{
+    static const char *const comp[4] = { "y", "θ", "dy/dt", "dθ/dt" };
+    const stv_study *s = c->s;
+    const stv_modal *md = &s->modal;
+    const int k = c->e->number - 7;
+    if (k >= md->npoles) {
+        char why[96];
+        snprintf(why, sizeof why, "no such mode: the system has %d poles", md->npoles);
+        return stv__fig_empty(c, why);
+    }
+    const stv_pole *p = &md->pole[k];
+    int rc = stv__fig_new(c, 1, 1);
+    if (rc) return rc;
+    char sv[128], w[32], title[256];
+    fmt_complex(sv, sizeof sv, p->s);
+    stv__fmt_value(w, sizeof w, p->wn * stv__freq_scale(s));
+    snprintf(title, sizeof title, "pole s_%d = %s rad/s:  ω_n = %s %s,  ζ = %.3g", k + 1, sv, w,
+             stv__freq_unit(s), p->zeta);
+    const int ncomp = 2 * md->n < 4 ? 2 * md->n : 4;
+    stv_axes *ax = stv_fig_axes(
+        c->fig, 0, 0,
+        &(stv_axes_desc){ .title = title,
+                          .x = { .label = "eigenvector component (state y, θ, dy/dt, dθ/dt)",
+                                 .tick_labels = comp, .n_tick_labels = (size_t)ncomp, .no_grid = 1 },
+                          .y = { .label = "v component [-] (normalized: largest |Re|+|Im| = 1)",
+                                 .include_zero = 1 },
+                          .legend = STV_LEGEND_BEST });
+    double re[4], im[4], ab[4];
+    for (int i = 0; i < ncomp; i++) {
+        re[i] = creal(md->v[k][i]);
+        im[i] = cimag(md->v[k][i]);
+        ab[i] = cabs(md->v[k][i]);
+    }
+    stv_fig_bars(ax, re, (size_t)ncomp, &(stv_bar_desc){ .label = "real", .color = STV_PURPLE });
+    stv_fig_bars(ax, im, (size_t)ncomp, &(stv_bar_desc){ .label = "imaginary", .color = STV_ORANGE });
+    stv_fig_bars(ax, ab, (size_t)ncomp, &(stv_bar_desc){ .label = "absolute", .color = STV_GRAY });
+    if (cimag(p->s) == 0) {
+        stv__fig_note(ax, 0.02, 0.03, STV_ALIGN_LEFT, STV_ALIGN_BOTTOM,
+                      creal(p->s) == 0 ? "zero pole: a rigid-body mode, no oscillation"
+                                       : "real pole: no such oscillating mode (over-damped)");
+    } else {
+        char note[96], r[48];
+        fmt_complex(r, sizeof r, p->shape);
+        snprintf(note, sizeof note, "shape r_y/r_θ = %s m/rad", isfinite(creal(p->shape)) ? r : "∞");
+        stv__fig_note(ax, 0.02, 0.03, STV_ALIGN_LEFT, STV_ALIGN_BOTTOM, note);
+    }
+
+    stv__csv_text(c->csv, 0, "component (1 y; 2 θ; 3 dy/dt; 4 dθ/dt) [-]");
+    stv__csv_text(c->csv, 1, "real part [-]");
+    stv__csv_text(c->csv, 2, "imaginary part [-]");
+    stv__csv_text(c->csv, 3, "absolute value [-]");
+    stv__csv_end(c->csv);
+    for (int i = 0; i < ncomp; i++) {
+        stv__csv_num(c->csv, 0, i + 1);
+        stv__csv_num(c->csv, 1, re[i]);
+        stv__csv_num(c->csv, 2, im[i]);
+        stv__csv_num(c->csv, 3, ab[i]);
+        stv__csv_end(c->csv);
+    }
+    return 0;
+}
