@@ -1,0 +1,149 @@
+/* test_study.c: the pipeline's stages wired correctly: sweeps, absorber, drift, results.json. */
+#include <cjson/cJSON.h>
+
+#include "check.h"
+#include "report/drift.h"
+#include "stv/results_json.h"
+#include "stv/study.h"
+
+static stv_study run_default(void)
+{
+    stv_config c;
+    stv_config_default(&c);
+    stv_study s;
+    stv_error e = {0};
+    int rc = stv_study_run(&c, &s, &e);
+    CHECK_MSG(rc == 0, "%s", e.msg);
+    return s;
+}
+
+static void excitation_auto_should_be_the_first_undamped_frequency(void)
+{
+    stv_study s = run_default();
+    CHECK_NEAR(s.omega, s.modal.undamped_wn[0], 0);
+    CHECK_NEAR(s.omega, 2.0481, 1e-4);
+    /* 3 × the highest natural frequency of either model. */
+    CHECK(s.wmax > 3 * 2.79 && s.wmax < 3 * 2.80);
+    stv_study_free(&s);
+}
+
+static void sweeps_should_start_at_nominal_and_step_equally(void)
+{
+    stv_study s = run_default();
+    const stv_sweep *m = &s.sweep[STV_SWEEP_MASS];
+    CHECK(m->nlevels == 5);
+    CHECK_NEAR(m->level[0].factor, 1.0, 0);
+    CHECK_NEAR(m->level[4].factor, 1.5, 1e-15);
+    CHECK_NEAR(m->level[1].factor, 1.125, 1e-15);
+    /* Constant radius of gyration: I scales with m. */
+    CHECK_REL(m->level[4].model.M[1][1] / m->level[4].model.M[0][0], 2051.1 / 570.0, 1e-14);
+    CHECK_NEAR(s.sweep[STV_SWEEP_FRONT_STIFFNESS].level[4].factor, 2.0, 1e-15);
+    /* The nominal level reproduces the nominal poles. */
+    for (int k = 0; k < 4; k++) CHECK_NEAR(cabs(m->level[0].modal.pole[k].s - s.modal.pole[k].s), 0, 1e-12);
+    /* More mass: lower frequencies, level after level. */
+    for (int i = 1; i < 5; i++) CHECK(m->level[i].modal.pole[0].wn < m->level[i - 1].modal.pole[0].wn);
+    stv_study_free(&s);
+}
+
+static void retuned_absorbers_should_each_cancel_the_primary(void)
+{
+    stv_study s = run_default();
+    const stv_sweep *mu = &s.sweep[STV_SWEEP_ABSORBER_MASS];
+    CHECK_NEAR(mu->level[0].factor, 0.05, 1e-15);
+    CHECK_NEAR(mu->level[4].factor, 0.25, 1e-15);
+    double bare = stv_frf_amplitude(&s.model, 0, s.omega);
+    for (int i = 0; i < mu->nlevels; i++)
+        CHECK(stv_frf_amplitude(&mu->level[i].model, 0, s.omega) < 1e-9 * bare);
+    /* Detuned springs do not cancel. */
+    const stv_sweep *ka = &s.sweep[STV_SWEEP_ABSORBER_STIFFNESS];
+    CHECK(stv_frf_amplitude(&ka->level[0].model, 0, s.omega) > 1e-3 * bare);
+    /* Two new resonances: the 3-DOF bounce response has one more peak. */
+    CHECK(s.frf_abs.npeaks[0] >= s.frf.npeaks[0] + 1);
+    stv_study_free(&s);
+}
+
+static void time_response_should_agree_with_its_ode_cross_check(void)
+{
+    stv_study s = run_default();
+    CHECK(s.time.method == STV_TIME_ANALYTIC);
+    CHECK(s.time.ode_deviation < 1e-6);
+    CHECK(s.time_abs.ode_deviation < 1e-6);
+    CHECK_NEAR(s.time_abs.x[2][0], 0.1, 1e-12); /* unstretched start: xA(0) = y0 − e θ0 */
+    stv_study_free(&s);
+}
+
+static void drift_should_list_only_what_moved(void)
+{
+    stv_study s = run_default();
+    stv_buf j = {0};
+    CHECK(stv_results_json(&s, NULL, &j, NULL) == 0);
+    const char *path = STV_TEST_OUT "/drift-baseline.json";
+    FILE *f = fopen(path, "wb");
+    fwrite(j.data, 1, j.len, f);
+    fclose(f);
+    stv_drift d;
+    CHECK(stv_drift_load(&d, path, 1e-6, NULL) == 0);
+    CHECK(stv_drift_compare(&d, j.data, NULL) == 0);
+    CHECK(d.compared > 500 && d.nrows == 0 && d.beyond == 0);
+    stv_drift_free(&d);
+
+    /* Move one number by 1e-3 relative and one by 1e-9: one beyond, one within. */
+    cJSON *root = cJSON_Parse(j.data);
+    cJSON *pole = cJSON_GetArrayItem(cJSON_GetArrayItem(cJSON_GetObjectItem(root, "poles"), 0), 1);
+    cJSON_SetNumberValue(pole, pole->valuedouble * (1 + 1e-3));
+    cJSON *exc = cJSON_GetObjectItem(root, "excitation_frequency_rad_s");
+    cJSON_SetNumberValue(exc, exc->valuedouble * (1 + 1e-9));
+    char *moved = cJSON_Print(root);
+    CHECK(stv_drift_load(&d, path, 1e-6, NULL) == 0);
+    CHECK(stv_drift_compare(&d, moved, NULL) == 0);
+    CHECK(d.nrows == 2 && d.beyond == 1);
+    for (int i = 0; i < d.nrows; i++)
+        if (!strcmp(d.rows[i].key, "poles[0][1]")) CHECK(d.rows[i].beyond && fabs(d.rows[i].deviation - 1e-3) < 1e-6);
+    stv_drift_free(&d);
+    free(moved);
+    cJSON_Delete(root);
+    stv_buf_free(&j);
+    stv_study_free(&s);
+}
+
+static void odd_systems_should_run_the_whole_study(void)
+{
+    static const struct { const char *what; double kf, cf, cr, mu; } cases[] = {
+        {"zero front spring", 0, 45, 72, 0.1}, {"zero damping", 1062.8, 0, 0, 0.1},
+        {"over-damped", 1062.8, 20000, 20000, 0.1}, {"no absorber", 1062.8, 45, 72, 0},
+        {"negative spring", -3000, 45, 72, 0.1},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        stv_config c;
+        stv_config_default(&c);
+        c.vehicle.front_stiffness = cases[i].kf;
+        c.vehicle.front_damping = cases[i].cf;
+        c.vehicle.rear_damping = cases[i].cr;
+        c.absorber.mass_ratio = cases[i].mu;
+        stv_study s;
+        stv_error e = {0};
+        int rc = stv_study_run(&c, &s, &e);
+        CHECK_MSG(rc == 0, "%s: %s", cases[i].what, e.msg);
+        if (!rc) {
+            stv_buf j = {0};
+            CHECK(stv_results_json(&s, NULL, &j, NULL) == 0);
+            cJSON *p = cJSON_Parse(j.data);
+            CHECK_MSG(p != NULL, "%s: results.json does not parse", cases[i].what);
+            cJSON_Delete(p);
+            stv_buf_free(&j);
+            stv_study_free(&s);
+        }
+    }
+}
+
+int main(void)
+{
+    stv_gsl_quiet();
+    RUN(excitation_auto_should_be_the_first_undamped_frequency);
+    RUN(sweeps_should_start_at_nominal_and_step_equally);
+    RUN(retuned_absorbers_should_each_cancel_the_primary);
+    RUN(time_response_should_agree_with_its_ode_cross_check);
+    RUN(drift_should_list_only_what_moved);
+    RUN(odd_systems_should_run_the_whole_study);
+    return check_finish();
+}
