@@ -1,0 +1,182 @@
+/* report_html.c: stv_report_html: the study -> the template context -> report.html (CSS inlined). */
+#include "stv/report_html.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "report/report_tables.h"
+#include "stv/template.h"
+
+/* templates/report.html and report.css, compiled in (report_assets.c). */
+extern const char stv__report_html[], stv__report_css[];
+extern const size_t stv__report_html_len, stv__report_css_len;
+
+/* The report's sections in the template context, in page order. The
+ * catalogue's section keys ("background", "model", ...) name where each
+ * figure goes; a key we do not know sends the figure to "other" rather
+ * than dropping it. */
+enum { S_INTRO, S_MODEL, S_MODAL, S_FREQ, S_TIME, S_PERT, S_ABS, S_SENS, S_CONCL, S_CONV, S_NSEC };
+
+static const struct {
+    const char *key;         /* member of the root context */
+    const char *figures;     /* catalogue section key whose figures go here */
+} section_keys[S_NSEC] = {
+    [S_INTRO] = {"intro", "background"},
+    [S_MODEL] = {"model", "model"},
+    [S_MODAL] = {"modal", "modal"},
+    [S_FREQ] = {"frequency", "frequency"},
+    [S_TIME] = {"time", "time"},
+    [S_PERT] = {"perturbation", "perturbation"},
+    [S_ABS] = {"absorber", "absorber"},
+    [S_SENS] = {"sensitivity", "sensitivity"},
+    [S_CONCL] = {"conclusions", NULL},
+    [S_CONV] = {"conventions", NULL},
+};
+
+/* A section object with the three lists the template reads in it. */
+static stv__rpt_section section_new(stv_tval *root, const char *key)
+{
+    stv__rpt_section s = {0};
+    s.obj = stv_tval_set_object(root, key);
+    s.tables = stv_tval_set_list(s.obj, "tables");
+    s.facts = stv_tval_set_list(s.obj, "facts");
+    s.figures = stv_tval_set_list(s.obj, "figures");
+    return s;
+}
+
+static void figure_value(stv_tval *list, const stv_report_figure *f)
+{
+    stv_tval *o = stv_tval_list_push_object(list);
+    stv_tval_set_fmt(o, "number", "%d", f->entry->number);
+    stv_tval_set_str(o, "caption", f->entry->caption ? f->entry->caption : "");
+    stv_tval_set_str(o, "src", f->src ? f->src : "");
+    stv_tval_set_str(o, "csv", f->csv ? f->csv : "");
+    stv_tval_set_bool(o, "has_csv", f->csv && f->csv[0]);
+    stv_tval_set_fmt(o, "width", "%d", f->width);
+    stv_tval_set_fmt(o, "height", "%d", f->height);
+}
+
+/* Each figure into the section its catalogue entry names. Figures without
+ * an entry cannot be captioned and are skipped. */
+static void place_figures(const stv_report_input *in, stv__rpt_section sec[S_NSEC], stv_tval *root)
+{
+    stv_tval *other = NULL;
+    for (int i = 0; i < in->nfigures; i++) {
+        const stv_report_figure *f = &in->figures[i];
+        if (!f->entry) continue;
+        stv_tval *list = NULL;
+        for (int k = 0; k < S_NSEC && !list; k++)
+            if (section_keys[k].figures && f->entry->section &&
+                strcmp(section_keys[k].figures, f->entry->section) == 0)
+                list = sec[k].figures;
+        if (!list) {
+            if (!other) other = stv_tval_set_list(stv_tval_set_object(root, "other"), "figures");
+            list = other;
+        }
+        figure_value(list, f);
+    }
+}
+
+static void header_values(const stv_report_input *in, stv_tval *root)
+{
+    const stv_study *s = in->study;
+    const char *digest = in->digest ? in->digest : "";
+    char title[256], shortd[16];
+    snprintf(title, sizeof title, "Suspension study: %s", s->cfg.vehicle.name);
+    snprintf(shortd, sizeof shortd, "%.12s", digest);
+    stv_tval_set_str(root, "title", title);
+    stv_tval_set_str(root, "vehicle", s->cfg.vehicle.name);
+    stv_tval_set_str(root, "source", s->cfg.source);
+    stv_tval_set_str(root, "digest", digest);
+    stv_tval_set_str(root, "digest_short", shortd);
+    stv_tval_set_str(root, "version", STV_VERSION);
+    stv_tval_set_bool(root, "thesis_case", stv__rpt_vehicle_is_thesis(s));
+    /* Rendered raw ({{{css}}}): our own compiled-in stylesheet, never user text.
+     * It is text, so its first NUL (none in a sane file) would end it. */
+    stv_tval_set_str(root, "css", stv__report_css);
+}
+
+static void warning_values(const stv_study *s, stv_tval *root)
+{
+    stv_tval *w = stv_tval_set_list(root, "warnings");
+    stv__rpt_warnings(s, w);
+    stv_tval_set_bool(root, "has_warnings", stv_tval_count(w) > 0);
+}
+
+static void check_values(const stv_report_input *in, stv__rpt_section *modal)
+{
+    if (!in->check) return;
+    stv__rpt_section c = section_new(modal->obj, "check");
+    stv__rpt_sec_check(in, &c);
+    char sum[96];
+    snprintf(sum, sizeof sum, "%d of %d within tolerance.", in->check->nitems - in->check->failures,
+             in->check->nitems);
+    stv_tval_set_str(c.obj, "summary", sum);
+    stv_tval_set_str(c.obj, "summary_cls", in->check->failures ? "fail" : "pass");
+}
+
+static void drift_values(const stv_report_input *in, stv_tval *root)
+{
+    const stv_drift *d = in->drift;
+    if (!d) return;
+    stv__rpt_section dr = section_new(root, "drift");
+    stv__rpt_sec_drift(in, &dr);
+    char sum[1400];
+    snprintf(sum, sizeof sum,
+             "%s: %d numbers compared against %s, %d moved, %d beyond the tolerance of %g "
+             "(relative), %d keys on one side only.",
+             d->beyond || d->missing ? "✗ Drift" : "✓ No drift beyond tolerance", d->compared,
+             d->baseline_path ? d->baseline_path : "the baseline", d->nrows, d->beyond, d->tolerance,
+             d->missing);
+    stv_tval_set_str(dr.obj, "summary", sum);
+    stv_tval_set_str(dr.obj, "summary_cls", d->beyond || d->missing ? "fail" : "pass");
+}
+
+static void intro_facts(const stv_study *s, stv__rpt_section *intro)
+{
+    if (stv__rpt_vehicle_is_thesis(s))
+        stv__rpt_para(intro->facts, "", "The vehicle's parameters are those of the thesis case (STUDY.md §3).");
+    else
+        stv__rpt_para(intro->facts, "", "The vehicle is not the thesis case: the thesis's printed values "
+                  "are shown for reference only.");
+}
+
+/* Fills the whole context; failures are sticky in the tree, checked once. */
+static stv_tval *build_context(const stv_report_input *in)
+{
+    stv_tval *root = stv_tval_object();
+    stv__rpt_section sec[S_NSEC];
+    for (int k = 0; k < S_NSEC; k++) sec[k] = section_new(root, section_keys[k].key);
+    header_values(in, root);
+    warning_values(in->study, root);
+    intro_facts(in->study, &sec[S_INTRO]);
+    stv__rpt_sec_model(in, &sec[S_MODEL]);
+    stv__rpt_sec_modal(in, &sec[S_MODAL]);
+    check_values(in, &sec[S_MODAL]);
+    stv__rpt_sec_frequency(in, &sec[S_FREQ]);
+    stv__rpt_sec_time(in, &sec[S_TIME]);
+    stv__rpt_sec_perturbation(in, &sec[S_PERT]);
+    stv__rpt_sec_absorber(in, &sec[S_ABS]);
+    stv__rpt_sec_sensitivity(in, &sec[S_SENS]);
+    stv__rpt_sec_conclusions(in, &sec[S_CONCL]);
+    stv__rpt_conventions(in->study, sec[S_CONV].facts);
+    drift_values(in, root);
+    place_figures(in, sec, root);
+    return root;
+}
+
+int stv_report_html(const stv_report_input *in, stv_buf *out, stv_error *err)
+{
+    if (!in || !in->study || !out)
+        return stv_error_set(err, STV_ERR_INPUT, "stv_report_html: no study or no output buffer");
+    stv_tval *ctx = build_context(in);
+    if (stv_tval_failed(ctx)) {
+        stv_tval_free(ctx);
+        return stv_error_set(err, STV_ERR_NOMEM, "report.html: out of memory building the page");
+    }
+    /* Strict: a name the template asks for and the context lacks is our bug. */
+    const stv_template_opts opts = {.name = "report.html", .strict = 1};
+    int rc = stv_template_render_opts(stv__report_html, stv__report_html_len, ctx, &opts, out, err);
+    stv_tval_free(ctx);
+    return rc;
+}

@@ -1,0 +1,251 @@
+/* report_html_text.c: the report's computed prose: the thesis's conclusions checked against the numbers, the conventions chosen, and the warnings. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "report/report_tables.h"
+#include "stv/freqresp.h"
+#include "stv/sensitivity.h"
+
+/* Thresholds for "barely moves" (STUDY.md §5 leaves them to us): a resonance
+ * that shifts by less than 2 % is within the spread of the thesis's own
+ * rounding of the printed matrices' consequences on a plot; an amplitude
+ * change below 10 % is hard to see on the thesis's linear amplitude axes. */
+#define BARELY_FREQ 0.02
+#define BARELY_AMP 0.10
+/* "Cancelled": the primary bounce at ω is below 1e-3 of its value without
+ * the absorber (exactly zero in theory for cA = 0, e = 0). */
+#define CANCELLED 1e-3
+/* Thesis ch. 2: the new resonances lie within 25 % of the primary's frequency. */
+#define SPLIT_BAND 0.25
+
+static const char *short_name(stv_param p)
+{
+    static const char *const n[STV_NPARAMS] = {"m", "I", "a", "b", "kF", "kR", "cF", "cR"};
+    return n[p];
+}
+
+static void verdict(stv__rpt_table *t, const char *claim, int holds, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+
+static void verdict(stv__rpt_table *t, const char *claim, int holds, const char *fmt, ...)
+{
+    char shown[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(shown, sizeof shown, fmt, ap);
+    va_end(ap);
+    stv_tval *r = stv__rpt_table_row(t, holds ? "" : "fail");
+    stv__rpt_cell_head(r, claim);
+    stv__rpt_cell(r, shown);
+    stv__rpt_cell_cls(r, holds ? "✓ holds" : "✗ does not hold", holds ? "pass" : "fail");
+}
+
+/* Max |S_i| of each parameter over results [r0, r1) of the sensitivity set. */
+static void max_abs_S(const stv_sensitivity *se, int r0, int r1, double mx[STV_NPARAMS])
+{
+    for (int p = 0; p < STV_NPARAMS; p++) {
+        mx[p] = 0;
+        for (int i = r0; i < r1; i++) mx[p] = fmax(mx[p], fabs(se->r[i].S[p]));
+    }
+}
+
+static void sort_desc(const double v[STV_NPARAMS], int order[STV_NPARAMS])
+{
+    for (int i = 0; i < STV_NPARAMS; i++) {
+        int j = i;
+        for (; j > 0 && !(v[order[j - 1]] >= v[i]); j--) order[j] = order[j - 1];
+        order[j] = i;
+    }
+}
+
+static int is_mass(int p) { return p == STV_P_MASS || p == STV_P_INERTIA; }
+static int is_damping(int p) { return p == STV_P_CF || p == STV_P_CR; }
+
+/* Conclusion 1: rank the parameters by max |S| over every result. */
+static void conclusion_sensitivity(stv__rpt_table *t, const stv_study *s)
+{
+    const stv_sensitivity *se = &s->sens;
+    double mx[STV_NPARAMS];
+    int order[STV_NPARAMS];
+    max_abs_S(se, 0, se->nresults, mx);
+    sort_desc(mx, order);
+    char rank[512] = "";
+    for (int k = 0; k < STV_NPARAMS; k++) {
+        char v[STV__RPT_NUM];
+        size_t len = strlen(rank);
+        stv__rpt_fmt_num(v, sizeof v, mx[order[k]], 3);
+        snprintf(rank + len, sizeof rank - len, "%s%s %s", k ? ", " : "", short_name(order[k]), v);
+    }
+    /* The same ranking over the natural frequencies alone (the thesis looked
+     * at frequency shifts): results named "ω_n ..." by the sensitivity module. */
+    int nfreq = 0;
+    while (nfreq < se->nresults && strncmp(se->r[nfreq].key, "wn", 2) == 0) nfreq++;
+    char freq[256] = "";
+    if (nfreq > 0) {
+        double mf[STV_NPARAMS];
+        int of[STV_NPARAMS];
+        max_abs_S(se, 0, nfreq, mf);
+        sort_desc(mf, of);
+        char a[STV__RPT_NUM], b[STV__RPT_NUM];
+        stv__rpt_fmt_num(a, sizeof a, mf[of[0]], 3);
+        stv__rpt_fmt_num(b, sizeof b, mf[of[STV_NPARAMS - 1]], 3);
+        snprintf(freq, sizeof freq, " Over the natural frequencies alone: most sensitive to %s (%s), least to %s (%s).",
+                 short_name(of[0]), a, short_name(of[STV_NPARAMS - 1]), b);
+    }
+    const int holds = se->nresults > 0 && is_mass(order[0]) && is_damping(order[STV_NPARAMS - 1]);
+    verdict(t, "The system is most sensitive to mass (and inertia), least to damping.", holds,
+            "Parameters ranked by max |S_i| over the %d results: %s.%s", se->nresults, rank, freq);
+}
+
+/* Conclusion 2: the front damper sweep against the nominal curves. */
+static void conclusion_damper(stv__rpt_table *t, const stv_study *s)
+{
+    const stv_sweep *sw = &s->sweep[STV_SWEEP_FRONT_DAMPING];
+    double df = 0, da = 0;
+    for (int j = 0; j < 2; j++) {
+        double f, a;
+        stv__rpt_sweep_peak_shift(sw, &s->frf, j, &f, &a);
+        df = isnan(f) || isnan(df) ? NAN : fmax(df, f);
+        da = isnan(a) || isnan(da) ? NAN : fmax(da, a);
+    }
+    const double top = sw->nlevels ? sw->level[sw->nlevels - 1].factor : NAN;
+    char f[STV__RPT_NUM], a[STV__RPT_NUM], x[STV__RPT_NUM];
+    stv__rpt_fmt_pct(f, sizeof f, df);
+    stv__rpt_fmt_pct(a, sizeof a, da);
+    stv__rpt_fmt_num(x, sizeof x, top, 3);
+    verdict(t, "Damper changes barely move the resonance frequencies.", df < BARELY_FREQ,
+            "cF × 1 to × %s moves the highest bounce and pitch peaks by at most %s in frequency "
+            "(threshold %g %%).", x, f + (f[0] == '+'), 100 * BARELY_FREQ);
+    verdict(t, "Damper changes barely move the curves except far from resonance.", da < BARELY_AMP,
+            "Over the same levels the peak amplitudes change by up to %s (threshold %g %%): "
+            "damping sets the height of the resonance peaks.",
+            a + (a[0] == '+'), 100 * BARELY_AMP);
+}
+
+/* Conclusion 3: the absorber at the excitation frequency. */
+static void conclusion_absorber(stv__rpt_table *t, const stv_study *s)
+{
+    if (s->model_abs.n < 3) {
+        verdict(t, "With the absorber tuned to the excitation, bounce is cancelled at that frequency.", 0,
+                "This study has no absorber (μ = 0).");
+        return;
+    }
+    const double w = s->omega;
+    const double y0 = stv_frf_amplitude(&s->model, RPT_BOUNCE, w);
+    const double y1 = stv_frf_amplitude(&s->model_abs, RPT_BOUNCE, w);
+    char a[STV__RPT_NUM], b[STV__RPT_NUM], r[STV__RPT_NUM];
+    stv__rpt_fmt_num(a, sizeof a, y0 * 1e3, 4);
+    stv__rpt_fmt_num(b, sizeof b, y1 * 1e3, 3);
+    stv__rpt_fmt_num(r, sizeof r, y1 / y0, 2);
+    verdict(t, "With the absorber tuned to the excitation, bounce is cancelled at that frequency.",
+            y1 / y0 < CANCELLED,
+            "Primary bounce amplitude at ω = %.5g rad/s: %s mm without, %s mm with the absorber "
+            "(ratio %s; cA = %g N s/m, e = %g m).", w, a, b, r, s->absorber.damping,
+            s->absorber.position);
+    const stv_peak *lo, *hi;
+    stv__rpt_absorber_split(s, &lo, &hi);
+    if (!lo || !hi) {
+        verdict(t, "Two new resonances appear.", 0,
+                "The bounce amplitude with the absorber has %s resonance below ω and %s above it.",
+                lo ? "a" : "no", hi ? "a" : "no");
+        return;
+    }
+    const double dl = (lo->omega - w) / w, dh = (hi->omega - w) / w;
+    char pl[STV__RPT_NUM], ph[STV__RPT_NUM];
+    stv__rpt_fmt_pct(pl, sizeof pl, dl);
+    stv__rpt_fmt_pct(ph, sizeof ph, dh);
+    verdict(t, "Two new resonances appear.", 1,
+            "Bounce resonances at %.5g rad/s (%s from ω) and %.5g rad/s (%s) replace the one at ω; "
+            "%s within the %g %% the thesis (ch. 2) gives.", lo->omega, pl, hi->omega, ph,
+            fabs(dl) <= SPLIT_BAND && fabs(dh) <= SPLIT_BAND ? "both" : "not both",
+            100 * SPLIT_BAND);
+}
+
+void stv__rpt_sec_conclusions(const stv_report_input *in, stv__rpt_section *sec)
+{
+    stv__rpt_table t = stv__rpt_table_new(sec->tables, "conclusions-table",
+                                  "The thesis's conclusions (ch. 4 to 7) against the computed numbers");
+    stv__rpt_table_col(&t, "the thesis says", 0);
+    stv__rpt_table_col(&t, "the numbers show", 0);
+    stv__rpt_table_col(&t, "verdict", 0);
+    conclusion_sensitivity(&t, in->study);
+    conclusion_damper(&t, in->study);
+    conclusion_absorber(&t, in->study);
+}
+
+void stv__rpt_conventions(const stv_study *s, stv_tval *list)
+{
+    const stv_config *c = &s->cfg;
+    const int L = c->perturbation.levels;
+    stv__rpt_para(list, "", "Coordinates ISO 8855: z up, bounce y positive up, pitch θ positive nose-down; "
+              "suspension deflections front y − a θ, rear y + b θ, with a, b > 0 distances from the CG.");
+    stv__rpt_para(list, "", "The thesis prints the off-diagonal as −a kF − b kR: that holds with a, b as "
+              "signed coordinates; with distances it is the form above, −a kF + b kR (and likewise for C).");
+    stv__rpt_para(list, "", "Poles from the first-order form A = [[0, I], [−M⁻¹K, −M⁻¹C]]. The thesis's "
+              "eig([[0,I],[K,0]], [[I,0],[C,M]]) is not a valid first-order form (it gives real poles "
+              "for this system); the poles it prints match the correct form.");
+    stv__rpt_para(list, "", "Poles sorted by |s|, then positive imaginary part first; mode k is the k-th pole "
+              "with Im s > 0. An over-damped mode has none: its per-mode results are shown as —, not invented.");
+    stv__rpt_para(list, "", "Perturbation levels: %d in equal steps, the nominal included: m × 1 to × %g "
+              "(I scaled alike), kF × 1 to × %g, cF × 1 to × %g, kA × %g to × %g of tuned, μ = %g to %g (%s).",
+              L, 1 + c->perturbation.mass, 1 + c->perturbation.front_stiffness,
+              1 + c->perturbation.front_damping, c->perturbation.absorber_stiffness_min,
+              c->perturbation.absorber_stiffness_max, c->perturbation.absorber_mass_ratio_min,
+              c->perturbation.absorber_mass_ratio_max,
+              c->perturbation.absorber_retune ? "kA re-tuned to mA ω²" : "kA held");
+    stv__rpt_para(list, "", "Phase φ so that x = |X| sin(ωt + φ), φ = atan2(p, q), in degrees, starting in "
+              "(−180°, 180°] at the first grid point and unwrapped from there.");
+    stv__rpt_para(list, "", "The absorber starts unstretched and at rest: xA(0) = y0 − e θ0.");
+    stv__rpt_para(list, "", "Figures 40 and 41 sweep kF and m over 0.5–1.5 × nominal; in the m sweep the "
+              "pitch inertia I is held fixed (unlike the perturbation study, where it scales with m).");
+    stv__rpt_para(list, "", "Uncertainty u_i = %g %% of every parameter, a and b included; u_R = ±√Σ(θ_i u_i)². "
+              "θ_i analytic (eigenvalue derivatives), checked against central differences (both shown).",
+              100 * c->sensitivity.uncertainty);
+    stv__rpt_para(list, "", "Forcing F0 = %g N, vertical, at the CG. Excitation frequency ω = %.5g rad/s (%s).",
+              c->excitation.force, s->omega,
+              !c->excitation.frequency_auto ? "set in the study file"
+              : s->omega_fallback ? "fallback: the first undamped natural frequency is not positive"
+                                  : "the first undamped natural frequency");
+    stv__rpt_para(list, "", "The thesis check compares shape ratios by the mode-shape direction atan(r) in "
+              "rad: the printed ratios come from unrounded matrices, which the one-decimal printed "
+              "matrices miss by about 1e-3 relative (see src/study/thesis_check.c).");
+    stv__rpt_para(list, "", "Frequency axis 0 to %.4g %s; peaks refined to 1e-6 relative in frequency. "
+              "Table amplitudes in mm (bounce, absorber) and mrad (pitch).",
+              stv__rpt_freq(s, s->wmax), stv__rpt_freq_unit(s));
+}
+
+static void flag_warnings(stv_tval *list, const char *what, unsigned flags)
+{
+    if (flags & STV_MODAL_UNSTABLE)
+        stv__rpt_para(list, "", "%s is unstable: a pole has Re s > 0; the steady state and the peaks do not describe it.", what);
+    if (flags & STV_MODAL_RIGID)
+        stv__rpt_para(list, "", "%s has a rigid-body mode (a zero pole, e.g. a zero spring): the response at ω = 0 is unbounded.", what);
+    if (flags & STV_MODAL_OVERDAMPED)
+        stv__rpt_para(list, "", "%s is over-damped in at least one mode (a real pole): that mode has no natural frequency and its results are shown as —.", what);
+    if (flags & STV_MODAL_UNDAMPED)
+        stv__rpt_para(list, "", "%s is undamped in at least one mode (a pole on the imaginary axis): its resonance peak is unbounded.", what);
+    if (flags & STV_MODAL_REPEATED)
+        stv__rpt_para(list, "", "%s has repeated poles: the time response was integrated numerically.", what);
+}
+
+void stv__rpt_warnings(const stv_study *s, stv_tval *list)
+{
+    flag_warnings(list, "The vehicle", s->modal.flags);
+    if (s->model_abs.n == 3) flag_warnings(list, "The vehicle with absorber", s->modal_abs.flags);
+    /* Sweep levels: one line per sweep, not per level. */
+    for (int k = 0; k < STV_NSWEEPS; k++) {
+        unsigned f = 0;
+        for (int i = 0; i < s->sweep[k].nlevels; i++) f |= s->sweep[k].level[i].modal.flags;
+        f &= STV_MODAL_UNSTABLE | STV_MODAL_RIGID | STV_MODAL_OVERDAMPED | STV_MODAL_UNDAMPED;
+        if (f) {
+            char what[96];
+            snprintf(what, sizeof what, "A level of the %s sweep", s->sweep[k].key);
+            flag_warnings(list, what, f);
+        }
+    }
+    if (s->omega_fallback)
+        stv__rpt_para(list, "", "The first undamped natural frequency is not positive: the excitation "
+                  "frequency fell back to %.5g rad/s.", s->omega);
+}
