@@ -125,7 +125,9 @@ int stv__fig_frf_nominal(stv__figctx *c)
     double *x = freq_axis(s, f);
     if (!x) return stv_error_set(c->err, STV_ERR_NOMEM, "out of memory");
     const double *y = phase ? f->phase_deg[j] : f->amp[j];
-    stv_fig_line(ax, x, y, f->points, &(stv_line_desc){ .color = ci->color, .width = 2.0f });
+    /* Labelled like a family's single level; the panel shows no legend. */
+    stv_fig_line(ax, x, y, f->points,
+                 &(stv_line_desc){ .label = "nominal", .color = ci->color, .width = 2.0f });
     int unb = mark_unbounded(s, ax, f, j);
     if (phase) {
         /* Resonances as faint lines, so phase and amplitude figures read together. */
