@@ -33,10 +33,14 @@ typedef struct stv_renderer stv_renderer;
 typedef struct stv_render_options {
     const char *font;      /* fontconfig pattern or .ttf path; default
                               "DejaVu Sans" */
-    int samples;           /* multisample count 1..GL_MAX_SAMPLES; default 4
-                              (strokes are antialiased geometrically too) */
-    int png_level;         /* zlib level 1..9; default 4 (measured: about as
-                              small as 9 here at a fraction of the time) */
+    int samples;           /* multisample count 1..GL_MAX_SAMPLES; default 1:
+                              strokes, markers and bars are antialiased
+                              geometrically (1 px alpha fringe), so MSAA
+                              only smooths the edges of filled areas and
+                              costs ~30 ms per 1600x1000 figure on llvmpipe */
+    int png_level;         /* zlib level 1..9; default 6. The encoder uses
+                              zlib's RLE strategy and the UP filter (5x
+                              faster than libpng's defaults, 4% larger) */
     int max_width, max_height; /* largest figure accepted; default 8192 */
 } stv_render_options;
 

@@ -285,29 +285,54 @@ static double seg_in_box(double x0, double y0, double x1, double y1, stv_rect b)
     return (t1 - t0) * hypot(dx, dy);
 }
 
-/* How much data the box would hide: curve length inside, markers, bars. */
-static double badness(const stv_axes *ax, const stv_axes_layout *al, stv_rect b, float fs)
+/* Pixel coordinates of every series point of an axes, computed once per
+ * legend placement (10 candidate boxes are scored against them). */
+typedef struct px_cache {
+    double *x, *y, *ylo;   /* per point, all series concatenated */
+    size_t n;
+} px_cache;
+
+static int cache_px(const stv_axes *ax, const stv_axes_layout *al, px_cache *pc)
 {
-    double bad = 0;
+    size_t n = 0;
+    for (size_t i = 0; i < ax->n_series; i++) n += ax->series[i].n;
+    pc->n = n;
+    pc->x = n ? malloc(3 * n * sizeof *pc->x) : NULL;
+    if (n && !pc->x) return 0;
+    pc->y = pc->x + n;
+    pc->ylo = pc->y + n;
+    size_t k = 0;
     for (size_t i = 0; i < ax->n_series; i++) {
         const stv__series *s = &ax->series[i];
         char yw = s->y2 ? '2' : 'y';
+        double base = stv_axis_to_px(al, yw, s->kind == STV__STEM ? s->baseline : 0);
+        for (size_t j = 0; j < s->n; j++, k++) {
+            pc->x[k] = stv_axis_to_px(al, 'x', s->kind == STV__BARS ? (double)j : s->x[j]);
+            pc->y[k] = stv_axis_to_px(al, yw, s->y[j]);
+            pc->ylo[k] = s->kind == STV__FILL && s->y_lo ? stv_axis_to_px(al, yw, s->y_lo[j]) : base;
+        }
+    }
+    return 1;
+}
+
+/* How much data the box would hide: curve length inside, markers, bars. */
+static double badness(const stv_axes *ax, const stv_axes_layout *al, const px_cache *pc, stv_rect b, float fs)
+{
+    double bad = 0;
+    size_t k0 = 0;
+    for (size_t i = 0; i < ax->n_series; k0 += ax->series[i].n, i++) {
+        const stv__series *s = &ax->series[i];
         if (s->kind == STV__HLINE || s->kind == STV__VLINE) continue;
         double px0 = NAN, py0 = NAN;
         for (size_t k = 0; k < s->n; k++) {
-            double yv = s->y[k], xv = s->kind == STV__BARS ? (double)k : s->x[k];
-            double px = stv_axis_to_px(al, 'x', xv), py = stv_axis_to_px(al, yw, yv);
+            double px = pc->x[k0 + k], py = pc->y[k0 + k];
             if (!isfinite(px) || !isfinite(py)) { px0 = NAN; continue; }
             if (s->kind == STV__LINE && s->dash != STV_DASH_NONE && isfinite(px0))
                 bad += seg_in_box(px0, py0, px, py, b);
-            if (s->kind == STV__FILL && isfinite(px0)) {
-                double pyl = stv_axis_to_px(al, yw, s->y_lo ? s->y_lo[k] : 0);
-                bad += 0.3 * seg_in_box(px, py, px, pyl, b) * (fabs(px - px0) / fs);
-            }
-            if (s->kind == STV__BARS || s->kind == STV__STEM) {
-                double p0 = stv_axis_to_px(al, yw, s->kind == STV__BARS ? 0 : s->baseline);
-                bad += 2 * seg_in_box(px, py, px, p0, b);
-            }
+            if (s->kind == STV__FILL && isfinite(px0))
+                bad += 0.3 * seg_in_box(px, py, px, pc->ylo[k0 + k], b) * (fabs(px - px0) / fs);
+            if (s->kind == STV__BARS || s->kind == STV__STEM)
+                bad += 2 * seg_in_box(px, py, px, pc->ylo[k0 + k], b);
             if ((s->kind == STV__SCATTER || s->kind == STV__STEM || s->marker) && px >= b.x &&
                 px <= b.x + b.w && py >= b.y && py <= b.y + b.h)
                 bad += 3 * fs;
@@ -331,6 +356,9 @@ static double badness(const stv_axes *ax, const stv_axes_layout *al, stv_rect b,
     return bad;
 }
 
+/* The least-bad of the 10 candidate spots (k), and its badness. */
+static double best_spot(const stv_axes *ax, const stv_axes_layout *al, float w, float h, float fs, int *bk);
+
 static stv_rect legend_at(stv_legend_pos pos, int cand, stv_rect p, float w, float h, float gap)
 {
     /* cand: matplotlib's 'best' order: UR, UL, LL, LR, R, CL, CR, LC, UC, C */
@@ -347,6 +375,20 @@ static stv_rect legend_at(stv_legend_pos pos, int cand, stv_rect p, float w, flo
     float X = xs[cand] == 0 ? l : xs[cand] == 1 ? cx : r;
     float Y = ys[cand] == 0 ? t : ys[cand] == 1 ? cy : bt;
     return rect(X, Y, w, h);
+}
+
+static double best_spot(const stv_axes *ax, const stv_axes_layout *al, float w, float h, float fs, int *bk)
+{
+    px_cache pc = { 0 };
+    double best = INFINITY;
+    *bk = 0;
+    if (!cache_px(ax, al, &pc)) return 0; /* out of memory: upper right */
+    for (int k = 0; k < 10; k++) {
+        double bad = badness(ax, al, &pc, legend_at(STV_LEGEND_BEST, k, al->plot, w, h, fs * 0.5f), fs);
+        if (bad < best - 1e-9) { best = bad; *bk = k; }
+    }
+    free(pc.x);
+    return best;
 }
 
 /* ---------------------------------------------------------------- main */
@@ -583,12 +625,8 @@ int stv__layout(const stv_figure *f, stv__font *font, stv_figure_layout **out, s
                 if (!p->n_legend || p->ax->legend != STV_LEGEND_BEST || p->legend != STV_LEGEND_BEST) continue;
                 stv_axes_layout *al = p->al;
                 set_axis_px(al, &al->x, 'x');
-                double best = INFINITY;
-                for (int k = 0; k < 10; k++) {
-                    stv_rect b = legend_at(STV_LEGEND_BEST, k, al->plot, p->lm.w, p->lm.h, fs * 0.5f);
-                    double bad = badness(p->ax, al, b, fs);
-                    if (bad < best - 1e-9) best = bad;
-                }
+                int bk;
+                double best = best_spot(p->ax, al, p->lm.w, p->lm.h, fs, &bk);
                 /* every spot hides a curve: move it out of the way */
                 if (best > 0.5 * (p->lm.w + p->lm.h) ||
                     p->lm.w > al->plot.w * 0.6f || p->lm.h > al->plot.h * 0.7f) {
@@ -632,13 +670,8 @@ int stv__layout(const stv_figure *f, stv__font *font, stv_figure_layout **out, s
             } else if (p->legend == STV_LEGEND_OUTSIDE_BOTTOM) {
                 al->legend_box = rect(al->plot.x + (al->plot.w - w) * 0.5f, al->plot.y + al->plot.h + p->db - h, w, h);
             } else if (p->legend == STV_LEGEND_BEST) {
-                double best = INFINITY;
-                int bk = 0;
-                for (int k = 0; k < 10; k++) {
-                    stv_rect b = legend_at(STV_LEGEND_BEST, k, al->plot, w, h, fs * 0.5f);
-                    double bad = badness(ax, al, b, fs);
-                    if (bad < best - 1e-9) { best = bad; bk = k; }
-                }
+                int bk;
+                best_spot(ax, al, w, h, fs, &bk);
                 al->legend_box = legend_at(STV_LEGEND_BEST, bk, al->plot, w, h, fs * 0.5f);
             } else {
                 al->legend_box = legend_at(p->legend, 0, al->plot, w, h, fs * 0.5f);

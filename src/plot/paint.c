@@ -154,12 +154,14 @@ typedef struct path {
     float *xy;
     size_t n, cap;
     int failed;
+    int pending;           /* a candidate point (bx, by) is held back */
+    double bx, by;
+    double ux, uy;         /* direction of the run from the last kept point */
 } path;
 
-static void path_push(path *p, double x, double y)
+static void path_emit(path *p, double x, double y)
 {
     if (p->failed) return;
-    if (p->n && fabs(p->xy[2 * p->n - 2] - x) < 0.2 && fabs(p->xy[2 * p->n - 1] - y) < 0.2) return;
     if (p->n + 1 > p->cap) {
         size_t cap = p->cap ? p->cap * 2 : 256;
         float *q = realloc(p->xy, cap * 2 * sizeof *q);
@@ -170,6 +172,40 @@ static void path_push(path *p, double x, double y)
     p->xy[2 * p->n] = (float)x;
     p->xy[2 * p->n + 1] = (float)y;
     p->n++;
+}
+
+/* Adds a point, dropping points that stay within 0.1 px of the straight
+ * run from the last kept point (as matplotlib's path simplification):
+ * 2000 points over 1400 px become a few hundred, the drawing is the same. */
+static void path_push(path *p, double x, double y)
+{
+    if (p->n == 0) { path_emit(p, x, y); p->pending = 0; return; }
+    double ax = p->xy[2 * p->n - 2], ay = p->xy[2 * p->n - 1];
+    if (!p->pending) {
+        double l = hypot(x - ax, y - ay);
+        if (l < 0.05) return;
+        p->bx = x; p->by = y; p->pending = 1;
+        p->ux = (x - ax) / l; p->uy = (y - ay) / l;
+        return;
+    }
+    /* every dropped point must lie within 0.1 px of the run's first
+     * direction, and the run must keep going forward */
+    double ex = x - ax, ey = y - ay;
+    double cross = p->ux * ey - p->uy * ex, along = p->ux * ex + p->uy * ey;
+    double blong = p->ux * (p->bx - ax) + p->uy * (p->by - ay);
+    if (fabs(cross) <= 0.1 && along >= blong) { p->bx = x; p->by = y; return; }
+    path_emit(p, p->bx, p->by);
+    double l = hypot(x - p->bx, y - p->by);
+    if (l < 1e-9) { p->pending = 0; return; }
+    p->ux = (x - p->bx) / l; p->uy = (y - p->by) / l;
+    p->bx = x; p->by = y;
+}
+
+/* Ends the run: the held-back point is emitted. */
+static void path_finish(path *p)
+{
+    if (p->pending) path_emit(p, p->bx, p->by);
+    p->pending = 0;
 }
 
 /* Liang-Barsky in doubles: clips (x0,y0)-(x1,y1) to r; 0 if outside.
@@ -218,6 +254,7 @@ static void stroke_data(pctx *c, const stv_axes_layout *al, const double *x, con
             py = stv_axis_to_px(al, yw, y[i]);
         }
         if (!isfinite(px) || !isfinite(py)) {
+            path_finish(&p);
             if (p.n >= 2) stv__stroke(c->g, p.xy, p.n, width, col, nd ? pat : NULL, nd, 0);
             p.n = 0;
             px0 = NAN;
@@ -226,18 +263,21 @@ static void stroke_data(pctx *c, const stv_axes_layout *al, const double *x, con
         if (isfinite(px0)) {
             double ax = px0, ay = py0, bx = px, by = py;
             if (!clip_seg(&ax, &ay, &bx, &by, r)) {
-                if (p.n >= 2) stv__stroke(c->g, p.xy, p.n, width, col, nd ? pat : NULL, nd, 0);
+                path_finish(&p);
+            if (p.n >= 2) stv__stroke(c->g, p.xy, p.n, width, col, nd ? pat : NULL, nd, 0);
                 p.n = 0;
             } else {
                 int entered = ax != px0 || ay != py0;
                 if (entered || p.n == 0) {
-                    if (p.n >= 2) stv__stroke(c->g, p.xy, p.n, width, col, nd ? pat : NULL, nd, 0);
+                    path_finish(&p);
+            if (p.n >= 2) stv__stroke(c->g, p.xy, p.n, width, col, nd ? pat : NULL, nd, 0);
                     p.n = 0;
                     path_push(&p, ax, ay);
                 }
                 path_push(&p, bx, by);
                 if (bx != px || by != py) { /* left the area */
-                    if (p.n >= 2) stv__stroke(c->g, p.xy, p.n, width, col, nd ? pat : NULL, nd, 0);
+                    path_finish(&p);
+            if (p.n >= 2) stv__stroke(c->g, p.xy, p.n, width, col, nd ? pat : NULL, nd, 0);
                     p.n = 0;
                 }
             }

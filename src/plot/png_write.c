@@ -1,6 +1,7 @@
 /* png_write.c: PNG encoding with text chunks and no timestamp; the only
  * place that uses libpng's setjmp error handling. */
 #include <png.h>
+#include <zlib.h>
 #include <setjmp.h>
 #include <stdio.h>
 #include <string.h>
@@ -58,11 +59,14 @@ int stv__png_write(const stv__png_desc *d, void *fp, stv_buf *buf, stv_error *er
     png_set_write_fn(png, &s, sink_write, sink_flush);
     png_set_IHDR(png, info, (png_uint_32)d->width, (png_uint_32)d->height, 8, PNG_COLOR_TYPE_RGB,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-    /* Measured on typical figures (mostly flat background): SUB|UP at level
-     * 4 is within a few % of the default (all filters, level 6) in size and
-     * several times faster. */
+    /* Measured on a 1600x1000 figure (bench_render, one core): zlib's RLE
+     * strategy with the UP filter takes ~9 ms for 152 kB, against ~45 ms
+     * for 147 kB with libpng's defaults (all filters, level 6) and 20-30 ms
+     * for levels 1-3 with other filters. Figures are long runs of flat
+     * colour, which is exactly what RLE plus UP catches. */
     png_set_compression_level(png, d->level);
-    png_set_filter(png, 0, PNG_FILTER_SUB | PNG_FILTER_UP);
+    png_set_compression_strategy(png, Z_RLE);
+    png_set_filter(png, 0, PNG_FILTER_UP);
     png_text text[3];
     int nt = 0;
     const char *keys[3] = { "Title", "Software", "Source" };

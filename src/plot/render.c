@@ -132,8 +132,8 @@ int stv_renderer_open(stv_renderer **out, const stv_render_options *opt, stv_err
     stv_renderer *r = calloc(1, sizeof *r);
     if (!r) return stv_error_set(err, STV_ERR_NOMEM, "render: out of memory");
     r->be = &stv__gl_backend_default;
-    r->samples = opt->samples > 0 ? opt->samples : 4;
-    r->level = opt->png_level >= 1 && opt->png_level <= 9 ? opt->png_level : 4;
+    r->samples = opt->samples > 0 ? opt->samples : 1;
+    r->level = opt->png_level >= 1 && opt->png_level <= 9 ? opt->png_level : 6;
     r->max_w = opt->max_width > 0 ? opt->max_width : 8192;
     r->max_h = opt->max_height > 0 ? opt->max_height : 8192;
     int rc = stv__font_open(&r->font, opt->font, err);
