@@ -1,10 +1,40 @@
-/* cmd_report.c: placeholder until the figure builders and the HTML report land. */
+/* cmd_report.c: `stv report`: the whole study into an output folder. */
 #include <stdio.h>
+#include <unistd.h>
 
 #include "cli/commands.h"
+#include "stv/report.h"
 
 int stv_cmd_report(int argc, char **argv)
 {
-    fprintf(stderr, "stv report: not built yet\n");
-    return 1;
+    stv_cli_opts o;
+    stv_config cfg;
+    int rc = stv_cli_parse(argc, argv, "cojseqb", &o);
+    if (rc || (rc = stv_cli_config(&o, &cfg))) return rc;
+    stv_report_options opt = {
+        .outdir = o.outdir ? o.outdir : "out",
+        .jobs = o.jobs,
+        .width = o.width,
+        .height = o.height,
+        .embed = o.embed,
+        .progress = !o.quiet && isatty(STDERR_FILENO),
+        .baseline = o.baseline,
+    };
+    stv_report_stats st;
+    stv_error err = {0};
+    rc = stv_report_run(&cfg, &opt, &st, &err);
+    if (rc) {
+        fprintf(stderr, "stv report: %s\n", err.msg);
+        fprintf(stderr, "stv report: %s left as it was\n", opt.outdir);
+        return rc == STV_ERR_INPUT ? 2 : 1;
+    }
+    if (!o.quiet)
+        fprintf(stderr, "stv report: %d figures, %s/report.html (%.0f ms)\n", st.figures,
+                opt.outdir, st.total_ms);
+    if (st.drift_beyond) {
+        fprintf(stderr, "stv report: DRIFT: %d numbers moved beyond the tolerance %g against %s\n",
+                st.drift_beyond, cfg.report.drift_tolerance, o.baseline);
+        return 1;
+    }
+    return 0;
 }

@@ -20,7 +20,12 @@ int stv_cli_parse(int argc, char **argv, const char *allowed, stv_cli_opts *o)
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
         char opt = 0;
-        if (!strcmp(a, "-c") || !strcmp(a, "--config")) opt = 'c';
+        int attached = 0; /* -j2 as well as -j 2 */
+        if (!strncmp(a, "-j", 2) && a[2] >= '0' && a[2] <= '9') {
+            opt = 'j';
+            val = a + 2;
+            attached = 1;
+        } else if (!strcmp(a, "-c") || !strcmp(a, "--config")) opt = 'c';
         else if (!strcmp(a, "-o") || !strcmp(a, "--output")) opt = 'o';
         else if (!strcmp(a, "-j") || !strcmp(a, "--jobs")) opt = 'j';
         else if (!strcmp(a, "--size")) opt = 's';
@@ -31,7 +36,7 @@ int stv_cli_parse(int argc, char **argv, const char *allowed, stv_cli_opts *o)
             fprintf(stderr, "stv %s: unknown option '%s' (try stv --help)\n", argv[0], a);
             return 2;
         }
-        if (strchr("cojsb", opt)) {
+        if (strchr("cojsb", opt) && !attached) {
             if (!val) {
                 fprintf(stderr, "stv %s: option '%s' needs a value\n", argv[0], a);
                 return 2;
