@@ -197,7 +197,7 @@ static void report_should_render_a_drift_table(void)
     CHECK_HAS(page, "<table id=\"drift-table\"");
     CHECK_HAS(page, "poles[0][1]");
     CHECK_HAS(page, "sensitivity.&lt;b&gt;");
-    CHECK_HAS(page, "<tr class=\"beyond\">");
+    CHECK_HAS(page, "<tr class=\"row-beyond\">");
     CHECK_HAS(page, "✗ beyond tolerance");
     CHECK_HAS(page, "412 numbers compared against old/results.json, 2 moved, 1 beyond");
     CHECK_HASNT(thesis_page, "id=\"drift\"");

@@ -36,7 +36,7 @@ static void verdict(stv__rpt_table *t, const char *claim, int holds, const char 
     va_start(ap, fmt);
     vsnprintf(shown, sizeof shown, fmt, ap);
     va_end(ap);
-    stv_tval *r = stv__rpt_table_row(t, holds ? "" : "fail");
+    stv_tval *r = stv__rpt_table_row(t, "");
     stv__rpt_cell_head(r, claim);
     stv__rpt_cell(r, shown);
     stv__rpt_cell_cls(r, holds ? "✓ holds" : "✗ does not hold", holds ? "pass" : "fail");
@@ -95,8 +95,13 @@ static void conclusion_sensitivity(stv__rpt_table *t, const stv_study *s)
                  short_name(of[0]), a, short_name(of[STV_NPARAMS - 1]), b);
     }
     const int holds = se->nresults > 0 && is_mass(order[0]) && is_damping(order[STV_NPARAMS - 1]);
+    char most[STV__RPT_NUM], least[STV__RPT_NUM];
+    stv__rpt_fmt_num(most, sizeof most, mx[order[0]], 3);
+    stv__rpt_fmt_num(least, sizeof least, mx[order[STV_NPARAMS - 1]], 3);
     verdict(t, "The system is most sensitive to mass (and inertia), least to damping.", holds,
-            "Parameters ranked by max |S_i| over the %d results: %s.%s", se->nresults, rank, freq);
+            "Most sensitive to %s (max |S_i| = %s), least to %s (%s). Ranking by max |S_i| over "
+            "the %d results: %s.%s", short_name(order[0]), most,
+            short_name(order[STV_NPARAMS - 1]), least, se->nresults, rank, freq);
 }
 
 /* Conclusion 2: the front damper sweep against the nominal curves. */
@@ -114,7 +119,7 @@ static void conclusion_damper(stv__rpt_table *t, const stv_study *s)
     char f[STV__RPT_NUM], a[STV__RPT_NUM], x[STV__RPT_NUM];
     stv__rpt_fmt_pct(f, sizeof f, df);
     stv__rpt_fmt_pct(a, sizeof a, da);
-    stv__rpt_fmt_num(x, sizeof x, top, 3);
+    stv__rpt_fmt_val(x, sizeof x, top, 3);
     verdict(t, "Damper changes barely move the resonance frequencies.", df < BARELY_FREQ,
             "cF × 1 to × %s moves the highest bounce and pitch peaks by at most %s in frequency "
             "(threshold %g %%).", x, f + (f[0] == '+'), 100 * BARELY_FREQ);

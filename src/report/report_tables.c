@@ -48,6 +48,16 @@ void stv__rpt_fmt_num(char *buf, size_t n, double x, int sig)
     snprintf(buf, n, "%s×10%s", e, sup);
 }
 
+void stv__rpt_fmt_val(char *buf, size_t n, double x, int sig)
+{
+    stv__rpt_fmt_num(buf, n, x, sig);
+    char *dot = strchr(buf, '.');
+    if (!dot || strstr(buf, "×")) return;
+    char *end = buf + strlen(buf);
+    while (end > dot + 1 && end[-1] == '0') *--end = '\0';
+    if (end == dot + 1) *dot = '\0';
+}
+
 void stv__rpt_fmt_pct(char *buf, size_t n, double fraction)
 {
     char v[STV__RPT_NUM];
@@ -136,6 +146,13 @@ void stv__rpt_cell_num(stv_tval *cells, double x, int sig)
     cell(cells, b, "num", 0);
 }
 
+void stv__rpt_cell_val(stv_tval *cells, double x, int sig)
+{
+    char b[STV__RPT_NUM];
+    stv__rpt_fmt_val(b, sizeof b, x, sig);
+    cell(cells, b, "num", 0);
+}
+
 void stv__rpt_cell_pct(stv_tval *cells, double fraction)
 {
     char b[STV__RPT_NUM];
@@ -204,7 +221,7 @@ static void parameters_table(const stv_study *s, stv_tval *tables)
         double x = stv_param_get(&s->cfg.vehicle, (stv_param)p);
         stv_tval *r = stv__rpt_table_row(&t, "");
         stv__rpt_cell_head(r, param_name((stv_param)p));
-        stv__rpt_cell_num(r, x, 7);
+        stv__rpt_cell_val(r, x, 7);
         stv__rpt_cell(r, stv_param_unit((stv_param)p));
         char src[1200];
         if (built_in(s)) snprintf(src, sizeof src, "%s", thesis_origin((stv_param)p));
@@ -219,7 +236,7 @@ static void setting(stv__rpt_table *t, const char *name, double x, int sig, cons
 {
     stv_tval *r = stv__rpt_table_row(t, "");
     stv__rpt_cell_head(r, name);
-    stv__rpt_cell_num(r, x, sig);
+    stv__rpt_cell_val(r, x, sig);
     stv__rpt_cell(r, unit);
     stv__rpt_cell(r, note);
 }
@@ -252,21 +269,24 @@ static void settings_table(const stv_study *s, stv_tval *tables)
     setting(&t, "parameter uncertainty", 100 * c->sensitivity.uncertainty, 3, "%", "of every parameter");
 }
 
-/* Units of M, C, K entries: (bounce, bounce), (bounce, pitch), (pitch, pitch). */
+/* One matrix as assembled beside the thesis's printed one; units of the
+ * entries (bounce, bounce), (bounce, pitch), (pitch, pitch) in the caption. */
 static void matrix_table(stv_tval *tables, const char *name, const char *units,
                          const double (*A)[STV_MAX_DOF], const double printed[2][2])
 {
     char id[16], cap[160];
     snprintf(id, sizeof id, "matrix-%s", name);
-    snprintf(cap, sizeof cap, "%s assembled and as the thesis prints it (%s)", name, units);
+    snprintf(cap, sizeof cap, "%s [%s]", name, units);
     stv__rpt_table t = stv__rpt_table_new(tables, id, cap);
     stv_tval_set_str(t.obj, "wcls", "matrix");
-    if (name[0] == 'M') stv_tval_set_str(t.obj, "heading", "Matrices");
-    stv__rpt_table_col(&t, name, 0);
-    stv__rpt_table_col(&t, "y (assembled)", 1);
-    stv__rpt_table_col(&t, "θ (assembled)", 1);
-    stv__rpt_table_col(&t, "y (thesis)", 1);
-    stv__rpt_table_col(&t, "θ (thesis)", 1);
+    if (name[0] == 'M') {
+        stv_tval_set_str(t.obj, "heading", "Matrices: assembled, and as the thesis prints them");
+    }
+    stv__rpt_table_col(&t, "", 0);
+    stv__rpt_table_col(&t, "y", 1);
+    stv__rpt_table_col(&t, "θ", 1);
+    stv__rpt_table_col(&t, "thesis y", 1);
+    stv__rpt_table_col(&t, "thesis θ", 1);
     static const char *const rows[2] = {"y", "θ"};
     for (int i = 0; i < 2; i++) {
         stv_tval *r = stv__rpt_table_row(&t, "");
@@ -275,7 +295,7 @@ static void matrix_table(stv_tval *tables, const char *name, const char *units,
         for (int j = 0; j < 2; j++) {
             char b[32];
             snprintf(b, sizeof b, "%.1f", printed[i][j]);
-            stv__rpt_cell_numtext(r, b);
+            stv__rpt_cell_cls(r, b, "num printed");
         }
     }
 }
@@ -288,9 +308,9 @@ void stv__rpt_sec_model(const stv_report_input *in, stv__rpt_section *sec)
     static const double M[2][2] = {{570.0, 0}, {0, 2051.1}};
     static const double C[2][2] = {{117.0, 61.3}, {61.3, 602.9}};
     static const double K[2][2] = {{2763.4, 1447.6}, {1447.6, 14232.3}};
-    matrix_table(sec->tables, "M", "kg, 0, kg m²", s->model.M, M);
-    matrix_table(sec->tables, "C", "N s/m, N s/rad, N m s/rad", s->model.C, C);
-    matrix_table(sec->tables, "K", "N/m, N/rad, N m/rad", s->model.K, K);
+    matrix_table(sec->tables, "M", "kg; kg m²", s->model.M, M);
+    matrix_table(sec->tables, "C", "N s/m; N s/rad; N m s/rad", s->model.C, C);
+    matrix_table(sec->tables, "K", "N/m; N/rad; N m/rad", s->model.K, K);
 }
 
 /* ---- Modal analysis ---------------------------------------------------------- */
@@ -373,14 +393,14 @@ void stv__rpt_sec_check(const stv_report_input *in, stv__rpt_section *sec)
     stv__rpt_table_col(&t, "result", 0);
     for (int i = 0; i < c->nitems; i++) {
         const stv_check_item *it = &c->item[i];
-        stv_tval *r = stv__rpt_table_row(&t, it->pass ? "" : "fail");
+        stv_tval *r = stv__rpt_table_row(&t, it->pass ? "" : "row-fail");
         stv__rpt_cell_head(r, it->quantity);
         stv__rpt_cell(r, it->unit);
         stv__rpt_cell_numtext(r, it->printed);
         stv__rpt_cell_numtext(r, it->computed);
         stv__rpt_cell_num(r, it->deviation, 3);
         stv__rpt_cell(r, it->measure ? it->measure : "");
-        stv__rpt_cell_num(r, it->tolerance, 2);
+        stv__rpt_cell_val(r, it->tolerance, 2);
         stv__rpt_cell_cls(r, it->pass ? "✓ pass" : "✗ fail", it->pass ? "pass" : "fail");
     }
     char note[256];
@@ -393,37 +413,37 @@ void stv__rpt_sec_check(const stv_report_input *in, stv__rpt_section *sec)
 
 /* ---- Frequency and time response -------------------------------------------- */
 
+static void peak_row(stv__rpt_table *t, const stv_study *s, int j, const char *what,
+                     double omega, double amp)
+{
+    char name[64];
+    snprintf(name, sizeof name, "%s, %s", stv__rpt_coord_name(j), what);
+    stv_tval *r = stv__rpt_table_row(t, "");
+    stv__rpt_cell_head(r, name);
+    stv__rpt_cell_num(r, stv__rpt_freq(s, omega), 6);
+    stv__rpt_cell_num(r, amp * stv__rpt_amp_scale(j), 4);
+    stv__rpt_cell(r, stv__rpt_amp_unit(j));
+}
+
+/* Every resonance peak of each coordinate, then its amplitude at ω. */
 static void peaks_table(stv_tval *tables, const stv_study *s, const stv_model *m,
                         const stv_frf *f, const char *id, const char *caption)
 {
     stv__rpt_table t = stv__rpt_table_new(tables, id, caption);
     char h[64];
     stv__rpt_table_col(&t, "coordinate", 0);
-    snprintf(h, sizeof h, "peak frequency [%s]", stv__rpt_freq_unit(s));
+    snprintf(h, sizeof h, "frequency [%s]", stv__rpt_freq_unit(s));
     stv__rpt_table_col(&t, h, 1);
-    stv__rpt_table_col(&t, "peak amplitude", 1);
-    stv__rpt_table_col(&t, "amplitude at ω", 1);
+    stv__rpt_table_col(&t, "amplitude", 1);
     stv__rpt_table_col(&t, "unit", 0);
     for (int j = 0; j < f->n; j++) {
-        const double sc = stv__rpt_amp_scale(j);
-        const double at = stv_frf_amplitude(m, j, s->omega) * sc;
-        if (f->npeaks[j] == 0) {
-            stv_tval *r = stv__rpt_table_row(&t, "");
-            stv__rpt_cell_head(r, stv__rpt_coord_name(j));
-            stv__rpt_cell_numtext(r, "no peak");
-            stv__rpt_cell_num(r, NAN, 4);
-            stv__rpt_cell_num(r, at, 4);
-            stv__rpt_cell(r, stv__rpt_amp_unit(j));
-        }
         for (int k = 0; k < f->npeaks[j]; k++) {
-            const stv_peak *p = &f->peaks[j][k];
-            stv_tval *r = stv__rpt_table_row(&t, "");
-            stv__rpt_cell_head(r, stv__rpt_coord_name(j));
-            stv__rpt_cell_num(r, stv__rpt_freq(s, p->omega), 6);
-            stv__rpt_cell_num(r, p->amplitude * sc, 4);
-            stv__rpt_cell_num(r, at, 4);
-            stv__rpt_cell(r, stv__rpt_amp_unit(j));
+            char what[32];
+            snprintf(what, sizeof what, "peak %d", k + 1);
+            peak_row(&t, s, j, what, f->peaks[j][k].omega, f->peaks[j][k].amplitude);
         }
+        if (f->npeaks[j] == 0) peak_row(&t, s, j, "no peak", NAN, NAN);
+        peak_row(&t, s, j, "at the excitation ω", s->omega, stv_frf_amplitude(m, j, s->omega));
     }
     char note[160];
     snprintf(note, sizeof note, "Forcing %g N at the CG; ω = %.5g rad/s is the excitation frequency.",
@@ -493,8 +513,8 @@ static void sens_result_table(stv_tval *tables, const stv_sensitivity *se, int i
     stv__rpt_fmt_num(v, sizeof v, r->value, 5);
     stv__rpt_fmt_num(u, sizeof u, r->u, 3);
     snprintf(id, sizeof id, "sens-%s", r->key);
-    snprintf(cap, sizeof cap, "%s = %s ± %s %s (u_R), parameters ranked by |S_i|", r->name, v, u,
-             r->unit);
+    snprintf(cap, sizeof cap, "%s = %s ± %s%s%s (u_R), parameters ranked by |S_i|", r->name, v, u,
+             r->unit[0] ? " " : "", r->unit);
     stv__rpt_table t = stv__rpt_table_new(tables, id, cap);
     stv_tval_set_str(t.obj, "heading", heading);
     stv__rpt_table_col(&t, "parameter x_i", 0);
@@ -510,7 +530,7 @@ static void sens_result_table(stv_tval *tables, const stv_sensitivity *se, int i
     for (int k = 0; k < STV_NPARAMS; k++) {
         const int p = order[k];
         char unit[48];
-        snprintf(unit, sizeof unit, "%s per %s", r->unit[0] ? r->unit : "1",
+        snprintf(unit, sizeof unit, "%s%sper %s", r->unit, r->unit[0] ? " " : "",
                  stv_param_unit((stv_param)p));
         stv_tval *row = stv__rpt_table_row(&t, "");
         stv__rpt_cell_head(row, param_name((stv_param)p));
@@ -568,7 +588,7 @@ void stv__rpt_sec_drift(const stv_report_input *in, stv__rpt_section *sec)
     stv__rpt_table_col(&t, "status", 0);
     for (int i = 0; i < d->nrows; i++) {
         const stv_drift_row *row = &d->rows[i];
-        stv_tval *r = stv__rpt_table_row(&t, row->beyond ? "beyond" : "");
+        stv_tval *r = stv__rpt_table_row(&t, row->beyond ? "row-beyond" : "");
         stv__rpt_cell_head(r, row->key);
         stv__rpt_cell_num(r, row->baseline, 10);
         stv__rpt_cell_num(r, row->current, 10);

@@ -13,6 +13,9 @@
  * mode's frequency) prints "—", ±inf "∞". Buffers of STV__RPT_NUM bytes hold any. */
 #define STV__RPT_NUM 48
 void stv__rpt_fmt_num(char *buf, size_t n, double x, int sig);
+/* A given value (a parameter, a setting, a level) rather than a computed
+ * one: trailing zeros would claim a precision nobody stated. */
+void stv__rpt_fmt_val(char *buf, size_t n, double x, int sig);
 /* Signed percentage with 3 significant digits: "+12.5 %", "−0.031 %". */
 void stv__rpt_fmt_pct(char *buf, size_t n, double fraction);
 /* "−0.0889 + 2.046i" (imaginary part signed). */
@@ -52,6 +55,7 @@ void stv__rpt_cell_cls(stv_tval *cells, const char *text, const char *cls);
 void stv__rpt_cell_head(stv_tval *cells, const char *text);        /* <th scope="row"> */
 void stv__rpt_cell_num(stv_tval *cells, double x, int sig);        /* number, right */
 void stv__rpt_cell_pct(stv_tval *cells, double fraction);
+void stv__rpt_cell_val(stv_tval *cells, double x, int sig);     /* given value: zeros trimmed */
 void stv__rpt_cell_numtext(stv_tval *cells, const char *text);     /* preformatted number */
 
 /* A paragraph list item: {text, cls}. */

@@ -85,7 +85,7 @@ static stv_tval *level_row(stv__rpt_table *t, const stv_sweep *sw, const stv_mod
     const int nom = same_model(&lv->model, nominal);
     stv_tval *r = stv__rpt_table_row(t, nom ? "nominal" : "");
     char b[STV__RPT_NUM + 32], v[STV__RPT_NUM];
-    stv__rpt_fmt_num(v, sizeof v, lv->factor, 4);
+    stv__rpt_fmt_val(v, sizeof v, lv->factor, 4);
     if (sw->kind == STV_SWEEP_ABSORBER_MASS) snprintf(b, sizeof b, "μ = %s%s", v, nom ? " (nominal)" : "");
     else snprintf(b, sizeof b, "× %s%s", v, nom ? " (nominal)" : "");
     stv__rpt_cell_head(r, b);
@@ -197,8 +197,8 @@ static void effect_row(stv__rpt_table *t, const char *name, double without, doub
 {
     stv_tval *r = stv__rpt_table_row(t, "");
     stv__rpt_cell_head(r, name);
-    stv__rpt_cell_num(r, without, sig);
-    stv__rpt_cell_num(r, with, sig);
+    stv__rpt_cell_val(r, without, sig);
+    stv__rpt_cell_val(r, with, sig);
     stv__rpt_cell(r, unit);
 }
 
@@ -211,7 +211,7 @@ static void absorber_effect_table(stv_tval *tables, const stv_study *s)
     stv__rpt_table_col(&t, "with absorber", 1);
     stv__rpt_table_col(&t, "unit", 0);
     const double w = s->omega;
-    effect_row(&t, "absorber mass mA = μ m", NAN, s->absorber.mass, 5, "kg");
+    effect_row(&t, "absorber mass mA = μ m", NAN, s->absorber.mass, 6, "kg");
     effect_row(&t, "absorber spring kA", NAN, s->absorber.stiffness, 5, "N/m");
     effect_row(&t, "absorber damper cA", NAN, s->absorber.damping, 4, "N s/m");
     effect_row(&t, "absorber position e", NAN, s->absorber.position, 4, "m");
