@@ -268,7 +268,10 @@ void stv__level_label(const stv_study *s, const stv_sweep *sw, int i, char *buf,
         return;
     }
     stv__fmt_value(v, sizeof v, lv->value);
-    snprintf(buf, size, "%s = %s %s (×%g)%s", sw->symbol, v, sw->unit, lv->factor, nominal);
+    if (*nominal)
+        snprintf(buf, size, "%s = %s %s%s", sw->symbol, v, sw->unit, nominal);
+    else
+        snprintf(buf, size, "%s = %s %s (×%g)", sw->symbol, v, sw->unit, lv->factor);
 }
 
 void stv__level_csv_label(const stv_sweep *sw, int i, char *buf, size_t size)

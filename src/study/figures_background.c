@@ -132,21 +132,22 @@ int stv__fig_absorber_resonance(stv__figctx *c)
     for (int k = 0; k < NCURVES; k++) stv_tmd_curve(cv[k].mu, cv[k].f, cv[k].zeta, g, NG, amp[k]);
 
     char title[200], names[NCURVES][96];
-    snprintf(title, sizeof title, "single-mass primary, absorber mass ratio μ = %g%s; dampers tuned to f = 1/(1+μ) = %.3f",
+    snprintf(title, sizeof title, "single-mass primary, mass ratio μ = %g%s; dampers tuned to f = 1/(1+μ) = %.3f",
              mu, sub ? " (none configured: shown for 0.1)" : "", fopt);
     snprintf(names[0], sizeof names[0], "no absorber");
-    snprintf(names[1], sizeof names[1], "undamped absorber, f = 1 (thesis)");
+    snprintf(names[1], sizeof names[1], "undamped absorber f = 1 (thesis)");
     snprintf(names[2], sizeof names[2], "damper ζ = 0.05");
     snprintf(names[3], sizeof names[3], "damper ζ = %.3f (Den Hartog optimum)", zopt);
     snprintf(names[4], sizeof names[4], "damper ζ = 0.4");
-    snprintf(names[5], sizeof names[5], "damper ζ → ∞ (locked to the primary)");
+    snprintf(names[5], sizeof names[5], "damper ζ → ∞ (locked)");
     stv_axes *ax = stv_fig_axes(
         c->fig, 0, 0,
         &(stv_axes_desc){ .title = title,
                           .x = { .label = "frequency ratio g = ω/ω_p [-]", .fixed = 1, .min = 0, .max = 2 },
                           .y = { .label = "primary amplitude ratio |X/x_{st}| [-]", .scale = STV_SCALE_LOG,
-                                 .fixed = 1, .min = 0.05, .max = 100 },
-                          .legend = STV_LEGEND_UPPER_RIGHT });
+                                 .fixed = 1, .min = 0.005, .max = 100 },
+                          /* Below the curves' flat start: the one region they leave free. */
+                          .legend = STV_LEGEND_LOWER_LEFT });
     for (int k = 0; k < NCURVES; k++) {
         stv_color col = k == 0 ? STV_RGB(0x333333)
                         : k == 1 ? STV_RED
@@ -161,11 +162,9 @@ int stv__fig_absorber_resonance(stv__figctx *c)
     const double r = sqrt(mu / (2 + mu));
     double gp[2] = { sqrt((1 - r) / (1 + mu)), sqrt((1 + r) / (1 + mu)) }, hp[2] = { peak, peak };
     char hl[96];
-    snprintf(hl, sizeof hl, "fixed points P, Q: equal peaks √(1+2/μ) = %.3g", peak);
+    snprintf(hl, sizeof hl, "fixed points: equal peaks √(1+2/μ) = %.3g", peak);
     stv_fig_scatter(ax, gp, hp, 2, &(stv_scatter_desc){ .label = hl, .color = STV_BLACK, .size = 8,
                                                         .hollow = 1, .z = 3 });
-    stv_fig_text(ax, gp[0], peak * 1.25, "P", &(stv_text_desc){ .halign = STV_ALIGN_RIGHT, .valign = STV_ALIGN_BOTTOM });
-    stv_fig_text(ax, gp[1], peak * 1.25, "Q", &(stv_text_desc){ .halign = STV_ALIGN_LEFT, .valign = STV_ALIGN_BOTTOM });
 
     stv__csv_text(c->csv, 0, "frequency ratio g [-]");
     static const char *const csv_names[NCURVES] = {
@@ -260,12 +259,11 @@ int stv__fig_schematic(stv__figctx *c)
     stv_fig_arrow(ax, 0, ycg + 0.035, 0, Y1 - 0.08, &(stv_shape_desc){ .width = 1.8f, .head = 10 });
     stv_fig_text(ax, 0.025, Y1 - 0.1, "y (up)", &(stv_text_desc){ .size = 12 });
     stv_fig_arc_arrow(ax, 0, ycg, 0.1, 60, -60, &(stv_shape_desc){ .width = 1.8f, .head = 9 });
-    stv_fig_text(ax, 0.115, ycg, "θ (nose-down positive)", &(stv_text_desc){ .size = 12 });
-    stv_fig_text(ax, 0.02, ycg + 0.5 * (Y1 - ycg), "F_0 sin ωt at the CG", &(stv_text_desc){ .size = 9, .color = STV_RGB(0x555555) });
+    stv_fig_text(ax, 0.115, ycg, "θ (nose-down +)", &(stv_text_desc){ .size = 12 });
 
     /* Driving direction above the front. */
-    stv_fig_arrow(ax, xf - 0.2, top + 0.09, xf + 0.1, top + 0.09, &(stv_shape_desc){ .width = 1.5f });
-    stv_fig_text(ax, xf - 0.22, top + 0.09, "front", &(stv_text_desc){ .halign = STV_ALIGN_RIGHT, .size = 11 });
+    stv_fig_arrow(ax, xf - 0.12, top + 0.09, xf + 0.12, top + 0.09, &(stv_shape_desc){ .width = 1.5f });
+    stv_fig_text(ax, xf - 0.14, top + 0.09, "front", &(stv_text_desc){ .halign = STV_ALIGN_RIGHT, .size = 11 });
 
     /* Dimensions a and b below the ground, from the CG to the units. */
     const double yd = -0.16;
@@ -276,9 +274,9 @@ int stv__fig_schematic(stv__figctx *c)
     stv_fig_arrow(ax, 0, yd, xf, yd, &(stv_shape_desc){ .heads = 2, .width = 1.2f });
     stv_fig_arrow(ax, xr, yd, 0, yd, &(stv_shape_desc){ .heads = 2, .width = 1.2f });
     char buf[96];
-    snprintf(buf, sizeof buf, "a = %.4g m", v->cg_to_front);
+    snprintf(buf, sizeof buf, "a = %.3f m", v->cg_to_front);
     stv_fig_text(ax, xf / 2, yd + 0.015, buf, &(stv_text_desc){ .halign = STV_ALIGN_CENTER, .valign = STV_ALIGN_BOTTOM, .size = 11 });
-    snprintf(buf, sizeof buf, "b = %.4g m", v->cg_to_rear);
+    snprintf(buf, sizeof buf, "b = %.3f m", v->cg_to_rear);
     stv_fig_text(ax, xr / 2, yd + 0.015, buf, &(stv_text_desc){ .halign = STV_ALIGN_CENTER, .valign = STV_ALIGN_BOTTOM, .size = 11 });
 
     /* The values, as a small table right of the drawing. */
@@ -296,12 +294,14 @@ int stv__fig_schematic(stv__figctx *c)
         snprintf(val[i], sizeof val[i], "%s = %s %s", rows[i].sym, num, rows[i].unit);
         stv_fig_text(ax, tx, ty - dy * (i + 0.7), val[i], &(stv_text_desc){ .size = 10 });
     }
+    snprintf(buf, sizeof buf, "force F_0 sin ωt at the CG, F_0 = %g N", s->cfg.excitation.force);
+    stv_fig_text(ax, tx, ty - dy * 8.9, buf, &(stv_text_desc){ .size = 9, .color = STV_RGB(0x555555) });
     if (s->model_abs.n == 3) {
         snprintf(buf, sizeof buf, "absorber (not drawn): m_A = %.4g kg,", s->absorber.mass);
-        stv_fig_text(ax, tx, ty - dy * 8.9, buf, &(stv_text_desc){ .size = 9, .color = STV_RGB(0x555555) });
+        stv_fig_text(ax, tx, ty - dy * 9.7, buf, &(stv_text_desc){ .size = 9, .color = STV_RGB(0x555555) });
         snprintf(buf, sizeof buf, "k_A = %.4g N/m, c_A = %.4g N s/m, e = %.3g m", s->absorber.stiffness,
                  s->absorber.damping, s->absorber.position);
-        stv_fig_text(ax, tx, ty - dy * 9.7, buf, &(stv_text_desc){ .size = 9, .color = STV_RGB(0x555555) });
+        stv_fig_text(ax, tx, ty - dy * 10.5, buf, &(stv_text_desc){ .size = 9, .color = STV_RGB(0x555555) });
     }
 
     static const char *const csv_head[8] = { "m [kg]", "I [kg m^2]", "a [m]", "b [m]", "k_F [N/m]",

@@ -68,32 +68,38 @@ static int mark_unbounded(const stv_study *s, stv_axes *ax, const stv_frf *f, in
 }
 
 /* Sets the amplitude y range from the curves in l and notes a clipped peak. */
-static void amplitude_ylim(stv_axes *ax, stv__ylimit *l, int any_unbounded)
+static double amplitude_ylim(stv_axes *ax, stv__ylimit *l, int any_unbounded)
 {
     int clipped = 0;
     double top = stv__ylimit_top(l, &clipped);
     if (!isfinite(top) || top <= 0) top = 1;
     /* Headroom above the highest point for the peak labels. */
-    stv_axes_ylim(ax, 0, top * (clipped ? 1.0 : 1.12));
+    top *= clipped ? 1.0 : 1.12;
+    stv_axes_ylim(ax, 0, top);
     if (clipped || any_unbounded)
         stv__fig_note(ax, 0.99, 0.97, STV_ALIGN_RIGHT, STV_ALIGN_TOP,
                       "unbounded peak (zero damping): curve clipped");
+    return top;
 }
 
 /* Peak marker and "2.048 rad/s, 0.00322 m" label; side < 0 puts the label
  * left of the marker. */
 static void label_peak(const stv_study *s, stv_axes *ax, const stv_peak *p, const char *unit,
-                       int side)
+                       int side, double dy)
 {
     const double x = p->omega * stv__freq_scale(s);
     char w[32], a[32], label[96];
     stv__fmt_value(w, sizeof w, x);
     snprintf(a, sizeof a, "%.3g", p->amplitude);
-    snprintf(label, sizeof label, "%s %s, %s %s", w, stv__freq_unit(s), a, unit);
+    /* Spaces and dy keep the text off the marker (text has no pixel offset). */
+    if (side < 0)
+        snprintf(label, sizeof label, "%s %s, %s %s  ", w, stv__freq_unit(s), a, unit);
+    else
+        snprintf(label, sizeof label, "  %s %s, %s %s", w, stv__freq_unit(s), a, unit);
     stv_fig_scatter(ax, &x, &p->amplitude, 1,
                     &(stv_scatter_desc){ .color = STV_BLACK, .marker = STV_MARKER_CIRCLE,
                                          .size = 7, .hollow = 1, .z = 5 });
-    stv_fig_text(ax, x, p->amplitude, label,
+    stv_fig_text(ax, x, p->amplitude + dy, label,
                  &(stv_text_desc){ .size = 8.5f, .halign = side < 0 ? STV_ALIGN_RIGHT : STV_ALIGN_LEFT,
                                    .valign = STV_ALIGN_BOTTOM });
 }
@@ -121,25 +127,34 @@ int stv__fig_frf_nominal(stv__figctx *c)
                           .x = { .label = stv__freq_axis_label(s), .fixed = 1, .min = 0,
                                  .max = s->wmax * stv__freq_scale(s) },
                           .y = { .label = phase ? ci->phase_label : ci->amp_label },
-                          .legend = STV_LEGEND_NONE });
+                          /* Phase: a legend explains the resonance lines. */
+                          .legend = phase ? STV_LEGEND_BEST : STV_LEGEND_NONE });
     double *x = freq_axis(s, f);
     if (!x) return stv_error_set(c->err, STV_ERR_NOMEM, "out of memory");
     const double *y = phase ? f->phase_deg[j] : f->amp[j];
-    /* Labelled like a family's single level; the panel shows no legend. */
+    /* Labelled like a family's single level (amplitude panels show no legend). */
+    char curve[96];
+    snprintf(curve, sizeof curve, "%s, nominal vehicle", phase ? ci->phase_label : ci->amp_label);
+    char *bracket = strstr(curve, " [");
+    if (bracket) memmove(bracket, bracket + strcspn(bracket, "]") + 1, strlen(bracket + strcspn(bracket, "]") + 1) + 1);
     stv_fig_line(ax, x, y, f->points,
-                 &(stv_line_desc){ .label = "nominal", .color = ci->color, .width = 2.0f });
+                 &(stv_line_desc){ .label = curve, .color = ci->color, .width = 2.0f });
     int unb = mark_unbounded(s, ax, f, j);
     if (phase) {
         /* Resonances as faint lines, so phase and amplitude figures read together. */
-        for (int p = 0; p < f->npeaks[j]; p++)
-            if (isfinite(f->peaks[j][p].amplitude))
+        char lab[64];
+        snprintf(lab, sizeof lab, "amplitude peaks of %s", ci->name);
+        for (int p = 0, first = 1; p < f->npeaks[j]; p++)
+            if (isfinite(f->peaks[j][p].amplitude)) {
                 stv_fig_vline(ax, f->peaks[j][p].omega * stv__freq_scale(s),
-                              &(stv_line_desc){ .color = STV_GRAY, .width = 0.8f,
-                                                .dash = STV_DASH_DOTTED });
+                              &(stv_line_desc){ .label = first ? lab : NULL, .color = STV_GRAY,
+                                                .width = 1.0f, .dash = STV_DASH_DOTTED });
+                first = 0;
+            }
     } else {
         stv__ylimit l = { 0 };
         stv__ylimit_add(&l, y, f->points);
-        amplitude_ylim(ax, &l, unb);
+        const double ytop = amplitude_ylim(ax, &l, unb);
         stv__ylimit_free(&l);
         int nfin = 0;
         for (int p = 0; p < f->npeaks[j]; p++) nfin += isfinite(f->peaks[j][p].amplitude) != 0;
@@ -151,7 +166,7 @@ int stv__fig_frf_nominal(stv__figctx *c)
              * it sits in the right third. */
             int side = nfin > 1 ? (k < nfin - 1 ? -1 : 1)
                                 : (pk->omega > 0.7 * s->wmax ? -1 : 1);
-            label_peak(s, ax, pk, ci->unit, side);
+            label_peak(s, ax, pk, ci->unit, side, 0.012 * ytop);
             k++;
         }
     }

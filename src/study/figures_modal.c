@@ -140,7 +140,7 @@ static void guide_wn(const stv_study *s, stv_axes *ax, const view *v, double wn_
     stv_ticks t;
     if (stv_ticks_linear(0, wn_max * k, 5, &t)) return;
     const stv_color guide = STV_RGB(0x999999);
-    enum { N = 721 };
+    enum { N = 1201 };
     double *xs = malloc(2 * N * sizeof *xs);
     if (!xs) return;
     double *ys = xs + N;
@@ -148,20 +148,23 @@ static void guide_wn(const stv_study *s, stv_axes *ax, const view *v, double wn_
         double r = t.v[i] / k;
         if (!(r > 0) || r > hypot(fmax(fabs(v->x0), fabs(v->x1)), fmax(fabs(v->y0), fabs(v->y1))))
             continue;
-        for (int p = 0; p < N; p++) {
-            double a = 2 * M_PI * p / (N - 1);
-            double x = r * cos(a), y = r * sin(a);
-            int in = x >= v->x0 && x <= v->x1 && y >= v->y0 && y <= v->y1;
-            xs[p] = in ? x : NAN;
-            ys[p] = in ? y : NAN;
+        /* Sampled along x across the view (both halves, joined by a gap),
+         * so the arc reaches the borders whatever the view's shape. */
+        const int H = N / 2;
+        for (int p = 0; p < H; p++) {
+            double x = v->x0 + (v->x1 - v->x0) * p / (H - 1);
+            double y = fabs(x) <= r ? sqrt(r * r - x * x) : NAN;
+            xs[p] = xs[H + 1 + p] = x;
+            ys[p] = y <= v->y1 ? y : NAN;
+            ys[H + 1 + p] = -y >= v->y0 ? -y : NAN;
         }
-        stv_fig_line(ax, xs, ys, N, &(stv_line_desc){ .color = guide, .width = 0.8f,
-                                                     .dash = STV_DASH_DOTTED, .z = -2 });
-        /* Label on the upper arc near the left edge of the view. */
-        double lx = v->x0 + 0.015 * (v->x1 - v->x0);
-        if (fabs(lx) >= r) lx = -r * 0.7;
-        double ly = sqrt(fmax(r * r - lx * lx, 0));
-        if (ly > v->y1 || lx < v->x0) continue;
+        xs[H] = ys[H] = NAN;
+        stv_fig_line(ax, xs, ys, 2 * H + 1, &(stv_line_desc){ .color = guide, .width = 0.8f,
+                                                             .dash = STV_DASH_DOTTED, .z = -2 });
+        /* Labelled right of the imaginary axis, where a stable system's
+         * view is empty (the ζ labels take the left and top borders). */
+        double lx = 0.01 * (v->x1 - v->x0), ly = sqrt(fmax(r * r - lx * lx, 0));
+        if (ly > v->y1 || lx > v->x1) continue;
         char val[32], label[48];
         stv__fmt_value(val, sizeof val, t.v[i]);
         snprintf(label, sizeof label, "ω_n = %s %s", val, stv__freq_unit(s));
@@ -169,6 +172,9 @@ static void guide_wn(const stv_study *s, stv_axes *ax, const view *v, double wn_
         stv_fig_text(ax, lx, ly, label,
                      &(stv_text_desc){ .size = 7.5f, .color = STV_RGB(0x666666),
                                        .valign = STV_ALIGN_BOTTOM });
+        stv_fig_text(ax, lx, -ly, label,
+                     &(stv_text_desc){ .size = 7.5f, .color = STV_RGB(0x666666),
+                                       .valign = STV_ALIGN_TOP });
     }
     free(xs);
 }
@@ -184,6 +190,23 @@ static void add_poles(stv_axes *ax, const stv_modal *md, const char *label, stv_
     stv_fig_scatter(ax, x, y, (size_t)md->npoles,
                     &(stv_scatter_desc){ .label = label, .color = col, .marker = STV_MARKER_CROSS,
                                          .size = size, .edge_width = 2.0f, .z = 5 });
+}
+
+static void label_poles(const stv_study *s, stv_axes *ax, const stv_modal *md, int upper,
+                        stv_color col, double dy)
+{
+    for (int k = 0; k < md->npoles; k++) {
+        const stv_pole *p = &md->pole[k];
+        if (upper ? cimag(p->s) < 0 : cimag(p->s) > 0) continue;
+        if (!upper && cimag(p->s) == 0) continue;   /* real poles: labelled with the upper set */
+        char w[32], z[32], label[96];
+        stv__fmt_value(w, sizeof w, p->wn * stv__freq_scale(s));
+        snprintf(z, sizeof z, "%.3g", p->zeta);
+        snprintf(label, sizeof label, "%s %s, ζ %s", w, stv__freq_unit(s), isfinite(p->zeta) ? z : "n/a");
+        stv_fig_text(ax, creal(p->s), cimag(p->s) - dy, label,
+                     &(stv_text_desc){ .size = 7.5f, .halign = STV_ALIGN_CENTER,
+                                       .valign = STV_ALIGN_TOP, .color = col });
+    }
 }
 
 int stv__fig_poles(stv__figctx *c)
@@ -205,16 +228,22 @@ int stv__fig_poles(stv__figctx *c)
     double span = re1 - re0;
     if (!(span > 0)) span = 0.1 * fmax(im, 1.0);
     if (!(im > 0)) im = 0.6 * span;
-    view v = { re0 - 0.3 * span, re1 + 0.12 * span, -1.18 * im, 1.18 * im };
+    /* Room right of the axis for the ω_n labels. */
+    view v = { re0 - 0.3 * span, re1 + 0.3 * span, -1.18 * im, 1.18 * im };
 
     stv_axes *ax = stv_fig_axes(
         c->fig, 0, 0,
         &(stv_axes_desc){ .title = "poles s = −ζω_n ± iω_n√(1−ζ^2), with guides of constant ζ and ω_n",
-                          .x = { .label = "Re s [rad/s]", .fixed = 1, .min = v.x0, .max = v.x1 },
-                          .y = { .label = "Im s [rad/s]", .fixed = 1, .min = v.y0, .max = v.y1 },
-                          .legend = STV_LEGEND_LOWER_LEFT });
-    stv_fig_hline(ax, 0, &(stv_line_desc){ .color = STV_RGB(0x444444), .width = 0.8f });
-    stv_fig_vline(ax, 0, &(stv_line_desc){ .color = STV_RGB(0x444444), .width = 0.8f });
+                          /* The guides replace the grid, which would read as ω_n arcs. */
+                          .x = { .label = "Re s [rad/s]", .fixed = 1, .min = v.x0, .max = v.x1,
+                                 .no_grid = 1 },
+                          .y = { .label = "Im s [rad/s]", .fixed = 1, .min = v.y0, .max = v.y1,
+                                 .no_grid = 1 },
+                          .legend = STV_LEGEND_OUTSIDE_BOTTOM });
+    /* The axes as solid lines (reference lines are always dashed). */
+    const double ax_x[2] = { v.x0, v.x1 }, ax_y[2] = { v.y0, v.y1 }, zero[2] = { 0, 0 };
+    stv_fig_line(ax, ax_x, zero, 2, &(stv_line_desc){ .color = STV_RGB(0x444444), .width = 0.8f, .z = -1 });
+    stv_fig_line(ax, zero, ax_y, 2, &(stv_line_desc){ .color = STV_RGB(0x444444), .width = 0.8f, .z = -1 });
     guide_zeta(ax, &v);
     guide_wn(s, ax, &v, wn_max * 1.15);
     add_poles(ax, &s->modal, "vehicle", STV_BLACK, 11);
@@ -223,20 +252,11 @@ int stv__fig_poles(stv__figctx *c)
         snprintf(lab, sizeof lab, "with absorber (μ = %g)", s->cfg.absorber.mass_ratio);
         add_poles(ax, mds[1], lab, STV_RED, 9);
     }
-    /* The vehicle's poles in the upper half labelled to their left (the
-     * region right of them is the axis and the unstable side). */
-    for (int k = 0; k < s->modal.npoles; k++) {
-        const stv_pole *p = &s->modal.pole[k];
-        if (cimag(p->s) < 0) continue;
-        char w[32], z[32], label[96];
-        stv__fmt_value(w, sizeof w, p->wn * stv__freq_scale(s));
-        snprintf(z, sizeof z, "%.3g", p->zeta);
-        snprintf(label, sizeof label, "s_%d: ω_n = %s %s, ζ = %s ", k + 1, w, stv__freq_unit(s),
-                 isfinite(p->zeta) ? z : "n/a");
-        stv_fig_text(ax, creal(p->s) - 0.03 * span, cimag(p->s), label,
-                     &(stv_text_desc){ .size = 8.0f, .halign = STV_ALIGN_RIGHT,
-                                       .valign = STV_ALIGN_MIDDLE, .box = 1 });
-    }
+    /* Each pole pair labelled once, just below its marker: the vehicle's in
+     * the upper half, the absorber model's in the lower, so the two sets,
+     * whose poles sit close together, never share a neighbourhood. */
+    label_poles(s, ax, &s->modal, 1, STV_BLACK, 0.03 * (v.y1 - v.y0));
+    if (mds[1]) label_poles(s, ax, mds[1], 0, STV_RED, 0.03 * (v.y1 - v.y0));
     if (s->modal.flags & STV_MODAL_UNSTABLE)
         stv__fig_note(ax, 0.99, 0.98, STV_ALIGN_RIGHT, STV_ALIGN_TOP, "unstable: a pole with Re s > 0");
 
@@ -295,12 +315,36 @@ int stv__fig_mode(stv__figctx *c)
     snprintf(title, sizeof title, "pole s_%d = %s rad/s:  ω_n = %s %s,  ζ = %.3g", k + 1, sv, w,
              stv__freq_unit(s), p->zeta);
     const int ncomp = 2 * md->n < 4 ? 2 * md->n : 4;
+    /* What kind of pole, in the x label: a box in the plot hides bars. */
+    char xlabel[192];
+    if (cimag(p->s) == 0) {
+        snprintf(xlabel, sizeof xlabel, "eigenvector component   (%s)",
+                 creal(p->s) == 0 ? "zero pole: a rigid-body mode, no oscillation"
+                                  : "real pole: no such oscillating mode (over-damped)");
+    } else if (!isfinite(creal(p->shape))) {
+        snprintf(xlabel, sizeof xlabel, "eigenvector component   (pure bounce: r_θ = 0)");
+    } else {
+        char r[64];
+        /* The shape of a lightly damped mode is real to a few digits; show the
+         * imaginary part only when it matters. */
+        if (fabs(cimag(p->shape)) > 1e-3 * cabs(p->shape))
+            fmt_complex(r, sizeof r, p->shape);
+        else
+            snprintf(r, sizeof r, "%.4g", creal(p->shape));
+        if (r[0] == '-') {
+            char t[72];
+            snprintf(t, sizeof t, "−%s", r + 1);
+            memcpy(r, t, sizeof r - 1);
+            r[sizeof r - 1] = '\0';
+        }
+        snprintf(xlabel, sizeof xlabel, "eigenvector component   (mode shape r_y/r_θ = %s m/rad)", r);
+    }
     stv_axes *ax = stv_fig_axes(
         c->fig, 0, 0,
         &(stv_axes_desc){ .title = title,
-                          .x = { .label = "eigenvector component (state y, θ, dy/dt, dθ/dt)",
-                                 .tick_labels = comp, .n_tick_labels = (size_t)ncomp, .no_grid = 1 },
-                          .y = { .label = "v component [-] (normalized: largest |Re|+|Im| = 1)",
+                          .x = { .label = xlabel, .tick_labels = comp,
+                                 .n_tick_labels = (size_t)ncomp, .no_grid = 1 },
+                          .y = { .label = "component [-] (largest |Re|+|Im| = 1)",
                                  .include_zero = 1 },
                           .legend = STV_LEGEND_BEST });
     double re[4], im[4], ab[4];
@@ -312,16 +356,6 @@ int stv__fig_mode(stv__figctx *c)
     stv_fig_bars(ax, re, (size_t)ncomp, &(stv_bar_desc){ .label = "real", .color = STV_PURPLE });
     stv_fig_bars(ax, im, (size_t)ncomp, &(stv_bar_desc){ .label = "imaginary", .color = STV_ORANGE });
     stv_fig_bars(ax, ab, (size_t)ncomp, &(stv_bar_desc){ .label = "absolute", .color = STV_GRAY });
-    if (cimag(p->s) == 0) {
-        stv__fig_note(ax, 0.02, 0.03, STV_ALIGN_LEFT, STV_ALIGN_BOTTOM,
-                      creal(p->s) == 0 ? "zero pole: a rigid-body mode, no oscillation"
-                                       : "real pole: no such oscillating mode (over-damped)");
-    } else {
-        char note[96], r[48];
-        fmt_complex(r, sizeof r, p->shape);
-        snprintf(note, sizeof note, "shape r_y/r_θ = %s m/rad", isfinite(creal(p->shape)) ? r : "∞");
-        stv__fig_note(ax, 0.02, 0.03, STV_ALIGN_LEFT, STV_ALIGN_BOTTOM, note);
-    }
 
     stv__csv_text(c->csv, 0, "component (1 y; 2 θ; 3 dy/dt; 4 dθ/dt) [-]");
     stv__csv_text(c->csv, 1, "real part [-]");
