@@ -29,6 +29,8 @@ static const char *short_name(stv_param p)
 static void verdict(stv__rpt_table *t, const char *claim, int holds, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
 
+/* holds: 1 holds, 0 does not hold, -1 the numbers cannot decide (e.g. an
+ * unbounded peak has no finite shift). */
 static void verdict(stv__rpt_table *t, const char *claim, int holds, const char *fmt, ...)
 {
     char shown[1024];
@@ -39,7 +41,8 @@ static void verdict(stv__rpt_table *t, const char *claim, int holds, const char 
     stv_tval *r = stv__rpt_table_row(t, "");
     stv__rpt_cell_head(r, claim);
     stv__rpt_cell(r, shown);
-    stv__rpt_cell_cls(r, holds ? "✓ holds" : "✗ does not hold", holds ? "pass" : "fail");
+    stv__rpt_cell_cls(r, holds > 0 ? "✓ holds" : holds == 0 ? "✗ does not hold" : "– cannot be judged",
+                      holds > 0 ? "pass" : holds == 0 ? "fail" : "na");
 }
 
 /* Max |S_i| of each parameter over results [r0, r1) of the sensitivity set. */
@@ -94,7 +97,8 @@ static void conclusion_sensitivity(stv__rpt_table *t, const stv_study *s)
         snprintf(freq, sizeof freq, " Over the natural frequencies alone: most sensitive to %s (%s), least to %s (%s).",
                  short_name(of[0]), a, short_name(of[STV_NPARAMS - 1]), b);
     }
-    const int holds = se->nresults > 0 && is_mass(order[0]) && is_damping(order[STV_NPARAMS - 1]);
+    const int holds = se->nresults == 0 ? -1
+                    : is_mass(order[0]) && is_damping(order[STV_NPARAMS - 1]);
     char most[STV__RPT_NUM], least[STV__RPT_NUM];
     stv__rpt_fmt_num(most, sizeof most, mx[order[0]], 3);
     stv__rpt_fmt_num(least, sizeof least, mx[order[STV_NPARAMS - 1]], 3);
@@ -120,10 +124,12 @@ static void conclusion_damper(stv__rpt_table *t, const stv_study *s)
     stv__rpt_fmt_pct(f, sizeof f, df);
     stv__rpt_fmt_pct(a, sizeof a, da);
     stv__rpt_fmt_val(x, sizeof x, top, 3);
-    verdict(t, "Damper changes barely move the resonance frequencies.", df < BARELY_FREQ,
+    verdict(t, "Damper changes barely move the resonance frequencies.",
+            isnan(df) ? -1 : df < BARELY_FREQ,
             "cF × 1 to × %s moves the highest bounce and pitch peaks by at most %s in frequency "
             "(threshold %g %%).", x, f + (f[0] == '+'), 100 * BARELY_FREQ);
-    verdict(t, "Damper changes barely move the curves except far from resonance.", da < BARELY_AMP,
+    verdict(t, "Damper changes barely move the curves except far from resonance.",
+            isnan(da) ? -1 : da < BARELY_AMP,
             "Over the same levels the peak amplitudes change by up to %s (threshold %g %%): "
             "damping sets the height of the resonance peaks.",
             a + (a[0] == '+'), 100 * BARELY_AMP);
@@ -145,7 +151,7 @@ static void conclusion_absorber(stv__rpt_table *t, const stv_study *s)
     stv__rpt_fmt_num(b, sizeof b, y1 * 1e3, 3);
     stv__rpt_fmt_num(r, sizeof r, y1 / y0, 2);
     verdict(t, "With the absorber tuned to the excitation, bounce is cancelled at that frequency.",
-            y1 / y0 < CANCELLED,
+            isfinite(y0) && y0 > 0 ? y1 / y0 < CANCELLED : -1,
             "Primary bounce amplitude at ω = %.5g rad/s: %s mm without, %s mm with the absorber "
             "(ratio %s; cA = %g N s/m, e = %g m).", w, a, b, r, s->absorber.damping,
             s->absorber.position);
@@ -235,22 +241,43 @@ static void flag_warnings(stv_tval *list, const char *what, unsigned flags)
         stv__rpt_para(list, "", "%s has repeated poles: the time response was integrated numerically.", what);
 }
 
+/* Short names of the flags, "unstable, over-damped", for the sweep lines. */
+static void flag_names(unsigned flags, char *buf, size_t n)
+{
+    static const struct { unsigned bit; const char *name; } names[] = {
+        {STV_MODAL_UNSTABLE, "unstable"}, {STV_MODAL_RIGID, "a rigid-body mode"},
+        {STV_MODAL_OVERDAMPED, "over-damped"}, {STV_MODAL_UNDAMPED, "undamped"}};
+    buf[0] = '\0';
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
+        if (flags & names[i].bit) {
+            size_t len = strlen(buf);
+            snprintf(buf + len, n - len, "%s%s", len ? ", " : "", names[i].name);
+        }
+}
+
 void stv__rpt_warnings(const stv_study *s, stv_tval *list)
 {
-    flag_warnings(list, "The vehicle", s->modal.flags);
-    if (s->model_abs.n == 3) flag_warnings(list, "The vehicle with absorber", s->modal_abs.flags);
-    /* Sweep levels: one line per sweep, not per level. */
+    const unsigned shown = STV_MODAL_UNSTABLE | STV_MODAL_RIGID | STV_MODAL_OVERDAMPED |
+                           STV_MODAL_UNDAMPED | STV_MODAL_REPEATED;
+    flag_warnings(list, "The vehicle", s->modal.flags & shown);
+    /* Only what the absorber, or a perturbation level, adds: the nominal
+     * system's own flags are said once above. */
+    if (s->model_abs.n == 3)
+        flag_warnings(list, "The vehicle with absorber", s->modal_abs.flags & shown & ~s->modal.flags);
     for (int k = 0; k < STV_NSWEEPS; k++) {
+        const int abs = k == STV_SWEEP_ABSORBER_STIFFNESS || k == STV_SWEEP_ABSORBER_MASS;
+        const unsigned nominal = abs ? s->modal_abs.flags | s->modal.flags : s->modal.flags;
         unsigned f = 0;
         for (int i = 0; i < s->sweep[k].nlevels; i++) f |= s->sweep[k].level[i].modal.flags;
-        f &= STV_MODAL_UNSTABLE | STV_MODAL_RIGID | STV_MODAL_OVERDAMPED | STV_MODAL_UNDAMPED;
+        f &= shown & ~STV_MODAL_REPEATED & ~nominal;
         if (f) {
-            char what[96];
-            snprintf(what, sizeof what, "A level of the %s sweep", s->sweep[k].key);
-            flag_warnings(list, what, f);
+            char names[128];
+            flag_names(f, names, sizeof names);
+            stv__rpt_para(list, "", "Some levels of the %s sweep are %s (see its tables).",
+                          s->sweep[k].key, names);
         }
     }
     if (s->omega_fallback)
         stv__rpt_para(list, "", "The first undamped natural frequency is not positive: the excitation "
-                  "frequency fell back to %.5g rad/s.", s->omega);
+                      "frequency fell back to %.5g rad/s.", s->omega);
 }

@@ -226,7 +226,7 @@ static void parameters_table(const stv_study *s, stv_tval *tables)
         char src[1200];
         if (built_in(s)) snprintf(src, sizeof src, "%s", thesis_origin((stv_param)p));
         else snprintf(src, sizeof src, "study file %s%s", s->cfg.source,
-                      x == stv_param_get(&thesis, (stv_param)p) ? " (= thesis case)" : "");
+                      x == stv_param_get(&thesis, (stv_param)p) ? " (thesis value)" : "");
         stv__rpt_cell(r, src);
     }
 }
