@@ -10,6 +10,15 @@
 
 static stv_renderer *R;
 
+/* memmem is a GNU extension; the tests build as plain C11 + POSIX. */
+static int contains(const void *hay, size_t n, const char *needle)
+{
+    size_t m = strlen(needle);
+    for (size_t i = 0; i + m <= n; i++)
+        if (memcmp((const char *)hay + i, needle, m) == 0) return 1;
+    return 0;
+}
+
 typedef struct img {
     unsigned char *p;
     int w, h;
@@ -83,10 +92,10 @@ static void image_should_have_the_exact_size_and_text_chunks(void)
     CHECK(im.width == 333 && im.height == 217);
     png_image_free(&im);
     /* text chunks, and no tIME chunk */
-    CHECK(memmem(b.data, b.len, "Title", 5) != NULL);
-    CHECK(memmem(b.data, b.len, "Software", 8) != NULL);
-    CHECK(memmem(b.data, b.len, "sha256:abc", 10) != NULL);
-    CHECK(memmem(b.data, b.len, "tIME", 4) == NULL);
+    CHECK(contains(b.data, b.len, "Title"));
+    CHECK(contains(b.data, b.len, "Software"));
+    CHECK(contains(b.data, b.len, "sha256:abc"));
+    CHECK(!contains(b.data, b.len, "tIME"));
     stv_buf_free(&b);
     stv_figure_free(f);
 }
@@ -207,8 +216,8 @@ static void log_axis_should_draw_decade_ticks(void)
     for (size_t k = 0; k < a->x.n_ticks; k++) {
         CHECK_NEAR(log10(a->x.ticks[k].value), round(log10(a->x.ticks[k].value)), 1e-12);
         /* the tick mark is drawn just below the frame */
-        int x = (int)floorf(a->x.ticks[k].pos), y = (int)lroundf(a->plot.y + a->plot.h + 3);
-        int mark = px(&m, x - 1, y)[0] < 100 || px(&m, x, y)[0] < 100 || px(&m, x + 1, y)[0] < 100;
+        int tx = (int)floorf(a->x.ticks[k].pos), ty = (int)lroundf(a->plot.y + a->plot.h + 3);
+        int mark = px(&m, tx - 1, ty)[0] < 100 || px(&m, tx, ty)[0] < 100 || px(&m, tx + 1, ty)[0] < 100;
         CHECK_MSG(mark, "no tick mark at %g", a->x.ticks[k].value);
     }
     stv_figure_layout_free(l);

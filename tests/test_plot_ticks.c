@@ -77,7 +77,7 @@ static void zero_tick_should_read_0_and_negative_labels_use_the_minus_sign(void)
     for (size_t i = 0; i < t.n; i++) {
         stv_tick_label(&t, 0, t.v[i], buf, sizeof buf);
         if (t.v[i] == 0) { CHECK(strcmp(buf, "0.0") == 0 || strcmp(buf, "0") == 0 || strcmp(buf, "0.00") == 0); saw_zero = 1; }
-        if (t.v[i] < 0) CHECK_STR_CONTAINS(buf, "\xe2\x88\x92");
+        if (t.v[i] < 0) CHECK(strstr(buf, "\xe2\x88\x92") != NULL);
     }
     CHECK(saw_zero);
     stv_ticks_linear(0, 1, 5, &t); /* step 0.25 needs two decimals */

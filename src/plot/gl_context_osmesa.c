@@ -52,3 +52,13 @@ static void osm_destroy(void *p)
 
 const stv__gl_backend stv__gl_backend_default = { "OSMesa", osm_create, osm_make_current, osm_get_proc,
                                                  osm_destroy };
+
+/* LeakSanitizer: libOSMesa keeps a per-process framebuffer list and
+ * per-thread state it never frees (Mesa's, not ours; same with any OSMesa
+ * program). Suppressed by library name only, so our own leaks still show.
+ * Without ASan this function is simply never called. */
+const char *__lsan_default_suppressions(void);
+const char *__lsan_default_suppressions(void)
+{
+    return "leak:libOSMesa.so\n";
+}

@@ -818,7 +818,7 @@ int stv__paint(stv__painter *p, const stv_figure *f, const stv_figure_layout *L,
         const stv__series **order = ax->n_series ? malloc(ax->n_series * sizeof *order) : NULL;
         if (ax->n_series && !order) return stv_error_set(err, STV_ERR_NOMEM, "render: out of memory");
         for (size_t k = 0; k < ax->n_series; k++) order[k] = &ax->series[k];
-        qsort(order, ax->n_series, sizeof *order, by_z);
+        if (order) qsort(order, ax->n_series, sizeof *order, by_z);
         for (size_t k = 0; k < ax->n_series; k++) paint_series(&c, ax, al, order[k]);
         free(order);
         for (size_t k = 0; k < ax->n_series; k++)
@@ -841,7 +841,7 @@ int stv__paint(stv__painter *p, const stv_figure *f, const stv_figure_layout *L,
         const stv__shape **so = ax->n_shapes ? malloc(ax->n_shapes * sizeof *so) : NULL;
         if (ax->n_shapes && !so) return stv_error_set(err, STV_ERR_NOMEM, "render: out of memory");
         for (size_t k = 0; k < ax->n_shapes; k++) so[k] = &ax->shapes[k];
-        qsort(so, ax->n_shapes, sizeof *so, shape_by_z);
+        if (so) qsort(so, ax->n_shapes, sizeof *so, shape_by_z);
         for (size_t k = 0; k < ax->n_shapes; k++) paint_shape(&c, al, so[k]);
         free(so);
         paint_legend(&c, ax, al);
