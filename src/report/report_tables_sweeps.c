@@ -148,17 +148,19 @@ static void peaks_table(stv_tval *tables, const stv_study *s, const stv_sweep *s
 {
     char id[64], cap[160], h[64];
     snprintf(id, sizeof id, "sweep-%s-peaks", sw->key);
-    snprintf(cap, sizeof cap, "%s: highest resonance peak of each coordinate", sweep_title(s, sw));
+    snprintf(cap, sizeof cap, "%s: highest resonance peak of each coordinate (at: its frequency, %s)",
+             sweep_title(s, sw), stv__rpt_freq_unit(s));
     stv__rpt_table t = stv__rpt_table_new(tables, id, cap);
+    /* Four columns per coordinate: with the absorber, 14 in all. */
+    stv_tval_set_str(t.obj, "wcls", nominal->n > 2 ? "wide" : "");
     level_cols(&t, sw);
     static const char *const sym[3] = {"y", "θ", "xA"};
     for (int j = 0; j < nominal->n; j++) {
-        snprintf(h, sizeof h, "%s peak [%s]", sym[j], stv__rpt_freq_unit(s));
+        snprintf(h, sizeof h, "%s peak at", sym[j]);
         stv__rpt_table_col(&t, h, 1);
         snprintf(h, sizeof h, "|%s| [%s]", sym[j], stv__rpt_amp_unit(j));
         stv__rpt_table_col(&t, h, 1);
-        snprintf(h, sizeof h, "Δf %s", sym[j]);
-        stv__rpt_table_col(&t, h, 1);
+        stv__rpt_table_col(&t, "Δ at", 1);
         snprintf(h, sizeof h, "Δ|%s|", sym[j]);
         stv__rpt_table_col(&t, h, 1);
     }
