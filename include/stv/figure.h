@@ -314,7 +314,8 @@ typedef struct stv_fill_desc {
 int stv_fig_fill(stv_axes *ax, const double *x, const double *y1, const double *y2,
                  size_t n, const stv_fill_desc *d);
 
-/* Reference lines across the whole plot area (default: thin grey dashed). */
+/* Reference lines across the whole plot area (default: grey, 1 pt, solid;
+ * pass .dash for dashed). They count for automatic limits. */
 int stv_fig_hline(stv_axes *ax, double y, const stv_line_desc *d);
 int stv_fig_vline(stv_axes *ax, double x, const stv_line_desc *d);
 

@@ -430,7 +430,7 @@ static int ref_line(stv_axes *ax, int kind, double v, const stv_line_desc *d)
     if (!s) return ax->fig->err_code;
     if (color_is_default(s->color)) s->color = STV_GRAY;
     s->width = d->width > 0 ? d->width : 1.0f;
-    s->dash = d->dash ? d->dash : STV_DASH_DASHED;
+    s->dash = d->dash; /* zero is solid, as everywhere */
     s->z = d->z;
     s->n = 1;
     s->x = dup_doubles(ax->fig, &v, 1);
