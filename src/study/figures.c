@@ -185,6 +185,18 @@ int stv__fig_note(stv_axes *ax, double ax_x, double ax_y, stv_align halign, stv_
                                           .valign = valign, .box = 1, .size = 8.5f });
 }
 
+int stv__fig_key(stv__figctx *c, const char *text)
+{
+    /* The plot layer puts the footer 0.7 font sizes above the bottom edge at
+     * 0.85 of the font size (src/plot/layout.c); the key shares that line. */
+    const double dpi = fmin(c->st->width / 8.0, c->st->height / 5.0);
+    const double fs = 10.0 * dpi / 72.0, pad = 0.7 * fs;
+    return stv_fig_figtext(c->fig, pad, c->st->height - pad, text,
+                           &(stv_text_desc){ .coord = STV_COORD_PIXEL, .size = 8.5f,
+                                             .valign = STV_ALIGN_BOTTOM,
+                                             .color = STV_RGB(0x444444) });
+}
+
 int stv__fig_empty(stv__figctx *c, const char *why)
 {
     int rc = stv__fig_new(c, 1, 1);
@@ -221,6 +233,17 @@ const char *stv__freq_csv_header(const stv_study *s)
     return s->cfg.frequency.unit == STV_UNIT_HZ ? "frequency [Hz]" : "frequency [rad/s]";
 }
 
+static void typographic_minus(char *buf, size_t size)
+{
+    if (buf[0] == '-' && size > 4) {
+        size_t n = strlen(buf);
+        if (n + 3 < size) {
+            memmove(buf + 3, buf + 1, n);
+            memcpy(buf, "\xE2\x88\x92", 3);
+        }
+    }
+}
+
 void stv__fmt_value(char *buf, size_t size, double v)
 {
     if (!isfinite(v))
@@ -230,13 +253,16 @@ void stv__fmt_value(char *buf, size_t size, double v)
     else
         snprintf(buf, size, "%.4g", v);
     /* A typographic minus, as the tick labels use. */
-    if (buf[0] == '-' && size > 4) {
-        size_t n = strlen(buf);
-        if (n + 3 < size) {
-            memmove(buf + 3, buf + 1, n);
-            memcpy(buf, "\xE2\x88\x92", 3);
-        }
-    }
+    typographic_minus(buf, size);
+}
+
+void stv__fmt_sig(char *buf, size_t size, double v, int digits)
+{
+    if (!isfinite(v))
+        snprintf(buf, size, "%s", isnan(v) ? "n/a" : v > 0 ? "∞" : "−∞");
+    else
+        snprintf(buf, size, "%.*g", digits, v);
+    typographic_minus(buf, size);
 }
 
 /* ------------------------------------------------------------ families */

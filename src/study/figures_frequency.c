@@ -219,7 +219,12 @@ int stv__fig_frf_family(stv__figctx *c, const stv_sweep *sw, int j, int phase, i
             return stv_error_set(c->err, STV_ERR_INPUT, "sweep %s has no coordinate %d", sw->key, j);
 
     char title[160];
-    snprintf(title, sizeof title, "%s %s for %d levels of %s", ci->name, phase ? "phase" : "amplitude",
+    const int with_absorber = sw->kind == STV_SWEEP_ABSORBER_STIFFNESS || sw->kind == STV_SWEEP_ABSORBER_MASS;
+    const char *who = !with_absorber ? ci->name
+                      : j == STV__XA ? "secondary (absorber x_A)"
+                      : j == STV__Y  ? "primary bounce"
+                                     : "primary pitch";
+    snprintf(title, sizeof title, "%s %s for %d levels of %s", who, phase ? "phase" : "amplitude",
              sw->nlevels, sw->symbol);
     stv_axes *ax = stv_fig_axes(
         c->fig, 0, 0,
@@ -244,8 +249,10 @@ int stv__fig_frf_family(stv__figctx *c, const stv_sweep *sw, int j, int phase, i
         const stv_color col = stv_palette_color(STV_PALETTE_VIRIDIS, i, sw->nlevels);
         const double *y = phase ? f->phase_deg[j] : f->amp[j];
         stv_fig_line(ax, x, y, f->points,
-                     &(stv_line_desc){ .label = label, .color = col, .width = nominal ? 2.8f : 1.5f,
-                                       .z = nominal ? 2 : 1 });
+                     /* The nominal thick and underneath: where levels coincide
+                      * it shows as a halo instead of hiding them. */
+                     &(stv_line_desc){ .label = label, .color = col, .width = nominal ? 3.2f : 1.5f,
+                                       .z = nominal ? 0 : 1 });
         if (!phase) {
             stv__ylimit_add(&l, y, f->points);
             /* Each level's refined peaks as small markers of its colour. */

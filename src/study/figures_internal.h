@@ -55,6 +55,10 @@ int stv__fig_note_center(stv_axes *ax, const char *text);
 int stv__fig_note(stv_axes *ax, double ax_x, double ax_y, stv_align halign, stv_align valign,
                   const char *text);
 
+/* A key (what the line styles mean) at the bottom left, on the footer's
+ * line: for grids of small panels where an inside legend hides data. */
+int stv__fig_key(stv__figctx *c, const char *text);
+
 /* A whole figure that only says why it is empty (one frameless panel). */
 int stv__fig_empty(stv__figctx *c, const char *why);
 
@@ -67,6 +71,8 @@ const char *stv__freq_csv_header(const stv_study *s); /* "frequency [rad/s]" ...
 /* ---- numbers in labels */
 /* A value for a legend or note: 3 to 4 significant digits, integers from 100. */
 void stv__fmt_value(char *buf, size_t size, double v);
+/* %.*g with a typographic minus. */
+void stv__fmt_sig(char *buf, size_t size, double v, int digits);
 
 /* ---- perturbation families */
 /* Legend label of level i of sweep sw, e.g. "m = 641 kg (×1.125)",

@@ -27,15 +27,28 @@ int stv__fig_time_panels(stv__figctx *c, const stv_timeseries *ts, const stv_tim
     for (int j = 0; j < n; j++) {
         char title[160], xlabel[160];
         const stv__coord_info *ci = stv__coord(j);
-        if (j == STV__Y)
-            snprintf(title, sizeof title, "bounce y(t), from y_0 = %g m, dy/dt = %g m/s", cfg->time.bounce0,
-                     cfg->time.bounce_rate0);
-        else if (j == STV__TH)
-            snprintf(title, sizeof title, "pitch θ(t) (nose-down positive), from θ_0 = %g rad, dθ/dt = %g rad/s",
-                     cfg->time.pitch0, cfg->time.pitch_rate0);
-        else
-            snprintf(title, sizeof title, "absorber x_A(t), from rest, unstretched (x_A = %g m)",
+        /* With a reference the colours are explained in the titles: legends
+         * beside the panels would shrink some and misalign the time axes. */
+        const char *grey = ref && j < ref->n ? " (grey: without absorber)" : "";
+        char start[96];
+        if (j == STV__Y) {
+            if (cfg->time.bounce_rate0 == 0)
+                snprintf(start, sizeof start, "y_0 = %g m at rest", cfg->time.bounce0);
+            else
+                snprintf(start, sizeof start, "y_0 = %g m, dy/dt = %g m/s", cfg->time.bounce0,
+                         cfg->time.bounce_rate0);
+            snprintf(title, sizeof title, "bounce y(t) from %s%s", start, grey);
+        } else if (j == STV__TH) {
+            if (cfg->time.pitch_rate0 == 0)
+                snprintf(start, sizeof start, "θ_0 = %g rad at rest", cfg->time.pitch0);
+            else
+                snprintf(start, sizeof start, "θ_0 = %g rad, dθ/dt = %g rad/s", cfg->time.pitch0,
+                         cfg->time.pitch_rate0);
+            snprintf(title, sizeof title, "pitch θ(t), nose-down positive, from %s%s", start, grey);
+        } else {
+            snprintf(title, sizeof title, "absorber x_A(t), starting unstretched at rest (x_A(0) = %g m)",
                      ts->x[j][0]);
+        }
         snprintf(xlabel, sizeof xlabel, "t [s]   (force %g N sin ωt at the CG, %s = %s %s; %s)",
                  cfg->excitation.force, cfg->frequency.unit == STV_UNIT_HZ ? "f" : "ω", w,
                  stv__freq_unit(s), ts->method == STV_TIME_ODE ? "numerical integration" : "closed form");
@@ -45,7 +58,7 @@ int stv__fig_time_panels(stv__figctx *c, const stv_timeseries *ts, const stv_tim
                               .x = { .label = j == n - 1 ? xlabel : NULL, .fixed = 1, .min = ts->t[0],
                                      .max = ts->t[ts->samples - 1] },
                               .y = { .label = ylabel[j] },
-                              .legend = ref && j < ref->n ? STV_LEGEND_BEST : STV_LEGEND_NONE });
+                              .legend = STV_LEGEND_NONE });
         if (ref && j < ref->n)
             stv_fig_line(ax, ref->t, ref->x[j], ref->samples,
                          &(stv_line_desc){ .label = "without absorber", .color = STV_GRAY,

@@ -56,7 +56,6 @@ int stv__fig_sensitivity(stv__figctx *c)
         int sl = slot_of(s->sens.r[i].key);
         if (sl >= 0) placed[sl] = i;
     }
-    int legend_done = 0;
     for (int sl = 0; sl < 6; sl++) {
         const int row = sl / 2, col = sl % 2, i = placed[sl];
         if (i < 0 || !ps->x || !ps->R[i]) {
@@ -69,15 +68,19 @@ int stv__fig_sensitivity(stv__figctx *c)
         const stv_sens_result *r = &s->sens.r[i];
         const double k = result_scale(s, sl);
         const char *unit = result_unit(s, r, sl);
-        char ylabel[96], title[96];
+        char ylabel[96], title[192];
         snprintf(ylabel, sizeof ylabel, "%s [%s]", sl <= 1 ? "ω_n" : sl <= 3 ? "ζ" : sl == 4 ? "|y|_{max}" : "|θ|_{max}", unit);
-        snprintf(title, sizeof title, "%s", slot_name[sl]);
+        /* S in the title: a box inside these short panels hides data, and
+         * a longer title runs into the neighbour's (θ is in the CSV). */
+        char sv[32];
+        stv__fmt_sig(sv, sizeof sv, r->S[param], 3);
+        snprintf(title, sizeof title, "%s:  S = %s", slot_name[sl], sv);
         stv_axes *ax = stv_fig_axes(
             c->fig, row, col,
             &(stv_axes_desc){ .title = title,
                               .x = { .label = xlabel, .fixed = 1, .min = ps->x[0], .max = ps->x[ps->points - 1] },
                               .y = { .label = ylabel },
-                              .legend = legend_done ? STV_LEGEND_NONE : STV_LEGEND_LOWER_RIGHT });
+                              .legend = STV_LEGEND_NONE });
         double *y = malloc(2 * (size_t)ps->points * sizeof *y);
         if (!y) return stv_error_set(c->err, STV_ERR_NOMEM, "out of memory");
         double *tan = y + ps->points;
@@ -94,17 +97,8 @@ int stv__fig_sensitivity(stv__figctx *c)
         stv_fig_scatter(ax, &x0, &R0, 1,
                         &(stv_scatter_desc){ .label = "nominal", .color = STV_RED, .size = 7, .z = 2 });
         free(y);
-        legend_done = 1;
-        char note[160];
-        snprintf(note, sizeof note, "S = %.3g,  θ = %.3g %s per %s", r->S[param], th, unit,
-                 stv_param_unit(param));
-        /* In the corner the curve does not pass through: it rises from the
-         * lower left when θ > 0, so the upper left is free, and vice versa. */
-        if (th >= 0)
-            stv__fig_note(ax, 0.02, 0.96, STV_ALIGN_LEFT, STV_ALIGN_TOP, note);
-        else
-            stv__fig_note(ax, 0.98, 0.96, STV_ALIGN_RIGHT, STV_ALIGN_TOP, note);
     }
+    stv__fig_key(c, "dashed: tangent at nominal, slope θ = ∂R/∂x (analytic);  dot: nominal");
 
     /* CSV: the parameter, every result, every tangent. */
     char head[128];
