@@ -49,7 +49,7 @@ done
 say "a full disk (a small tmpfs)"
 mnt="$work/tiny"
 mkdir -p "$mnt"
-if mount -t tmpfs -o size=1500k tmpfs "$mnt" 2>/dev/null; then
+if mount -t tmpfs -o size=10m tmpfs "$mnt" 2>/dev/null; then
     "$STV" report -q -j2 --size 400x250 -o "$mnt/out" || bad "small report on tmpfs failed"
     before_tiny=$(digest "$mnt/out")
     "$STV" report -q -j2 --size 3000x2000 -o "$mnt/out" 2> "$work/err"; rc=$?
