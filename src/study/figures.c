@@ -261,7 +261,7 @@ void stv__fmt_sig(char *buf, size_t size, double v, int digits)
     if (!isfinite(v))
         snprintf(buf, size, "%s", isnan(v) ? "n/a" : v > 0 ? "∞" : "−∞");
     else
-        snprintf(buf, size, "%.*g", digits, v);
+        snprintf(buf, size, "%.*g", digits, v == 0 ? 0.0 : v);   /* no "−0" */
     typographic_minus(buf, size);
 }
 

@@ -265,7 +265,8 @@ int stv__fig_frf_family(stv__figctx *c, const stv_sweep *sw, int j, int phase, i
                                                      .size = 5, .z = 3 });
             }
         }
-        unb += mark_unbounded(s, ax, f, j);
+        /* Unbounded peaks counted, not lined: a line per level clutters. */
+        for (int p = 0; p < f->npeaks[j]; p++) unb += !isfinite(f->peaks[j][p].amplitude);
         free(x);
     }
     if (!phase) amplitude_ylim(ax, &l, unb);

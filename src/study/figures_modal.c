@@ -177,7 +177,7 @@ static void guide_wn(const stv_study *s, stv_axes *ax, const view *v, double wn_
         /* Labelled right of the imaginary axis, where a stable system's
          * view is empty (the ζ labels take the left and top borders). */
         double lx = 0.01 * (v->x1 - v->x0), ly = sqrt(fmax(r * r - lx * lx, 0));
-        if (ly > v->y1 || lx > v->x1) continue;
+        if (ly > 0.92 * v->y1 || lx > v->x1) continue;   /* the text would cross the border */
         char val[32], label[48];
         stv__fmt_value(val, sizeof val, t.v[i]);
         snprintf(label, sizeof label, "ω_n = %s %s", val, stv__freq_unit(s));
@@ -206,15 +206,28 @@ static void add_poles(stv_axes *ax, const stv_modal *md, const char *label, stv_
 }
 
 static void label_poles(const stv_study *s, stv_axes *ax, const stv_modal *md, int upper,
-                        stv_color col, double dy)
+                        stv_color col, const view *v)
 {
+    const double dy = 0.03 * (v->y1 - v->y0);
+    double done[STV_MAX_STATE][2];
+    int nd = 0;
     for (int k = 0; k < md->npoles; k++) {
         const stv_pole *p = &md->pole[k];
-        if (upper ? cimag(p->s) < 0 : cimag(p->s) > 0) continue;
-        if (!upper && cimag(p->s) == 0) continue;   /* real poles: labelled with the upper set */
+        /* Real poles (to rounding) are labelled once, with the vehicle's. */
+        const double scale = fmax(fmax(fabs(v->x0), fabs(v->x1)), fabs(v->y1));
+        const int real = fabs(cimag(p->s)) <= 1e-9 * cabs(p->s) || cabs(p->s) < 1e-6 * scale;
+        if (real ? !upper : upper ? cimag(p->s) < 0 : cimag(p->s) > 0) continue;
+        /* Poles crowded together (real poles near the origin) get one label. */
+        double u = (creal(p->s) - v->x0) / (v->x1 - v->x0), w0 = (cimag(p->s) - v->y0) / (v->y1 - v->y0);
+        int crowded = 0;
+        for (int d = 0; d < nd; d++)
+            crowded |= fabs(u - done[d][0]) < 0.16 && fabs(w0 - done[d][1]) < 0.06;
+        if (crowded) continue;
+        done[nd][0] = u;
+        done[nd++][1] = w0;
         char w[32], z[32], label[96];
         stv__fmt_value(w, sizeof w, p->wn * stv__freq_scale(s));
-        snprintf(z, sizeof z, "%.3g", p->zeta);
+        stv__fmt_sig(z, sizeof z, fabs(p->zeta) < 1e-12 ? 0.0 : p->zeta, 3);
         snprintf(label, sizeof label, "%s %s, ζ %s", w, stv__freq_unit(s), isfinite(p->zeta) ? z : "n/a");
         stv_fig_text(ax, creal(p->s), cimag(p->s) - dy, label,
                      &(stv_text_desc){ .size = 7.5f, .halign = STV_ALIGN_CENTER,
@@ -268,8 +281,8 @@ int stv__fig_poles(stv__figctx *c)
     /* Each pole pair labelled once, just below its marker: the vehicle's in
      * the upper half, the absorber model's in the lower, so the two sets,
      * whose poles sit close together, never share a neighbourhood. */
-    label_poles(s, ax, &s->modal, 1, STV_BLACK, 0.03 * (v.y1 - v.y0));
-    if (mds[1]) label_poles(s, ax, mds[1], 0, STV_RED, 0.03 * (v.y1 - v.y0));
+    label_poles(s, ax, &s->modal, 1, STV_BLACK, &v);
+    if (mds[1]) label_poles(s, ax, mds[1], 0, STV_RED, &v);
     if (s->modal.flags & STV_MODAL_UNSTABLE)
         stv__fig_note(ax, 0.99, 0.98, STV_ALIGN_RIGHT, STV_ALIGN_TOP, "unstable: a pole with Re s > 0");
 
@@ -325,15 +338,18 @@ int stv__fig_mode(stv__figctx *c)
     char sv[128], w[32], title[256];
     fmt_complex(sv, sizeof sv, p->s);
     stv__fmt_value(w, sizeof w, p->wn * stv__freq_scale(s));
-    snprintf(title, sizeof title, "pole s_%d = %s rad/s:  ω_n = %s %s,  ζ = %.3g", k + 1, sv, w,
-             stv__freq_unit(s), p->zeta);
+    if (cimag(p->s) != 0)
+        snprintf(title, sizeof title, "pole s_%d = %s rad/s:  ω_n = %s %s,  ζ = %.3g", k + 1, sv, w,
+                 stv__freq_unit(s), p->zeta);
+    else
+        snprintf(title, sizeof title, "pole s_%d = %s rad/s: %s", k + 1, sv,
+                 creal(p->s) == 0 ? "zero pole, a rigid-body mode (no oscillation)"
+                                  : "real, no such mode (over-damped)");
     const int ncomp = 2 * md->n < 4 ? 2 * md->n : 4;
     /* What kind of pole, in the x label: a box in the plot hides bars. */
     char xlabel[192];
     if (cimag(p->s) == 0) {
-        snprintf(xlabel, sizeof xlabel, "eigenvector component   (%s)",
-                 creal(p->s) == 0 ? "zero pole: a rigid-body mode, no oscillation"
-                                  : "real pole: no such oscillating mode (over-damped)");
+        snprintf(xlabel, sizeof xlabel, "eigenvector component   (of a non-oscillating pole)");
     } else if (!isfinite(creal(p->shape))) {
         snprintf(xlabel, sizeof xlabel, "eigenvector component   (pure bounce: r_θ = 0)");
     } else {

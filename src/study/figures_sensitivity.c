@@ -46,6 +46,12 @@ int stv__fig_sensitivity(stv__figctx *c)
     const stv_param_sweep *ps = &s->psweep[which];
     const stv_param param = which == 0 ? STV_P_KF : STV_P_MASS;
     const double x0 = s->sens.x[param];
+    if (!(x0 != 0) || !ps->x || ps->points < 2) {
+        char why[128];
+        snprintf(why, sizeof why, "%s = 0: a 0.5–1.5 × nominal sweep of it is a single point",
+                 stv_param_symbol(param));
+        return stv__fig_empty(c, why);
+    }
     int rc = stv__fig_new(c, 3, 2);
     if (rc) return rc;
     char xlabel[64];
@@ -61,8 +67,8 @@ int stv__fig_sensitivity(stv__figctx *c)
         if (i < 0 || !ps->x || !ps->R[i]) {
             stv_axes *ax = stv_fig_axes(c->fig, row, col,
                                         &(stv_axes_desc){ .title = slot_name[sl], .frameless = 1 });
-            stv__fig_note_center(ax, sl < 4 ? "no such mode (over-damped)"
-                                            : "no finite peak (zero damping or none in range)");
+            stv__fig_note(ax, 0.5, 0.5, STV_ALIGN_CENTER, STV_ALIGN_MIDDLE,
+                          sl < 4 ? "no such mode (over-damped or rigid-body)" : "no finite peak in range");
             continue;
         }
         const stv_sens_result *r = &s->sens.r[i];
@@ -96,7 +102,22 @@ int stv__fig_sensitivity(stv__figctx *c)
                                        .width = 1.4f, .dash = STV_DASH_DASHED, .z = 1 });
         stv_fig_scatter(ax, &x0, &R0, 1,
                         &(stv_scatter_desc){ .label = "nominal", .color = STV_RED, .size = 7, .z = 2 });
+        int finite = 0;
+        double ymax = 0;
+        for (int p = 0; p < ps->points; p++) {
+            finite += isfinite(y[p]) != 0;
+            if (isfinite(y[p])) ymax = fmax(ymax, fabs(y[p]));
+        }
         free(y);
+        if (!finite)
+            stv__fig_note(ax, 0.5, 0.9, STV_ALIGN_CENTER, STV_ALIGN_TOP,
+                          "swept curve not available");
+        /* ζ of an undamped system is zero up to rounding: without limits
+         * the axis would magnify the rounding noise to full height. */
+        if (sl >= 2 && sl <= 3 && fabs(R0) < 1e-9 && ymax < 1e-9) {
+            stv_axes_ylim(ax, -0.01, 0.01);
+            stv__fig_note(ax, 0.02, 0.08, STV_ALIGN_LEFT, STV_ALIGN_BOTTOM, "undamped: ζ = 0");
+        }
     }
     stv__fig_key(c, "dashed: tangent at nominal, slope θ = ∂R/∂x (analytic);  dot: nominal");
 
