@@ -1,14 +1,14 @@
 /* test_figures.c: the 41 study figures build at two sizes, their CSVs parse with units, families label every level, all render without overlapping labels, and odd vehicles build too. */
 #include <errno.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
 #include "check.h"
-/* study.h before figures.h: see src/study/figures_internal.h. */
-#include "stv/study.h"
 #include "stv/figures.h"
+#include "stv/study.h"
 #include "stv/render.h"
 /* The plot module's internals, only to count a figure's labelled series
  * (the public API keeps a figure write-only). */
@@ -218,6 +218,54 @@ static void every_figure_should_render_without_overlapping_labels(void)
     stv_renderer_close(r);
 }
 
+/* ---- builders run in parallel threads (the report does): same CSVs */
+
+typedef struct par_job {
+    int first, step;
+    stv_buf csv[41];
+    int failed;
+} par_job;
+
+static void *par_build(void *arg)
+{
+    par_job *j = arg;
+    for (int i = j->first; i < stv_figures_count(); i += j->step) {
+        stv_figure_style st = { .width = 800, .height = 500 };
+        stv_figure *f = NULL;
+        if (stv_figures_build(&thesis, i, &st, &f, &j->csv[i], NULL)) j->failed++;
+        stv_figure_free(f);
+    }
+    return NULL;
+}
+
+static void builders_should_give_the_same_csv_in_parallel_threads(void)
+{
+    if (!thesis_ok) return;
+    enum { T = 4 };
+    static par_job jobs[T];
+    pthread_t th[T];
+    for (int t = 0; t < T; t++) {
+        jobs[t] = (par_job){ .first = t, .step = T };
+        CHECK(pthread_create(&th[t], NULL, par_build, &jobs[t]) == 0);
+    }
+    for (int t = 0; t < T; t++) pthread_join(th[t], NULL);
+    for (int i = 0; i < stv_figures_count(); i++) {
+        par_job *j = &jobs[i % T];
+        stv_figure_style st = { .width = 800, .height = 500 };
+        stv_figure *f = NULL;
+        stv_buf serial = { 0 };
+        CHECK(stv_figures_build(&thesis, i, &st, &f, &serial, NULL) == 0);
+        CHECK_MSG(serial.len == j->csv[i].len && !memcmp(serial.data, j->csv[i].data, serial.len),
+                  "figure %d: parallel CSV differs", i + 1);
+        stv_figure_free(f);
+        stv_buf_free(&serial);
+    }
+    for (int t = 0; t < T; t++) {
+        CHECK(jobs[t].failed == 0);
+        for (int i = 0; i < 41; i++) stv_buf_free(&jobs[t].csv[i]);
+    }
+}
+
 /* ---- vehicles at the edges: every figure still builds */
 
 static void build_all(const char *what, const stv_config *cfg)
@@ -300,6 +348,7 @@ int main(void)
     RUN(every_figure_should_build_at_both_sizes_with_a_csv_with_units);
     RUN(frequency_figures_should_label_one_series_per_level);
     RUN(every_figure_should_render_without_overlapping_labels);
+    RUN(builders_should_give_the_same_csv_in_parallel_threads);
     RUN(zero_damping_should_build_every_figure);
     RUN(zero_front_spring_should_build_every_figure);
     RUN(overdamped_vehicle_should_build_every_figure);

@@ -150,7 +150,7 @@ int stv__fig_absorber_resonance(stv__figctx *c)
                           .legend = STV_LEGEND_LOWER_LEFT });
     for (int k = 0; k < NCURVES; k++) {
         stv_color col = k == 0 ? STV_RGB(0x333333)
-                        : k == 1 ? STV_RED
+                        : k == 1 ? STV_ABSORBER
                                  : stv_palette_color(STV_PALETTE_VIRIDIS, k - 2, NCURVES - 2);
         stv_fig_line(ax, g, amp[k], NG,
                      &(stv_line_desc){ .label = names[k], .color = col,

@@ -8,11 +8,11 @@
 
 static const stv__coord_info coords[3] = {
     { "bounce", "|y| [m]", "φ_y [°]", "bounce amplitude [m]", "bounce phase [deg]", "m",
-      STV_GREEN },
+      STV_BOUNCE },
     { "pitch", "|θ| [rad]", "φ_θ [°]", "pitch amplitude [rad]", "pitch phase [deg]", "rad",
-      STV_BLUE },
+      STV_PITCH },
     { "absorber", "|x_A| [m]", "φ_{xA} [°]", "absorber amplitude [m]", "absorber phase [deg]", "m",
-      STV_RED },
+      STV_ABSORBER },
 };
 
 const stv__coord_info *stv__coord(int j) { return &coords[j < 0 ? 0 : j > 2 ? 2 : j]; }
@@ -61,7 +61,7 @@ static int mark_unbounded(const stv_study *s, stv_axes *ax, const stv_frf *f, in
     for (int p = 0; p < f->npeaks[j]; p++) {
         if (isfinite(f->peaks[j][p].amplitude)) continue;
         stv_fig_vline(ax, f->peaks[j][p].omega * k,
-                      &(stv_line_desc){ .color = STV_RED, .width = 1.0f, .dash = STV_DASH_DOTTED });
+                      &(stv_line_desc){ .color = STV_BLACK, .width = 1.0f, .dash = STV_DASH_DOTTED });
         n++;
     }
     return n;

@@ -4,15 +4,11 @@
 
 #include <stddef.h>
 
-/* study.h (model.h) before figures.h (figure.h): model.h declares the
- * coordinate enum STV_BOUNCE/STV_PITCH/STV_ABSORBER and figure.h defines
- * colour macros of the same names; in the other order model.h does not
- * compile. After both, STV_BOUNCE etc. are the colours, so the builders name
- * coordinates with STV__Y/STV__TH/STV__XA below. */
-#include "stv/study.h"
 #include "stv/figures.h"
+#include "stv/study.h"
 
-enum { STV__Y = 0, STV__TH = 1, STV__XA = 2 };   /* coordinates of x = (y, θ, xA) */
+/* Coordinates of x = (y, θ, xA), short for the builders' index arithmetic. */
+enum { STV__Y = STV_DOF_BOUNCE, STV__TH = STV_DOF_PITCH, STV__XA = STV_DOF_ABSORBER };
 
 /* Everything one builder needs; one per call, so builders run in parallel. */
 typedef struct stv__figctx {

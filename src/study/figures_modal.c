@@ -276,13 +276,13 @@ int stv__fig_poles(stv__figctx *c)
     if (mds[1]) {
         char lab[96];
         snprintf(lab, sizeof lab, "with absorber (μ = %g)", s->cfg.absorber.mass_ratio);
-        add_poles(ax, mds[1], lab, STV_RED, 9);
+        add_poles(ax, mds[1], lab, STV_ABSORBER, 9);
     }
     /* Each pole pair labelled once, just below its marker: the vehicle's in
      * the upper half, the absorber model's in the lower, so the two sets,
      * whose poles sit close together, never share a neighbourhood. */
     label_poles(s, ax, &s->modal, 1, STV_BLACK, &v);
-    if (mds[1]) label_poles(s, ax, mds[1], 0, STV_RED, &v);
+    if (mds[1]) label_poles(s, ax, mds[1], 0, STV_ABSORBER, &v);
     if (s->modal.flags & STV_MODAL_UNSTABLE)
         stv__fig_note(ax, 0.99, 0.98, STV_ALIGN_RIGHT, STV_ALIGN_TOP, "unstable: a pole with Re s > 0");
 

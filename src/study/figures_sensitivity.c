@@ -34,8 +34,8 @@ static const char *result_unit(const stv_study *s, const stv_sens_result *r, int
 
 static stv_color result_color(int slot)
 {
-    if (slot == 4) return STV_GREEN;
-    if (slot == 5) return STV_BLUE;
+    if (slot == 4) return STV_BOUNCE;
+    if (slot == 5) return STV_PITCH;
     return STV_RGB(0x333333);
 }
 
@@ -101,7 +101,7 @@ int stv__fig_sensitivity(stv__figctx *c)
                      &(stv_line_desc){ .label = "tangent, slope θ (analytic)", .color = STV_ORANGE,
                                        .width = 1.4f, .dash = STV_DASH_DASHED, .z = 1 });
         stv_fig_scatter(ax, &x0, &R0, 1,
-                        &(stv_scatter_desc){ .label = "nominal", .color = STV_RED, .size = 7, .z = 2 });
+                        &(stv_scatter_desc){ .label = "nominal", .color = STV_BLACK, .size = 7, .z = 2 });
         int finite = 0;
         double ymax = 0;
         for (int p = 0; p < ps->points; p++) {
