@@ -9,7 +9,8 @@ set(STV_TEST_ENV
   "STV_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "STV_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data"
   "STV_TEST_OUT=${CMAKE_CURRENT_BINARY_DIR}/out"
-  "STV_BUILD_DIR=${PROJECT_BINARY_DIR}")
+  "STV_BUILD_DIR=${PROJECT_BINARY_DIR}"
+  "LSAN_OPTIONS=print_suppressions=0")
 
 foreach(src ${STV_C_TESTS})
   get_filename_component(name ${src} NAME_WE)

@@ -33,8 +33,7 @@ grep -q 'src="data:image/png;base64,' "$work/embed/report.html"
 
 echo "headless Chromium loads every figure"
 stv_probe_page "$work/a/report.html" "$work/a/probe.html"
-dom=$(stv_chromium --dump-dom "file://$work/a/probe.html")
-probe=$(printf '%s' "$dom" | grep -o 'data-probe="[^"]*"' | head -1)
+probe=$(stv_probe_result "$work/a/probe.html")
 echo "  $probe"
 n=$(printf '%s' "$probe" | sed -n 's/.*images=\([0-9]*\).*/\1/p')
 loaded=$(printf '%s' "$probe" | sed -n 's/.*loaded=\([0-9]*\).*/\1/p')

@@ -20,11 +20,11 @@ tidy -errors -q "$work/out/report.html"
 
 echo "Chromium shows it as text and runs nothing"
 stv_probe_page "$work/out/report.html" "$work/out/probe.html"
-dom=$(stv_chromium --dump-dom "file://$work/out/probe.html")
-printf '%s' "$dom" | grep -o 'data-probe="[^"]*"'
-printf '%s' "$dom" | grep -q 'data-probe="[^"]*stray=0'
-! printf '%s' "$dom" | grep -q 'data-alert'
-printf '%s' "$dom" | grep -q '&lt;img src=x onerror=alert(1)&gt;'
+html=$(stv_probe_result "$work/out/probe.html")
+echo "  $html"
+printf '%s' "$html" | grep -q 'data-probe="images=[1-9][0-9]* loaded=[0-9]* stray=0"'
+! printf '%s' "$html" | grep -q 'data-alert'
+stv_chromium --dump-dom "file://$work/out/probe.html" | grep -q '&lt;img src=x onerror=alert(1)&gt;'
 
 echo "every CSV still parses to its header's width, the PNG chunks hold the text as is"
 "$PY" - "$work/out" <<'PY'
