@@ -31,6 +31,24 @@ echo "--embed writes one self-contained page"
 grep -q 'src="data:image/png;base64,' "$work/embed/report.html"
 ! grep -q 'src="figures/' "$work/embed/report.html"
 
+echo "--baseline: the same results give an empty drift table and exit 0"
+"$STV" report -q -j2 --size 400x250 -o "$work/nightly" --baseline "$work/a/results.json"
+grep -qi "drift" "$work/nightly/report.html"
+echo "--baseline: a number that moved beyond the tolerance gives exit 1 and shows in the table"
+"$PY" - "$work/a/results.json" "$work/moved.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+d["poles"][0][1] *= 1.001
+json.dump(d, open(sys.argv[2], "w"), indent=1)
+PY
+set +e
+"$STV" report -q -j2 --size 400x250 -o "$work/nightly" --baseline "$work/moved.json" 2> "$work/drift.err"
+rc=$?
+set -e
+[ $rc -eq 1 ] || { echo "exit $rc, expected 1"; exit 1; }
+grep -q "DRIFT" "$work/drift.err"
+grep -q "poles\[0\]\[1\]" "$work/nightly/report.html"
+
 echo "headless Chromium loads every figure"
 stv_probe_page "$work/a/report.html" "$work/a/probe.html"
 probe=$(stv_probe_result "$work/a/probe.html")
