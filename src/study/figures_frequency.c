@@ -209,11 +209,9 @@ int stv__fig_frf_family(stv__figctx *c, const stv_sweep *sw, int j, int phase, i
     const stv_study *s = c->s;
     const stv__coord_info *ci = stv__coord(j);
     const double kf = stv__freq_scale(s);
+    if (sw->nlevels < 1 || !sw->level) return stv__fig_empty(c, "no perturbation levels configured");
     int rc = stv__fig_new(c, 1, 1);
     if (rc) return rc;
-    if (sw->nlevels < 1 || !sw->level)
-        return stv__fig_note_center(stv_fig_axes(c->fig, 0, 0, &(stv_axes_desc){ .frameless = 1 }),
-                                    "no perturbation levels configured");
     for (int i = 0; i < sw->nlevels; i++)
         if (sw->level[i].frf.n <= j)
             return stv_error_set(c->err, STV_ERR_INPUT, "sweep %s has no coordinate %d", sw->key, j);
