@@ -50,6 +50,7 @@ target_include_directories(libstv PUBLIC ${PROJECT_SOURCE_DIR}/include
 target_link_libraries(libstv PUBLIC stv_flags m Threads::Threads)
 target_compile_definitions(libstv PUBLIC
   STV_TEMPLATE_DIR="${PROJECT_SOURCE_DIR}/templates")
+include(cmake/StvEmbed.cmake)
 add_subdirectory(src/util)
 add_subdirectory(src/core)
 add_subdirectory(src/study)
