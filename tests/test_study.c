@@ -72,6 +72,29 @@ static void time_response_should_agree_with_its_ode_cross_check(void)
     stv_study_free(&s);
 }
 
+static void sensitivity_sweeps_should_pass_through_nominal_with_slope_theta(void)
+{
+    stv_study s = run_default();
+    for (int q = 0; q < 2; q++) {
+        const stv_param_sweep *ps = &s.psweep[q];
+        CHECK(ps->points == 41);
+        CHECK_REL(ps->x[20], stv_param_get(&s.cfg.vehicle, ps->param), 1e-14);
+        for (int i = 0; i < s.sens.nresults; i++) {
+            const stv_sens_result *r = &s.sens.r[i];
+            CHECK_REL(ps->R[i][20], r->value, 1e-8);
+            /* The sweep's own central differences over ±2.5 % and ±5 %, Richardson-
+             * extrapolated (error O(h⁴)), against the analytic θ. */
+            double d1 = (ps->R[i][21] - ps->R[i][19]) / (ps->x[21] - ps->x[19]);
+            double d2 = (ps->R[i][22] - ps->R[i][18]) / (ps->x[22] - ps->x[18]);
+            double slope = (4 * d1 - d2) / 3;
+            CHECK_MSG(fabs(slope - r->theta[ps->param]) <= 5e-3 * fabs(r->theta[ps->param]) + 1e-12,
+                      "%s wrt %s: sweep slope %g, theta %g", r->key, stv_param_key(ps->param),
+                      slope, r->theta[ps->param]);
+        }
+    }
+    stv_study_free(&s);
+}
+
 static void drift_should_list_only_what_moved(void)
 {
     stv_study s = run_default();
@@ -143,6 +166,7 @@ int main(void)
     RUN(sweeps_should_start_at_nominal_and_step_equally);
     RUN(retuned_absorbers_should_each_cancel_the_primary);
     RUN(time_response_should_agree_with_its_ode_cross_check);
+    RUN(sensitivity_sweeps_should_pass_through_nominal_with_slope_theta);
     RUN(drift_should_list_only_what_moved);
     RUN(odd_systems_should_run_the_whole_study);
     return check_finish();

@@ -31,11 +31,14 @@ double complex stv_pole_derivative(const stv_model *m, const stv_model *dm, doub
                                    const double complex *r);
 
 #define STV_MAX_RESULTS 6
+enum { STV_RESULT_WN, STV_RESULT_ZETA, STV_RESULT_PEAK };
 
 typedef struct stv_sens_result {
     char name[48];                  /* e.g. "ω_n mode 1" (figure markup) */
     char key[32];                   /* e.g. "wn1": JSON/CSV key */
     char unit[16];
+    int kind;                       /* STV_RESULT_WN, _ZETA or _PEAK */
+    int index;                      /* mode number (0-based) or coordinate */
     double value;                   /* R at nominal */
     double theta[STV_NPARAMS];      /* ∂R/∂x_i, analytic */
     double theta_fd[STV_NPARAMS];   /* central differences */
@@ -56,10 +59,11 @@ typedef struct stv_sensitivity {
 int stv_sensitivity_compute(const stv_vehicle *v, double force, const double *grid, size_t npts,
                             double uncertainty, stv_sensitivity *out, stv_error *err);
 
-/* The same results R evaluated for one vehicle, in the same order as
- * stv_sensitivity_compute reports them (figures 40 and 41 sweep with it).
- * Returns the number of results written, or -1 on failure. */
-int stv_sensitivity_results(const stv_vehicle *v, double force, const double *grid, size_t npts,
-                            double *values, int max);
+/* The results R of `nominal` (same order) evaluated for another vehicle v:
+ * ωn and ζ of the same mode number, the highest finite peak of the same
+ * coordinate located on `grid` and refined. A result v does not have (a mode
+ * turned over-damped, no finite peak) is NaN. Figures 40 and 41 sweep with it. */
+void stv_sensitivity_evaluate(const stv_sensitivity *nominal, const stv_vehicle *v, double force,
+                              const double *grid, size_t npts, double *values);
 
 #endif

@@ -157,11 +157,10 @@ static double peak_derivative(const stv_model *m, const stv_model *dm, int j, do
     return creal(conj(X[j]) * dX[j]) / cabs(X[j]);
 }
 
-enum { R_WN, R_ZETA, R_PEAK };
 
 typedef struct result_def {
-    int kind, index;   /* index: mode number (R_WN, R_ZETA) or coordinate (R_PEAK) */
-    double w_peak;     /* where the nominal peak sits (R_PEAK) */
+    int kind, index;   /* index: mode number (STV_RESULT_WN, STV_RESULT_ZETA) or coordinate (STV_RESULT_PEAK) */
+    double w_peak;     /* where the nominal peak sits (STV_RESULT_PEAK) */
 } result_def;
 
 static int define_results(const stv_vehicle *v, double force, const double *grid, size_t npts,
@@ -173,15 +172,15 @@ static int define_results(const stv_vehicle *v, double force, const double *grid
     if (stv_modal_analyze(&m, &md, NULL)) return -1;
     int n = 0;
     for (int k = 0; k < md.nmodes && n + 2 <= max; k++) {
-        defs[n] = (result_def){R_WN, k, 0};
+        defs[n] = (result_def){STV_RESULT_WN, k, 0};
         values[n++] = stv_modal_mode(&md, k)->wn;
-        defs[n] = (result_def){R_ZETA, k, 0};
+        defs[n] = (result_def){STV_RESULT_ZETA, k, 0};
         values[n++] = stv_modal_mode(&md, k)->zeta;
     }
     for (int j = 0; j < 2 && n < max; j++) {
         double w, a;
         if (highest_peak(&m, grid, npts, j, &w, &a) || !isfinite(a)) continue;
-        defs[n] = (result_def){R_PEAK, j, w};
+        defs[n] = (result_def){STV_RESULT_PEAK, j, w};
         values[n++] = a;
     }
     return n;
@@ -200,8 +199,8 @@ static int evaluate(const stv_vehicle *v, double force, const result_def *defs, 
         const stv_pole *p = stv_modal_mode(&md, defs[i].index);
         double w, a;
         switch (defs[i].kind) {
-        case R_WN: values[i] = p ? p->wn : NAN; break;
-        case R_ZETA: values[i] = p ? p->zeta : NAN; break;
+        case STV_RESULT_WN: values[i] = p ? p->wn : NAN; break;
+        case STV_RESULT_ZETA: values[i] = p ? p->zeta : NAN; break;
         default:
             values[i] = peak_near(&m, defs[i].index, defs[i].w_peak, &w, &a) ? NAN : a;
         }
@@ -209,12 +208,24 @@ static int evaluate(const stv_vehicle *v, double force, const result_def *defs, 
     return 0;
 }
 
-int stv_sensitivity_results(const stv_vehicle *v, double force, const double *grid, size_t npts,
-                            double *values, int max)
+void stv_sensitivity_evaluate(const stv_sensitivity *nominal, const stv_vehicle *v, double force,
+                              const double *grid, size_t npts, double *values)
 {
-    result_def defs[STV_MAX_RESULTS];
-    if (max > STV_MAX_RESULTS) max = STV_MAX_RESULTS;
-    return define_results(v, force, grid, npts, defs, values, max);
+    stv_model m;
+    stv_modal md;
+    stv_model_vehicle(&m, v, force);
+    int modal_ok = stv_modal_analyze(&m, &md, NULL) == 0;
+    for (int i = 0; i < nominal->nresults; i++) {
+        const stv_sens_result *r = &nominal->r[i];
+        const stv_pole *p = modal_ok ? stv_modal_mode(&md, r->index) : NULL;
+        double w, a;
+        switch (r->kind) {
+        case STV_RESULT_WN: values[i] = p ? p->wn : NAN; break;
+        case STV_RESULT_ZETA: values[i] = p ? p->zeta : NAN; break;
+        default:
+            values[i] = highest_peak(&m, grid, npts, r->index, &w, &a) == 0 && isfinite(a) ? a : NAN;
+        }
+    }
 }
 
 int stv_sensitivity_compute(const stv_vehicle *v, double force, const double *grid, size_t npts,
@@ -236,14 +247,16 @@ int stv_sensitivity_compute(const stv_vehicle *v, double force, const double *gr
     for (int i = 0; i < nres; i++) {
         stv_sens_result *r = &out->r[i];
         r->value = nominal[i];
+        r->kind = defs[i].kind;
+        r->index = defs[i].index;
         int k = defs[i].index;
         switch (defs[i].kind) {
-        case R_WN:
+        case STV_RESULT_WN:
             snprintf(r->name, sizeof r->name, "ω_n mode %d", k + 1);
             snprintf(r->key, sizeof r->key, "wn%d", k + 1);
             snprintf(r->unit, sizeof r->unit, "rad/s");
             break;
-        case R_ZETA:
+        case STV_RESULT_ZETA:
             snprintf(r->name, sizeof r->name, "ζ mode %d", k + 1);
             snprintf(r->key, sizeof r->key, "zeta%d", k + 1);
             snprintf(r->unit, sizeof r->unit, "1");
@@ -263,7 +276,7 @@ int stv_sensitivity_compute(const stv_vehicle *v, double force, const double *gr
         stv_model_derivative(v, (stv_param)p, &dm);
         for (int i = 0; i < nres; i++) {
             stv_sens_result *r = &out->r[i];
-            if (defs[i].kind == R_PEAK) {
+            if (defs[i].kind == STV_RESULT_PEAK) {
                 r->theta[p] = peak_derivative(&m, &dm, defs[i].index, defs[i].w_peak);
                 continue;
             }
@@ -271,7 +284,7 @@ int stv_sensitivity_compute(const stv_vehicle *v, double force, const double *gr
             double complex s = md.pole[pk].s, ds = stv_pole_derivative(&m, &dm, s, md.v[pk]);
             double wn = cabs(s), dwn = creal(conj(s) * ds) / wn;
             /* ζ = −Re s / |s|  =>  dζ = −Re ds / |s| + Re s · d|s| / |s|². */
-            r->theta[p] = defs[i].kind == R_WN ? dwn : -creal(ds) / wn + creal(s) * dwn / (wn * wn);
+            r->theta[p] = defs[i].kind == STV_RESULT_WN ? dwn : -creal(ds) / wn + creal(s) * dwn / (wn * wn);
         }
         /* Central differences with a relative step: truncation ~h², rounding ~ε/h. */
         double h = 1e-5 * (fabs(x) > 0 ? fabs(x) : 1.0);

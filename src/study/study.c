@@ -133,11 +133,10 @@ static int param_sweep(const stv_study *s, stv_param p, stv_param_sweep *ps, stv
         ps->x[k] = x0 * (0.5 + (double)k / (POINTS - 1));
         stv_param_set(&v, p, ps->x[k]);
         double vals[STV_MAX_RESULTS];
-        int n = stv_sensitivity_results(&v, s->cfg.excitation.force, grid, GRID, vals,
-                                        STV_MAX_RESULTS);
-        /* A level where a mode turns over-damped, or a peak vanishes, gives
-         * fewer results: keep the curve with a gap rather than mislabel it. */
-        for (int i = 0; i < s->sens.nresults; i++) ps->R[i][k] = n == s->sens.nresults ? vals[i] : NAN;
+        /* A level where a mode turns over-damped, or a peak vanishes, is NaN:
+         * the curve has a gap there rather than a mislabelled value. */
+        stv_sensitivity_evaluate(&s->sens, &v, s->cfg.excitation.force, grid, GRID, vals);
+        for (int i = 0; i < s->sens.nresults; i++) ps->R[i][k] = vals[i];
     }
     return 0;
 }
