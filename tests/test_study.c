@@ -129,6 +129,32 @@ static void drift_should_list_only_what_moved(void)
     stv_study_free(&s);
 }
 
+static void ride_should_be_analysed_and_references_compared(void)
+{
+    stv_study s = run_default();
+    CHECK(s.ride.ok);
+    CHECK(s.ride.response.rms_wk > 0 && isfinite(s.ride.response.rms_wk));
+    /* The speed sweep at the configured speed reproduces the spectral RMS. */
+    int iv = (int)s.cfg.road.speeds[0] - 1;
+    int cls = s.cfg.road.road_class - 'A';
+    CHECK_REL(s.ride.sweep.rms_wk[cls][iv], s.ride.response.rms_wk, 1e-9);
+    /* The tuned damper beats the thesis's undamped absorber on the peak. */
+    CHECK(s.ride.absorber_cmp.tuned_stats.peak < s.ride.absorber_cmp.undamped_stats.peak);
+    /* The thesis vehicle is the study's own: only the other vehicles are references. */
+    CHECK(s.nreferences >= 1);
+    for (int i = 0; i < s.nreferences; i++) CHECK(strcmp(s.reference[i].file, "(built-in thesis case)") != 0);
+    stv_study_free(&s);
+
+    stv_config c;
+    stv_config_default(&c);
+    c.vehicle.rear_stiffness = -3000;
+    stv_error e = {0};
+    CHECK(stv_study_run(&c, &s, &e) == 0);
+    CHECK(!s.ride.ok && strstr(s.ride.note, "unstable"));
+    CHECK(!strcmp(s.reference[0].file, "(built-in thesis case)")); /* another vehicle now */
+    stv_study_free(&s);
+}
+
 static void odd_systems_should_run_the_whole_study(void)
 {
     static const struct { const char *what; double kf, cf, cr, mu; } cases[] = {
@@ -168,6 +194,7 @@ int main(void)
     RUN(time_response_should_agree_with_its_ode_cross_check);
     RUN(sensitivity_sweeps_should_pass_through_nominal_with_slope_theta);
     RUN(drift_should_list_only_what_moved);
+    RUN(ride_should_be_analysed_and_references_compared);
     RUN(odd_systems_should_run_the_whole_study);
     return check_finish();
 }

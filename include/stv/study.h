@@ -4,11 +4,13 @@
 
 #include <stddef.h>
 
+#include "stv/absorber.h"
 #include "stv/config.h"
 #include "stv/error.h"
 #include "stv/freqresp.h"
 #include "stv/modal.h"
 #include "stv/model.h"
+#include "stv/road.h"
 #include "stv/sensitivity.h"
 #include "stv/timeresp.h"
 
@@ -57,6 +59,30 @@ typedef struct stv_param_sweep {
     double *R[STV_MAX_RESULTS];             /* results at each x, same order as sens.r */
 } stv_param_sweep;
 
+/* Ride on an ISO 8608 road and the damped absorber (beyond the thesis). */
+#define STV_RIDE_SPEEDS 40
+typedef struct stv_ride {
+    int ok;                                /* 0: not analysed, see note */
+    char note[160];                        /* why not (unstable, undamped, ...) */
+    stv_road_case road;                    /* configured class, first speed, band */
+    stv_road_response response;            /* the vehicle alone */
+    stv_road_response response_tmd;        /* with the Den Hartog tuned mass damper */
+    double speeds[STV_RIDE_SPEEDS];        /* 1..40 m/s */
+    stv_road_sweep sweep;                  /* RMS and a_w against speed, classes A..H */
+    stv_absorber_comparison absorber_cmp;  /* force input: none, undamped (thesis), tuned */
+} stv_ride;
+
+/* A reference vehicle (a study file compiled in, e.g. a present-day motorcycle)
+ * summarised beside the study's own vehicle. */
+#define STV_MAX_REFERENCES 4
+typedef struct stv_reference {
+    char file[64];                         /* e.g. "yamaha-mt07.ini" */
+    stv_config cfg;
+    stv_modal modal;
+    double rms_wk;                         /* a_w on the study's road class and first speed */
+    double rms[STV_ROAD_NOUT];
+} stv_reference;
+
 typedef struct stv_study {
     stv_config cfg;               /* as read */
     double omega;                 /* excitation frequency, resolved, rad/s */
@@ -70,6 +96,9 @@ typedef struct stv_study {
     stv_sweep sweep[STV_NSWEEPS];
     stv_sensitivity sens;
     stv_param_sweep psweep[2];    /* [0] kF (fig. 40), [1] m (fig. 41) */
+    stv_ride ride;                /* ISO 8608 road input, ISO 2631-1 comfort */
+    int nreferences;
+    stv_reference reference[STV_MAX_REFERENCES]; /* other vehicles, for comparison */
 } stv_study;
 
 /* Runs every stage. On failure everything allocated is freed. */

@@ -279,6 +279,63 @@ static cJSON *time_json(const stv_timeseries *ts)
     return o;
 }
 
+static const char *road_outputs[STV_ROAD_NOUT] = {"bounce_m", "pitch_rad", "rider_acceleration_m_s2",
+                                                  "front_stroke_m", "rear_stroke_m"};
+
+static cJSON *ride_json(const stv_ride *r)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddBoolToObject(o, "analysed", r->ok);
+    if (!r->ok) {
+        cJSON_AddStringToObject(o, "note", r->note);
+        return o;
+    }
+    char cls[2] = {r->road.road_class, 0};
+    cJSON_AddStringToObject(o, "road_class", cls);
+    add_num(o, "speed_m_s", r->road.speed);
+    cJSON *rms = cJSON_AddObjectToObject(o, "rms");
+    for (int k = 0; k < STV_ROAD_NOUT; k++) add_num(rms, road_outputs[k], r->response.rms[k]);
+    add_num(o, "comfort_aw_m_s2", r->response.rms_wk);
+    if (r->response_tmd.points) {
+        cJSON *t = cJSON_AddObjectToObject(o, "tuned_mass_damper");
+        const stv_absorber_tuning *tu = &r->absorber_cmp.tuned;
+        add_num(t, "mass", tu->absorber.mass);
+        add_num(t, "stiffness", tu->absorber.stiffness);
+        add_num(t, "damping", tu->absorber.damping);
+        add_num(t, "modal_mass", tu->modal_mass);
+        add_num(t, "frequency_ratio", tu->f);
+        add_num(t, "damping_ratio", tu->zeta);
+        add_num(t, "comfort_aw_m_s2", r->response_tmd.rms_wk);
+        add_num(t, "peak_bounce_m", r->absorber_cmp.tuned_stats.peak);
+        add_num(t, "undamped_absorber_peak_bounce_m", r->absorber_cmp.undamped_stats.peak);
+        add_num(t, "no_absorber_peak_bounce_m", r->absorber_cmp.none_stats.peak);
+        add_num(t, "band_rms_bounce_m", r->absorber_cmp.tuned_stats.rms);
+        add_num(t, "undamped_absorber_band_rms_bounce_m", r->absorber_cmp.undamped_stats.rms);
+    }
+    cJSON *sw = cJSON_AddObjectToObject(o, "comfort_aw_vs_speed");
+    for (int c = 0; c < STV_ROAD_CLASSES; c++) {
+        char k[2] = {(char)('A' + c), 0};
+        cJSON *a = cJSON_AddArrayToObject(sw, k);
+        for (size_t i = 0; i < r->sweep.nspeeds; i++) cJSON_AddItemToArray(a, num(r->sweep.rms_wk[c][i]));
+    }
+    return o;
+}
+
+static cJSON *references_json(const stv_study *s)
+{
+    cJSON *a = cJSON_CreateArray();
+    for (int i = 0; i < s->nreferences; i++) {
+        const stv_reference *ref = &s->reference[i];
+        cJSON *o = cJSON_CreateObject();
+        cJSON_AddStringToObject(o, "file", ref->file);
+        cJSON_AddStringToObject(o, "vehicle", ref->cfg.vehicle.name);
+        add_modal(o, &ref->modal);
+        add_num(o, "comfort_aw_m_s2", ref->rms_wk);
+        cJSON_AddItemToArray(a, o);
+    }
+    return a;
+}
+
 int stv_results_json(const stv_study *s, const stv_check *check, stv_buf *out, stv_error *err)
 {
     cJSON *root = cJSON_CreateObject();
@@ -316,6 +373,8 @@ int stv_results_json(const stv_study *s, const stv_check *check, stv_buf *out, s
 
     cJSON_AddItemToObject(root, "sweeps", sweeps_json(s));
     cJSON_AddItemToObject(root, "sensitivities", sensitivities_json(&s->sens));
+    cJSON_AddItemToObject(root, "ride", ride_json(&s->ride));
+    cJSON_AddItemToObject(root, "references", references_json(s));
     if (check) cJSON_AddItemToObject(root, "thesis_check", check_json(check));
     cJSON_AddItemToObject(root, "config", stv_config_to_json(&s->cfg));
 

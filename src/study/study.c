@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "study/ride.h"
 #include "study/sweeps.h"
 
 const stv_peak *stv_frf_highest_peak(const stv_frf *f, int j)
@@ -198,6 +199,7 @@ int stv_study_run(const stv_config *cfg, stv_study *out, stv_error *err)
     if ((rc = param_sweep(out, STV_P_KF, &out->psweep[0], err)) ||
         (rc = param_sweep(out, STV_P_MASS, &out->psweep[1], err)))
         goto fail;
+    if ((rc = stv__ride_run(out, err)) || (rc = stv__references_run(out, err))) goto fail;
     return 0;
 fail:
     stv_study_free(out);
@@ -213,4 +215,5 @@ void stv_study_free(stv_study *s)
     free_timeseries(&s->time_abs);
     for (int k = 0; k < STV_NSWEEPS; k++) stv_sweep_free(&s->sweep[k]);
     for (int k = 0; k < 2; k++) free_param_sweep(&s->psweep[k]);
+    stv__ride_free(&s->ride);
 }
