@@ -89,11 +89,13 @@ void stv_buf_add_double(stv_buf *b, double x)
 {
     if (isnan(x)) { stv_buf_adds(b, "nan"); return; }
     if (isinf(x)) { stv_buf_adds(b, x > 0 ? "inf" : "-inf"); return; }
+    /* 15 significant digits read back exactly for every "short" number (0.1,
+     * 570, 2.5e-3); anything else gets 17, which always round-trips. Two tries
+     * at most: the figures' CSVs hold ~10⁵ numbers and a digit-by-digit
+     * search for the shortest form cost a third of the whole report. */
     char tmp[40];
-    for (int prec = 6; prec <= 17; prec++) {
-        snprintf(tmp, sizeof tmp, "%.*g", prec, x);
-        if (strtod(tmp, NULL) == x) break;
-    }
+    snprintf(tmp, sizeof tmp, "%.15g", x);
+    if (strtod(tmp, NULL) != x) snprintf(tmp, sizeof tmp, "%.17g", x);
     stv_buf_adds(b, tmp);
 }
 
