@@ -49,6 +49,12 @@ int stv_frf_compute(const stv_model *m, const double *omega, size_t points, stv_
                     stv_error *err);
 void stv_frf_free(stv_frf *f);
 
+/* Refines a maximum of |X_j(ω)| bracketed by [lo, hi] around `guess` with
+ * Brent's method to ~1e-13 relative in ω (a grid only gives its spacing).
+ * *omega = guess if the bracket holds no interior maximum. */
+int stv_frf_refine_peak(const stv_model *m, int j, double lo, double guess, double hi,
+                        double *omega);
+
 /* Amplitude |X_j(ω)| of coordinate j for the model's force vector. */
 double stv_frf_amplitude(const stv_model *m, int j, double omega);
 

@@ -142,21 +142,23 @@ static double neg_amplitude(double w, void *params)
     return isfinite(a) ? -a : -1e300;
 }
 
-/* Brent's method on −|X_j| inside the grid bracket [lo, hi] around a grid
- * maximum at mid; converges to ~1e-12 relative in ω (the grid only gives
- * its spacing). */
-static double refine_peak(const stv_model *m, int j, double lo, double mid, double hi,
-                          gsl_min_fminimizer *s)
+int stv_frf_refine_peak(const stv_model *m, int j, double lo, double guess, double hi,
+                        double *omega)
 {
+    *omega = guess;
+    gsl_min_fminimizer *s = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
+    if (!s) return STV_ERR_NOMEM;
     peak_fn p = {m, j};
     gsl_function fn = {neg_amplitude, &p};
-    if (gsl_min_fminimizer_set(s, &fn, mid, lo, hi)) return mid;
-    for (int it = 0; it < 200; it++) {
+    int rc = gsl_min_fminimizer_set(s, &fn, guess, lo, hi) ? STV_ERR_NUMERIC : 0;
+    for (int it = 0; !rc && it < 200; it++) {
         if (gsl_min_fminimizer_iterate(s)) break;
         double a = gsl_min_fminimizer_x_lower(s), b = gsl_min_fminimizer_x_upper(s);
-        if (gsl_min_test_interval(a, b, 0.0, 1e-12) == GSL_SUCCESS) break;
+        if (gsl_min_test_interval(a, b, 0.0, 1e-13) == GSL_SUCCESS) break;
     }
-    return gsl_min_fminimizer_x_minimum(s);
+    if (!rc) *omega = gsl_min_fminimizer_x_minimum(s);
+    gsl_min_fminimizer_free(s);
+    return rc;
 }
 
 static void unwrap_degrees(double *ph, size_t n)
@@ -174,7 +176,7 @@ static void unwrap_degrees(double *ph, size_t n)
     }
 }
 
-static void find_peaks(const stv_model *m, stv_frf *f, int j, gsl_min_fminimizer *s)
+static void find_peaks(const stv_model *m, stv_frf *f, int j)
 {
     const double *a = f->amp[j], *w = f->omega;
     f->npeaks[j] = 0;
@@ -186,8 +188,9 @@ static void find_peaks(const stv_model *m, stv_frf *f, int j, gsl_min_fminimizer
             continue;
         }
         if (!(a[i] > a[i - 1] && a[i] >= a[i + 1])) continue;
-        double wp = refine_peak(m, j, w[i - 1], w[i], w[i + 1], s);
-        double ap = stv_frf_amplitude(m, j, wp);
+        double wp, ap;
+        stv_frf_refine_peak(m, j, w[i - 1], w[i], w[i + 1], &wp);
+        ap = stv_frf_amplitude(m, j, wp);
         if (!(ap >= a[i])) { wp = w[i]; ap = a[i]; }
         f->peaks[j][f->npeaks[j]++] = (stv_peak){wp, ap};
     }
@@ -206,9 +209,7 @@ int stv_frf_compute(const stv_model *m, const double *omega, size_t points, stv_
         out->phase_deg[j] = malloc(points * sizeof(double));
         ok = out->amp[j] && out->phase_deg[j];
     }
-    gsl_min_fminimizer *s = ok ? gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent) : NULL;
-    if (!ok || !s) {
-        gsl_min_fminimizer_free(s);
+    if (!ok) {
         stv_frf_free(out);
         return stv_error_set(err, STV_ERR_NOMEM, "out of memory for frequency response");
     }
@@ -225,8 +226,7 @@ int stv_frf_compute(const stv_model *m, const double *omega, size_t points, stv_
     }
     for (int j = 0; j < m->n; j++) {
         unwrap_degrees(out->phase_deg[j], points);
-        find_peaks(m, out, j, s);
+        find_peaks(m, out, j);
     }
-    gsl_min_fminimizer_free(s);
     return 0;
 }

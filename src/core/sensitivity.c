@@ -1,8 +1,6 @@
 /* sensitivity.c: eigenvalue and peak-amplitude derivatives, checked by central differences. */
 #include "stv/sensitivity.h"
 
-#include <gsl/gsl_errno.h>
-#include <gsl/gsl_min.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -91,36 +89,12 @@ double complex stv_pole_derivative(const stv_model *m, const stv_model *dm, doub
     return -num / den;
 }
 
-typedef struct peak_fn {
-    const stv_model *m;
-    int j;
-} peak_fn;
-
-static double neg_amp(double w, void *p)
-{
-    const peak_fn *f = p;
-    double a = stv_frf_amplitude(f->m, f->j, w);
-    return isfinite(a) ? -a : -1e300;
-}
-
-/* Highest peak of coordinate j near w0 (a perturbed system's peak moves
- * little): Brent inside ±2 % of w0. */
+/* The peak of coordinate j near w0 (a slightly perturbed system's peak moves
+ * little): refined inside ±2 % of w0. */
 static int peak_near(const stv_model *m, int j, double w0, double *w_out, double *a_out)
 {
-    gsl_min_fminimizer *s = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
-    if (!s) return -1;
-    peak_fn pf = {m, j};
-    gsl_function fn = {neg_amp, &pf};
-    int rc = gsl_min_fminimizer_set(s, &fn, w0, 0.98 * w0, 1.02 * w0);
-    for (int it = 0; !rc && it < 200; it++) {
-        if (gsl_min_fminimizer_iterate(s)) break;
-        if (gsl_min_test_interval(gsl_min_fminimizer_x_lower(s), gsl_min_fminimizer_x_upper(s),
-                                  0, 1e-13) == GSL_SUCCESS)
-            break;
-    }
-    *w_out = rc ? w0 : gsl_min_fminimizer_x_minimum(s);
+    int rc = stv_frf_refine_peak(m, j, 0.98 * w0, w0, 1.02 * w0, w_out);
     *a_out = stv_frf_amplitude(m, j, *w_out);
-    gsl_min_fminimizer_free(s);
     return rc ? -1 : 0;
 }
 
