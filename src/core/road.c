@@ -52,12 +52,16 @@ int stv_road_system_init(stv_road_system *sys, const stv_vehicle *v, const stv_a
     return 0;
 }
 
+/* |z|² without the overflow care of hypot (values here are far from it). */
+static inline double norm2(double complex z) { return creal(z) * creal(z) + cimag(z) * cimag(z); }
+
 int stv_road_frf(const stv_road_system *sys, double omega, double complex H[STV_ROAD_NOUT])
 {
     const stv_vehicle *v = &sys->vehicle;
     const double a = v->cg_to_front, b = v->cg_to_rear;
     /* Rear wheel passes the same point L/V later: U_R = U_F e^{-iωL/V}. */
-    const double complex uf = 1.0, ur = cexp(-I * omega * sys->wheelbase / sys->speed);
+    const double phase = omega * sys->wheelbase / sys->speed;
+    const double complex uf = 1.0, ur = CMPLX(cos(phase), -sin(phase));
     const double complex zf = v->front_stiffness + I * omega * v->front_damping;
     const double complex zr = v->rear_stiffness + I * omega * v->rear_damping;
     double complex F[STV_MAX_DOF] = {0}, X[STV_MAX_DOF];
@@ -68,15 +72,21 @@ int stv_road_frf(const stv_road_system *sys, double omega, double complex H[STV_
         /* Cramer's rule: this runs ~10⁷ times in an optimization, and the
          * general LU of stv_frf_solve costs several times more for 2×2. */
         const stv_model *m = &sys->model;
-        double complex d00 = m->K[0][0] - omega * omega * m->M[0][0] + I * omega * m->C[0][0];
-        double complex d01 = m->K[0][1] - omega * omega * m->M[0][1] + I * omega * m->C[0][1];
-        double complex d10 = m->K[1][0] - omega * omega * m->M[1][0] + I * omega * m->C[1][0];
-        double complex d11 = m->K[1][1] - omega * omega * m->M[1][1] + I * omega * m->C[1][1];
+        const double w2 = omega * omega;
+        double complex d00 = m->K[0][0] - w2 * m->M[0][0] + I * omega * m->C[0][0];
+        double complex d01 = m->K[0][1] - w2 * m->M[0][1] + I * omega * m->C[0][1];
+        double complex d10 = m->K[1][0] - w2 * m->M[1][0] + I * omega * m->C[1][0];
+        double complex d11 = m->K[1][1] - w2 * m->M[1][1] + I * omega * m->C[1][1];
         double complex det = d00 * d11 - d01 * d10;
-        double scale = cabs(d00 * d11) + cabs(d01 * d10);
-        if (!(cabs(det) > 64 * 2.220446049250313e-16 * scale)) return STV_ERR_NUMERIC;
-        X[0] = (F[0] * d11 - d01 * F[1]) / det;
-        X[1] = (d00 * F[1] - d10 * F[0]) / det;
+        /* The singularity test |det| > 64 ε (|d00 d11| + |d01 d10|) in squared
+         * norms: cabs (hypot) was a fifth of an optimization's time. */
+        const double p2 = norm2(d00) * norm2(d11), q2 = norm2(d01) * norm2(d10);
+        const double det2 = norm2(det), tol = 64 * 2.220446049250313e-16;
+        if (!(det2 > tol * tol * (p2 + q2 + 2.0 * sqrt(p2 * q2)))) return STV_ERR_NUMERIC;
+        /* One reciprocal, two products: cheaper than two complex divisions. */
+        const double complex inv = conj(det) / det2;
+        X[0] = (F[0] * d11 - d01 * F[1]) * inv;
+        X[1] = (d00 * F[1] - d10 * F[0]) * inv;
     } else if (stv_frf_solve(&sys->model, omega, F, X)) {
         return STV_ERR_NUMERIC;
     }
