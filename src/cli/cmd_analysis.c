@@ -90,6 +90,13 @@ int stv_cmd_modes(int argc, char **argv)
     return 0;
 }
 
+static int utf8_chars(const char *s)
+{
+    int n = 0;
+    for (; *s; s++) n += ((unsigned char)*s & 0xC0) != 0x80;
+    return n;
+}
+
 int stv_cmd_check(int argc, char **argv)
 {
     stv_cli_opts o;
@@ -99,12 +106,15 @@ int stv_cmd_check(int argc, char **argv)
     stv_check c;
     stv_thesis_check(&s, &c);
     printf("Thesis check (Berner 2013, ch. 3) for %s\n", s.cfg.vehicle.name);
-    printf("  %-28s %-18s %-30s %-10s %-15s %-9s %s\n", "quantity", "printed", "computed",
-           "deviation", "measure", "tolerance", "");
+    printf("  %-28s %-8s %-18s %-30s %-10s %-15s %-9s %s\n", "quantity", "unit", "printed",
+           "computed", "deviation", "measure", "tolerance", "");
     for (int i = 0; i < c.nitems; i++) {
         const stv_check_item *it = &c.item[i];
-        printf("  %-28s %-18s %-30s %-10.2e %-15s %-9.0e %s\n", it->quantity, it->printed,
-               it->computed, it->deviation, it->measure, it->tolerance, it->pass ? "ok" : "FAIL");
+        /* Width by characters, not bytes: "kg m²" has a two-byte ². */
+        int pad = 8 + (int)(strlen(it->unit) - (size_t)utf8_chars(it->unit));
+        printf("  %-28s %-*s %-18s %-30s %-10.2e %-15s %-9.0e %s\n", it->quantity, pad, it->unit,
+               it->printed, it->computed, it->deviation, it->measure, it->tolerance,
+               it->pass ? "ok" : "FAIL");
     }
     printf("%d of %d within tolerance%s\n", c.nitems - c.failures, c.nitems,
            c.failures ? ": DRIFT" : "");

@@ -25,6 +25,19 @@ static void finish(stv_check *c, stv_check_item *it, double dev, double tol, con
 
 /* One matrix entry, relative to the matrix's largest entry so a printed 0
  * (M's off-diagonal) is comparable too. */
+/* Units of entry (i, j) with coordinates (y [m], θ [rad]): row force or moment
+ * per column displacement, velocity or acceleration. */
+static const char *entry_unit(char matrix, int i, int j)
+{
+    static const char *units[3][3] = {
+        {"kg", "kg m", "kg m²"},          /* M: N/(m/s²), N/(rad/s²) = N m/(m/s²), N m/(rad/s²) */
+        {"N s/m", "N s", "N m s"},        /* C */
+        {"N/m", "N", "N m"},              /* K: N/m, N/rad = N m/m, N m/rad */
+    };
+    int row = matrix == 'M' ? 0 : matrix == 'C' ? 1 : 2;
+    return units[row][i + j];
+}
+
 static void matrix(stv_check *c, const char *name, const double printed[2][2],
                    const double (*computed)[STV_MAX_DOF])
 {
@@ -35,7 +48,7 @@ static void matrix(stv_check *c, const char *name, const double printed[2][2],
         for (int j = i; j < 2; j++) {
             char q[48];
             snprintf(q, sizeof q, "%s[%d][%d]", name, i + 1, j + 1);
-            stv_check_item *it = add(c, q, name[0] == 'M' ? (i ? "kg m²" : "kg") : "SI");
+            stv_check_item *it = add(c, q, entry_unit(name[0], i, j));
             snprintf(it->printed, sizeof it->printed, "%.1f", printed[i][j]);
             snprintf(it->computed, sizeof it->computed, "%.4f", computed[i][j]);
             finish(c, it, fabs(computed[i][j] - printed[i][j]) / scale, 1e-3, "rel. to max"); 
