@@ -1,5 +1,6 @@
 /* test_core_timeresp.c: the closed-form time response against ODE integration. */
 #include "check.h"
+#include "stv/freqresp.h"
 #include "stv/timeresp.h"
 
 enum { NS = 1201 };
@@ -118,6 +119,33 @@ static void forcing_at_an_undamped_resonance_should_integrate(void)
     CHECK(max_abs(x[0] + NS - 200, 200) > 3 * max_abs(x[0], 200));
 }
 
+static void late_time_response_should_settle_on_the_frequency_response(void)
+{
+    /* Integrate from rest for 20 time constants: the transient has decayed by
+     * e^-20, what is left is the steady state the complex FRF predicts. */
+    stv_vehicle v = stv_vehicle_thesis();
+    stv_model m;
+    stv_model_vehicle(&m, &v, 10);
+    const double w = 2.3, T = 2 * M_PI / w, t_end = 240;
+    enum { N = 401 };
+    static double t[N + 1], x[3][N + 1];
+    double *px[3] = {x[0], x[1], x[2]};
+    t[0] = 0; /* the integration starts at t[0], at rest; then the last period */
+    for (int k = 0; k < N; k++) t[k + 1] = t_end - T + T * k / (N - 1);
+    stv_time_case c = {.omega = w};
+    CHECK(stv_time_integrate(&m, &c, t, N + 1, px, NULL) == 0);
+    for (int j = 0; j < 2; j++) memmove(x[j], x[j] + 1, N * sizeof(double));
+    memmove(t, t + 1, N * sizeof(double));
+    double complex F[2] = {10, 0}, X[2];
+    CHECK(stv_frf_solve(&m, w, F, X) == 0);
+    for (int j = 0; j < 2; j++) {
+        double amp = max_abs(x[j], N);
+        CHECK_REL(amp, cabs(X[j]), 1e-4); /* sampling a period at 400 points: cos(π/400) */
+        /* and the phase: x_j(t) = |X| sin(ωt + arg X) at the last sample */
+        CHECK_NEAR(x[j][N - 1], cabs(X[j]) * sin(w * t[N - 1] + carg(X[j])), 1e-6 * cabs(X[j]));
+    }
+}
+
 int main(void)
 {
     stv_gsl_quiet();
@@ -126,5 +154,6 @@ int main(void)
     RUN(repeated_poles_should_fall_back_to_integration);
     RUN(critically_damped_modes_should_fall_back_to_integration);
     RUN(forcing_at_an_undamped_resonance_should_integrate);
+    RUN(late_time_response_should_settle_on_the_frequency_response);
     return check_finish();
 }
