@@ -77,6 +77,7 @@ typedef struct stv_config {
         double stroke_limit;             /* m, RMS suspension stroke */
         int starts;                      /* multistart count */
         unsigned seed;
+        int in_report;                   /* run it in `stv report` too (1-20 s) */
     } optimize;
 
     char source[1024];                   /* the file read, or "(built-in thesis case)" */

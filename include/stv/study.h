@@ -10,6 +10,7 @@
 #include "stv/freqresp.h"
 #include "stv/modal.h"
 #include "stv/model.h"
+#include "stv/optimize.h"
 #include "stv/road.h"
 #include "stv/sensitivity.h"
 #include "stv/timeresp.h"
@@ -83,6 +84,18 @@ typedef struct stv_reference {
     double rms[STV_ROAD_NOUT];
 } stv_reference;
 
+/* The suspension optimization of the study file's [optimize] (opt-in:
+ * in_report, or `stv report --optimize`), on the vehicle alone. */
+typedef struct stv_opt_study {
+    int run;                               /* 1: result, scans and after are filled */
+    char note[600];                        /* why not run (off, ride not analysed, refused) */
+    stv_opt_problem problem;
+    stv_opt_result result;
+    int nscans;                            /* one per freed parameter, in kF, kR, cF, cR order */
+    stv_opt_scan scan[STV_OPT_NPARAM];     /* objective along each through the optimum */
+    stv_road_response after;               /* the optimum on ride.road (before: ride.response) */
+} stv_opt_study;
+
 typedef struct stv_study {
     stv_config cfg;               /* as read */
     double omega;                 /* excitation frequency, resolved, rad/s */
@@ -99,7 +112,13 @@ typedef struct stv_study {
     stv_ride ride;                /* ISO 8608 road input, ISO 2631-1 comfort */
     int nreferences;
     stv_reference reference[STV_MAX_REFERENCES]; /* other vehicles, for comparison */
+    stv_opt_study opt;            /* [optimize] in_report: the optimization (last stage) */
 } stv_study;
+
+/* ISO 2631-1:1997 Annex C likely comfort reaction to a_w (m/s²): "not
+ * uncomfortable" (< 0.315) ... "extremely uncomfortable" (> 2); where two
+ * ranges overlap, the higher one. */
+const char *stv_comfort_reaction(double aw);
 
 /* Runs every stage. On failure everything allocated is freed. */
 int stv_study_run(const stv_config *cfg, stv_study *out, stv_error *err);

@@ -9,8 +9,9 @@ int stv_cmd_report(int argc, char **argv)
 {
     stv_cli_opts o;
     stv_config cfg;
-    int rc = stv_cli_parse(argc, argv, "cojseqb", &o);
+    int rc = stv_cli_parse(argc, argv, "cojseqbp", &o);
     if (rc || (rc = stv_cli_config(&o, &cfg))) return rc;
+    if (o.optimize) cfg.optimize.in_report = 1;
     stv_report_options opt = {
         .outdir = o.outdir ? o.outdir : "out",
         .jobs = o.jobs,

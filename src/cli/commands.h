@@ -21,9 +21,10 @@ typedef struct stv_cli_opts {
     int embed;             /* --embed */
     int quiet;             /* -q */
     const char *baseline;  /* --baseline */
+    int optimize;          /* --optimize: [optimize] in_report = true */
 } stv_cli_opts;
 
-/* Parses the options `allowed` names (a string of letters: c o j s e q b).
+/* Parses the options `allowed` names (a string of letters: c o j s e q b p).
  * Returns 0, or 2 after printing a usage error. */
 int stv_cli_parse(int argc, char **argv, const char *allowed, stv_cli_opts *o);
 

@@ -32,6 +32,7 @@ int stv_cli_parse(int argc, char **argv, const char *allowed, stv_cli_opts *o)
         else if (!strcmp(a, "--embed")) opt = 'e';
         else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) opt = 'q';
         else if (!strcmp(a, "--baseline")) opt = 'b';
+        else if (!strcmp(a, "--optimize")) opt = 'p';
         if (!opt || !strchr(allowed, opt)) {
             fprintf(stderr, "stv %s: unknown option '%s' (try stv --help)\n", argv[0], a);
             return 2;
@@ -49,6 +50,7 @@ int stv_cli_parse(int argc, char **argv, const char *allowed, stv_cli_opts *o)
         case 'b': o->baseline = val; break;
         case 'e': o->embed = 1; break;
         case 'q': o->quiet = 1; break;
+        case 'p': o->optimize = 1; break;
         case 'j':
             if (parse_int(val, 1, 256, &o->jobs)) {
                 fprintf(stderr, "stv %s: -j: expected 1..256, got '%s'\n", argv[0], val);

@@ -101,6 +101,7 @@ void *stv_config_to_json(const stv_config *c)
     add_num(o, "stroke_limit", c->optimize.stroke_limit);
     add_num(o, "starts", c->optimize.starts);
     add_num(o, "seed", c->optimize.seed);
+    cJSON_AddBoolToObject(o, "in_report", c->optimize.in_report);
     return root;
 }
 
@@ -254,6 +255,7 @@ static cJSON *check_json(const stv_check *c)
         const stv_check_item *it = &c->item[i];
         cJSON *j = cJSON_CreateObject();
         cJSON_AddStringToObject(j, "quantity", it->quantity);
+        cJSON_AddStringToObject(j, "unit", it->unit);
         cJSON_AddStringToObject(j, "printed", it->printed);
         cJSON_AddStringToObject(j, "computed", it->computed);
         add_num(j, "deviation", it->deviation);
@@ -336,6 +338,49 @@ static cJSON *references_json(const stv_study *s)
     return a;
 }
 
+static cJSON *eval_json(const stv_opt_problem *p, const stv_opt_eval *e)
+{
+    cJSON *o = cJSON_CreateObject();
+    add_num(o, "objective_m_s2", e->objective);
+    cJSON *aw = cJSON_AddArrayToObject(o, "comfort_aw_m_s2");
+    for (int j = 0; j < p->nspeeds; j++) cJSON_AddItemToArray(aw, num(e->aw[j]));
+    add_num(o, "front_stroke_rms_m", e->stroke_rms[0]);
+    add_num(o, "rear_stroke_rms_m", e->stroke_rms[1]);
+    add_num(o, "front_stroke_margin_m", e->margin[0]);
+    add_num(o, "rear_stroke_margin_m", e->margin[1]);
+    return o;
+}
+
+/* The optimization stage: present whenever it ran; otherwise why not. */
+static cJSON *optimization_json(const stv_opt_study *os)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddBoolToObject(o, "run", os->run);
+    if (!os->run) {
+        cJSON_AddStringToObject(o, "note", os->note);
+        return o;
+    }
+    const stv_opt_result *r = &os->result;
+    cJSON *best = cJSON_AddObjectToObject(o, "best");
+    cJSON *nom = cJSON_AddObjectToObject(o, "nominal");
+    cJSON *fr = cJSON_AddArrayToObject(o, "free");
+    for (int i = 0; i < STV_OPT_NPARAM; i++) {
+        add_num(best, stv_opt_param_name(i), r->params[i]);
+        add_num(nom, stv_opt_param_name(i), r->params0[i]);
+        if (os->problem.free_mask & (1u << i))
+            cJSON_AddItemToArray(fr, cJSON_CreateString(stv_opt_param_name(i)));
+    }
+    cJSON_AddItemToObject(o, "before", eval_json(&os->problem, &r->before));
+    cJSON_AddItemToObject(o, "after", eval_json(&os->problem, &r->after));
+    add_num(o, "improvement_pct", r->improvement_pct);
+    add_num(o, "starts", r->starts);
+    add_num(o, "starts_at_same_optimum", r->same_optimum);
+    add_num(o, "best_start", r->best_start);
+    add_num(o, "evaluations", (double)r->evaluations);
+    add_num(o, "comfort_aw_on_ride_road_m_s2", os->after.rms_wk);
+    return o;
+}
+
 int stv_results_json(const stv_study *s, const stv_check *check, stv_buf *out, stv_error *err)
 {
     cJSON *root = cJSON_CreateObject();
@@ -375,6 +420,7 @@ int stv_results_json(const stv_study *s, const stv_check *check, stv_buf *out, s
     cJSON_AddItemToObject(root, "sensitivities", sensitivities_json(&s->sens));
     cJSON_AddItemToObject(root, "ride", ride_json(&s->ride));
     cJSON_AddItemToObject(root, "references", references_json(s));
+    cJSON_AddItemToObject(root, "optimization", optimization_json(&s->opt));
     if (check) cJSON_AddItemToObject(root, "thesis_check", check_json(check));
     cJSON_AddItemToObject(root, "config", stv_config_to_json(&s->cfg));
 

@@ -104,6 +104,7 @@ static const stv_config_key keys[] = {
      STV_CFG_LO_OPEN, "m"},
     {"optimize", "starts", STV_CFG_INT, OFF(optimize.starts), NOAUTO, 1, 64, 0, ""},
     {"optimize", "seed", STV_CFG_UINT, OFF(optimize.seed), NOAUTO, 0, 4294967295.0, 0, ""},
+    {"optimize", "in_report", STV_CFG_BOOL, OFF(optimize.in_report), NOAUTO, 0, 0, 0, ""},
 };
 
 #define NKEYS (sizeof keys / sizeof keys[0])

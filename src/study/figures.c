@@ -1,4 +1,4 @@
-/* figures.c: the catalogue of the 41 study figures, dispatch to their builders, and the helpers they share. */
+/* figures.c: the catalogue of the study figures (41 of the thesis, 42 on beyond it), dispatch to their builders, and the helpers they share. */
 #include "study/figures_internal.h"
 
 #include <math.h>
@@ -104,6 +104,20 @@ static const fig_row catalogue[] = {
     /* stv_study's m sweep changes m alone, as the analytic θ_m does. */
     ROW(41, "mass-sensitivity", "Mass Sensitivity (m varied with I held fixed)", "sensitivity",
         stv__fig_sensitivity),
+    /* Beyond the thesis (issue 6): ride on a random road, the damped
+     * absorber and the optimization. */
+    ROW(42, "road-spectra", "Road Profile Spectra (ISO 8608)", "ride", stv__fig_road_spectra),
+    ROW(43, "road-frequency-response", "Frequency Responses to the Road", "ride", stv__fig_road_frf),
+    ROW(44, "ride-spectra", "Rider Acceleration Spectra (ISO 2631-1 Weighting)", "ride",
+        stv__fig_response_spectra),
+    ROW(45, "comfort-vs-speed", "Ride Comfort vs Speed per Road Class", "ride", stv__fig_comfort_speed),
+    ROW(46, "stroke-vs-speed", "Suspension Stroke vs Speed per Road Class", "ride", stv__fig_stroke_speed),
+    ROW(47, "tuned-mass-damper", "The Absorber Done Right: Undamped vs Tuned Mass Damper", "ride",
+        stv__fig_absorber_damped),
+    ROW(48, "optimization-responses", "Optimized Suspension: Road Responses Before and After", "ride",
+        stv__fig_opt_responses),
+    ROW(49, "optimization-objective", "Optimization Objective vs Each Freed Parameter", "ride",
+        stv__fig_opt_scans),
 };
 
 #define NFIGS ((int)(sizeof catalogue / sizeof catalogue[0]))

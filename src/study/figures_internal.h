@@ -35,6 +35,15 @@ int stv__fig_frf_perturbation(stv__figctx *c);    /* 15..26 */
 int stv__fig_time_response_absorber(stv__figctx *c); /* 27 */
 int stv__fig_frf_absorber(stv__figctx *c);        /* 28..39 */
 int stv__fig_sensitivity(stv__figctx *c);         /* 40, 41 */
+/* Beyond the thesis (figures_ride.c). */
+int stv__fig_road_spectra(stv__figctx *c);        /* 42 */
+int stv__fig_road_frf(stv__figctx *c);            /* 43 */
+int stv__fig_response_spectra(stv__figctx *c);    /* 44 */
+int stv__fig_comfort_speed(stv__figctx *c);       /* 45 */
+int stv__fig_stroke_speed(stv__figctx *c);        /* 46 */
+int stv__fig_absorber_damped(stv__figctx *c);     /* 47 */
+int stv__fig_opt_responses(stv__figctx *c);       /* 48 */
+int stv__fig_opt_scans(stv__figctx *c);           /* 49 */
 
 /* The figure with title "Figure N: caption", the vehicle's name as footer,
  * the style's size and source; rows x cols panels. Sets c->fig. */

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "study/optimize_stage.h"
 #include "study/ride.h"
 #include "study/sweeps.h"
 
@@ -200,6 +201,7 @@ int stv_study_run(const stv_config *cfg, stv_study *out, stv_error *err)
         (rc = param_sweep(out, STV_P_MASS, &out->psweep[1], err)))
         goto fail;
     if ((rc = stv__ride_run(out, err)) || (rc = stv__references_run(out, err))) goto fail;
+    if ((rc = stv__optimize_run(out, err))) goto fail;
     return 0;
 fail:
     stv_study_free(out);
@@ -216,4 +218,5 @@ void stv_study_free(stv_study *s)
     for (int k = 0; k < STV_NSWEEPS; k++) stv_sweep_free(&s->sweep[k]);
     for (int k = 0; k < 2; k++) free_param_sweep(&s->psweep[k]);
     stv__ride_free(&s->ride);
+    stv__optimize_free(&s->opt);
 }

@@ -1,0 +1,54 @@
+/* optimize_stage.c: the suspension optimization as the study's last stage: result, scans through the optimum, road response of the optimum. */
+#include "study/optimize_stage.h"
+
+#include <stdio.h>
+#include <string.h>
+
+/* Points of each objective-vs-parameter scan: 60 log-spaced values over the
+ * bounds plus the optimum itself. */
+#define SCAN_POINTS 60
+
+int stv__optimize_run(stv_study *s, stv_error *err)
+{
+    stv_opt_study *o = &s->opt;
+    memset(o, 0, sizeof *o);
+    if (!s->cfg.optimize.in_report) {
+        snprintf(o->note, sizeof o->note,
+                 "optimization not run: set [optimize] in_report = true or use stv report --optimize");
+        return 0;
+    }
+    if (!s->ride.ok) {
+        snprintf(o->note, sizeof o->note, "optimization not run: %s", s->ride.note);
+        return 0;
+    }
+    /* The vehicle alone, as `stv optimize` does: the absorber is a separate question. */
+    stv_opt_problem_from_config(&s->cfg, NULL, &o->problem);
+    stv_error e = {0};
+    int rc = stv_optimize(&o->problem, &o->result, &e);
+    for (int i = 0; !rc && i < STV_OPT_NPARAM; i++) {
+        if (!(o->problem.free_mask & (1u << i))) continue;
+        rc = stv_opt_scan_param(&o->problem, &o->result.best, i, SCAN_POINTS, &o->scan[o->nscans], &e);
+        if (!rc) o->nscans++;
+    }
+    if (!rc) rc = stv_road_response_compute(&o->result.best, NULL, &s->ride.road, &o->after, &e);
+    if (rc == STV_ERR_NOMEM) {
+        stv__optimize_free(o);
+        return stv_error_set(err, rc, "optimization: %s", e.msg);
+    }
+    if (rc) {
+        /* A refused or singular problem: said in the report, not fatal. */
+        stv__optimize_free(o);
+        snprintf(o->note, sizeof o->note, "optimization not run: %s", e.msg);
+        return 0;
+    }
+    o->run = 1;
+    return 0;
+}
+
+void stv__optimize_free(stv_opt_study *o)
+{
+    if (!o) return;
+    for (int i = 0; i < STV_OPT_NPARAM; i++) stv_opt_scan_free(&o->scan[i]);
+    stv_road_response_free(&o->after);
+    memset(o, 0, sizeof *o);
+}
