@@ -1,4 +1,4 @@
-/* test_figures.c: the 41 study figures build at two sizes, their CSVs parse with units, families label every level, all render without overlapping labels, and odd vehicles build too. */
+/* test_figures.c: the study figures (41 of the thesis, 42-49 beyond it) build at two sizes, their CSVs parse with units, families label every level, all render without overlapping labels, and odd vehicles build too. */
 #include <errno.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -111,12 +111,15 @@ static void setup(void)
 
 static void catalogue_should_hold_the_41_thesis_figures_in_order(void)
 {
-    CHECK(stv_figures_count() == 41);
+    CHECK(stv_figures_count() == 49);
     for (int i = 0; i < stv_figures_count(); i++) {
         const stv_figure_entry *e = stv_figures_entry(i);
         CHECK(e && e->number == i + 1 && e->slug && e->caption && e->section);
+        /* The figures beyond the thesis follow its 41, all in section "ride". */
+        if (e) CHECK_MSG((i >= 41) == !strcmp(e->section, "ride"), "figure %d in section %s", i + 1, e->section);
     }
-    CHECK(stv_figures_entry(41) == NULL && stv_figures_entry(-1) == NULL);
+    CHECK(stv_figures_entry(49) == NULL && stv_figures_entry(-1) == NULL);
+    CHECK_STR_CONTAINS(stv_figures_entry(41)->caption, "Road Profile Spectra (ISO 8608)");
     char name[64];
     stv_figures_basename(stv_figures_entry(10), name, sizeof name);
     CHECK(!strcmp(name, "fig11-amplitude-bounce"));
@@ -222,7 +225,7 @@ static void every_figure_should_render_without_overlapping_labels(void)
 
 typedef struct par_job {
     int first, step;
-    stv_buf csv[41];
+    stv_buf csv[64];
     int failed;
 } par_job;
 
@@ -262,11 +265,106 @@ static void builders_should_give_the_same_csv_in_parallel_threads(void)
     }
     for (int t = 0; t < T; t++) {
         CHECK(jobs[t].failed == 0);
-        for (int i = 0; i < 41; i++) stv_buf_free(&jobs[t].csv[i]);
+        for (int i = 0; i < stv_figures_count(); i++) stv_buf_free(&jobs[t].csv[i]);
     }
 }
 
 /* ---- vehicles at the edges: every figure still builds */
+
+/* Figure num's CSV as the first line's field count, and whether it is a note. */
+static int csv_columns(const stv_study *s, int num, int *is_note)
+{
+    stv_figure_style st = { .width = 800, .height = 500 };
+    stv_figure *f = NULL;
+    stv_buf csv = { 0 };
+    int n = -1;
+    *is_note = 0;
+    static csv_rec head;
+    if (stv_figures_build(s, num - 1, &st, &f, &csv, NULL) == 0) {
+        const char *p = csv.data;
+        if (csv_next(&p, &head)) n = head.n;
+        *is_note = n == 1 && !strcmp(head.field[0], "note [text]");
+        if (*is_note) {
+            csv_next(&p, &head);
+            CHECK_STR_CONTAINS(head.field[0], "optimization not run");
+        }
+    }
+    stv_figure_free(f);
+    stv_buf_free(&csv);
+    return n;
+}
+
+static void optimization_figures_should_be_a_note_unless_in_report(void)
+{
+    if (!thesis_ok) return;
+    int note;
+    for (int num = 48; num <= 49; num++) {
+        csv_columns(&thesis, num, &note);
+        CHECK_MSG(note, "figure %d without in_report should be the note", num);
+    }
+    /* A fast problem: k_F alone, two starts. */
+    stv_config cfg;
+    stv_config_default(&cfg);
+    cfg.optimize.in_report = 1;
+    cfg.optimize.free_mask = 1;
+    cfg.optimize.starts = 2;
+    stv_study s;
+    stv_error err = { 0 };
+    if (stv_study_run(&cfg, &s, &err)) {
+        CHECK_MSG(0, "study: %s", err.msg);
+        return;
+    }
+    CHECK(s.opt.run == 1 && s.opt.nscans == 1 && s.opt.scan[0].param == 0);
+    CHECK(csv_columns(&s, 48, &note) == 11 && !note);   /* f, 5 outputs nominal, 5 optimum */
+    CHECK(csv_columns(&s, 49, &note) == 4 && !note);    /* kF, J, front and rear stroke */
+    /* Every figure builds with valid CSVs, and 42-49 render without overlaps. */
+    stv_renderer *r = NULL;
+    if (stv_renderer_open(&r, NULL, &err)) {
+        CHECK_MSG(0, "renderer: %s", err.msg);
+        stv_study_free(&s);
+        return;
+    }
+    for (int i = 0; i < stv_figures_count(); i++) {
+        stv_figure_style st = { .width = 1600, .height = 1000 };
+        stv_figure *f = NULL;
+        stv_buf csv = { 0 };
+        CHECK_MSG(stv_figures_build(&s, i, &st, &f, &csv, &err) == 0, "figure %d: %s", i + 1, err.msg);
+        if (f) check_csv(i + 1, &csv);
+        stv_figure_layout *l = NULL;
+        if (f && i >= 41 && stv_renderer_layout(r, f, &l, &err) == 0) {
+            CHECK_MSG(!stv_figure_layout_has_overlap(l), "figure %d: labels overlap", i + 1);
+            stv_figure_layout_free(l);
+        }
+        stv_figure_free(f);
+        stv_buf_free(&csv);
+    }
+    stv_renderer_close(r);
+    stv_study_free(&s);
+}
+
+static void ride_figures_should_show_the_note_of_a_vehicle_without_a_ride(void)
+{
+    /* Zero damping: no stationary response; 43-49 carry ride.note. */
+    stv_config cfg;
+    stv_config_default(&cfg);
+    cfg.vehicle.front_damping = cfg.vehicle.rear_damping = 0;
+    stv_study s;
+    if (stv_study_run(&cfg, &s, NULL)) {
+        CHECK(0);
+        return;
+    }
+    CHECK(!s.ride.ok && s.ride.note[0]);
+    for (int num = 43; num <= 49; num++) {
+        stv_figure_style st = { .width = 800, .height = 500 };
+        stv_figure *f = NULL;
+        stv_buf csv = { 0 };
+        CHECK(stv_figures_build(&s, num - 1, &st, &f, &csv, NULL) == 0);
+        CHECK_MSG(csv.data && strstr(csv.data, s.ride.note), "figure %d lacks the ride note", num);
+        stv_figure_free(f);
+        stv_buf_free(&csv);
+    }
+    stv_study_free(&s);
+}
 
 static void build_all(const char *what, const stv_config *cfg)
 {
@@ -335,7 +433,7 @@ static void bad_arguments_should_fail_cleanly(void)
     stv_buf csv = { 0 };
     stv_error err = { 0 };
     stv_figure_style st = { .width = 800, .height = 500 };
-    CHECK(stv_figures_build(&thesis, 41, &st, &f, &csv, &err) != 0 && f == NULL);
+    CHECK(stv_figures_build(&thesis, stv_figures_count(), &st, &f, &csv, &err) != 0 && f == NULL);
     CHECK(stv_figures_build(NULL, 0, &st, &f, &csv, &err) != 0);
     stv_buf_free(&csv);
 }
@@ -349,6 +447,8 @@ int main(void)
     RUN(frequency_figures_should_label_one_series_per_level);
     RUN(every_figure_should_render_without_overlapping_labels);
     RUN(builders_should_give_the_same_csv_in_parallel_threads);
+    RUN(optimization_figures_should_be_a_note_unless_in_report);
+    RUN(ride_figures_should_show_the_note_of_a_vehicle_without_a_ride);
     RUN(zero_damping_should_build_every_figure);
     RUN(zero_front_spring_should_build_every_figure);
     RUN(overdamped_vehicle_should_build_every_figure);

@@ -165,6 +165,57 @@ static void report_should_show_the_tables_of_the_issue(void)
     CHECK_HAS(thesis_page, "Two new resonances appear.</th>");
 }
 
+static void report_should_hold_the_ride_section(void)
+{
+    CHECK_HAS(thesis_page, "<section id=\"ride\">");
+    CHECK_HAS(thesis_page, "href=\"#ride\">Ride on a road and optimization (beyond the thesis)");
+    static const char *const ids[] = {"ride-road", "ride-rms", "ride-tmd-tuning", "ride-tmd-compare",
+                                      "ride-references"};
+    for (size_t i = 0; i < sizeof ids / sizeof ids[0]; i++) {
+        char needle[96];
+        snprintf(needle, sizeof needle, "<table id=\"%s\"", ids[i]);
+        CHECK_HAS(thesis_page, needle);
+    }
+    CHECK_HAS(thesis_page, "geometric mean");
+    CHECK_HAS(thesis_page, "class upper limits");
+    CHECK_HAS(thesis_page, "comfort reaction (ISO 2631-1 Annex C)");
+    CHECK_HAS(thesis_page, "Is the thesis&#39;s conclusion");
+    CHECK_HAS(thesis_page, "Yamaha MT-07");
+    CHECK_HAS(thesis_page, "1–3 Hz");
+    /* Off by default: how to run it, and no optimization table. */
+    CHECK_HAS(thesis_page, "stv report --optimize");
+    CHECK_HASNT(thesis_page, "<table id=\"ride-optimization\"");
+    /* Every figure of section "ride" inside it. */
+    const char *sec = thesis_page ? strstr(thesis_page, "<section id=\"ride\">") : NULL;
+    const char *end = sec ? strstr(sec, "</section>") : NULL;
+    for (int i = 0; i < stv_figures_count() && end; i++) {
+        const stv_figure_entry *e = stv_figures_entry(i);
+        if (strcmp(e->section, "ride")) continue;
+        char needle[64];
+        snprintf(needle, sizeof needle, "<figure id=\"fig%d\">", e->number);
+        const char *at = strstr(sec, needle);
+        CHECK_MSG(at && at < end, "figure %d is not in the ride section", e->number);
+    }
+}
+
+static void report_should_show_the_optimization_when_in_report(void)
+{
+    stv_config cfg;
+    stv_config_default(&cfg);
+    cfg.optimize.in_report = 1;
+    cfg.optimize.free_mask = 1;   /* fast: kF alone, two starts */
+    cfg.optimize.starts = 2;
+    char *page = NULL;
+    CHECK(render(&cfg, NULL, 1, &page) == 0);
+    CHECK_HAS(page, "<table id=\"ride-optimization\"");
+    CHECK_HAS(page, "<table id=\"ride-optimization-effect\"");
+    CHECK_HAS(page, "front spring kF");
+    CHECK_HAS(page, "rear spring kR (held)");
+    CHECK_HAS(page, "seeded starts reached the same optimum");
+    CHECK_HASNT(page, "stv report --optimize");
+    free(page);
+}
+
 static void report_should_escape_a_hostile_vehicle_name_and_source(void)
 {
     stv_config cfg;
@@ -279,6 +330,8 @@ int main(void)
     RUN(report_should_reference_every_figure_with_caption_and_csv);
     RUN(report_should_show_the_thesis_check_passing);
     RUN(report_should_show_the_tables_of_the_issue);
+    RUN(report_should_hold_the_ride_section);
+    RUN(report_should_show_the_optimization_when_in_report);
     RUN(report_should_escape_a_hostile_vehicle_name_and_source);
     RUN(report_should_render_a_drift_table);
     RUN(report_should_warn_about_an_unstable_vehicle);

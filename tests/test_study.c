@@ -185,6 +185,53 @@ static void odd_systems_should_run_the_whole_study(void)
     }
 }
 
+static void optimize_in_report_should_put_the_optimization_in_results_json(void)
+{
+    stv_config c;
+    stv_error e = {0};
+    CHECK_MSG(stv_config_load(&c, STV_TEST_DATA "/good/optimize_in_report.ini", &e) == 0, "%s", e.msg);
+    CHECK(c.optimize.in_report == 1 && c.optimize.free_mask == 1u && c.optimize.starts == 2);
+    CHECK(c.perturbation.absorber_retune == 1);   /* the bool went to its own key */
+    stv_study s;
+    if (stv_study_run(&c, &s, &e)) {
+        CHECK_MSG(0, "%s", e.msg);
+        return;
+    }
+    CHECK(s.opt.run == 1 && s.opt.result.starts == 2 && s.opt.nscans == 1);
+    /* Only kF moved; the optimum is no worse than the nominal and feasible. */
+    CHECK(s.opt.result.params[1] == s.opt.result.params0[1]);
+    CHECK(s.opt.result.after.objective <= s.opt.result.before.objective);
+    CHECK(s.opt.after.points > 0 && s.opt.after.rms_wk > 0);
+    stv_buf j = {0};
+    CHECK(stv_results_json(&s, NULL, &j, NULL) == 0);
+    cJSON *root = cJSON_Parse(j.data);
+    const cJSON *o = cJSON_GetObjectItemCaseSensitive(root, "optimization");
+    CHECK(cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(o, "run")));
+    const cJSON *best = cJSON_GetObjectItemCaseSensitive(o, "best");
+    const cJSON *kf = cJSON_GetObjectItemCaseSensitive(best, "front_stiffness");
+    CHECK(cJSON_IsNumber(kf) && fabs(kf->valuedouble - s.opt.result.params[0]) <= 1e-9 * s.opt.result.params[0]);
+    CHECK(cJSON_IsNumber(cJSON_GetObjectItemCaseSensitive(o, "improvement_pct")));
+    const cJSON *cfg = cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(root, "config"), "optimize");
+    CHECK(cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(cfg, "in_report")));
+    cJSON_Delete(root);
+    stv_buf_free(&j);
+    stv_study_free(&s);
+
+    /* Off (the default): a note saying how to turn it on, no best point. */
+    stv_config_default(&c);
+    if (stv_study_run(&c, &s, &e)) return;
+    stv_buf k = {0};
+    CHECK(stv_results_json(&s, NULL, &k, NULL) == 0);
+    root = cJSON_Parse(k.data);
+    o = cJSON_GetObjectItemCaseSensitive(root, "optimization");
+    CHECK(cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(o, "run")));
+    CHECK(!cJSON_GetObjectItemCaseSensitive(o, "best"));
+    CHECK_STR_CONTAINS(cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(o, "note")), "in_report");
+    cJSON_Delete(root);
+    stv_buf_free(&k);
+    stv_study_free(&s);
+}
+
 int main(void)
 {
     stv_gsl_quiet();
@@ -196,5 +243,6 @@ int main(void)
     RUN(drift_should_list_only_what_moved);
     RUN(ride_should_be_analysed_and_references_compared);
     RUN(odd_systems_should_run_the_whole_study);
+    RUN(optimize_in_report_should_put_the_optimization_in_results_json);
     return check_finish();
 }

@@ -15,7 +15,7 @@ extern const size_t stv__report_html_len, stv__report_css_len;
  * catalogue's section keys ("background", "model", ...) name where each
  * figure goes; a key we do not know sends the figure to "other" rather
  * than dropping it. */
-enum { S_INTRO, S_MODEL, S_MODAL, S_FREQ, S_TIME, S_PERT, S_ABS, S_SENS, S_CONCL, S_CONV, S_NSEC };
+enum { S_INTRO, S_MODEL, S_MODAL, S_FREQ, S_TIME, S_PERT, S_ABS, S_SENS, S_RIDE, S_CONCL, S_CONV, S_NSEC };
 
 static const struct {
     const char *key;         /* member of the root context */
@@ -29,6 +29,7 @@ static const struct {
     [S_PERT] = {"perturbation", "perturbation"},
     [S_ABS] = {"absorber", "absorber"},
     [S_SENS] = {"sensitivity", "sensitivity"},
+    [S_RIDE] = {"ride", "ride"},
     [S_CONCL] = {"conclusions", NULL},
     [S_CONV] = {"conventions", NULL},
 };
@@ -158,6 +159,7 @@ static stv_tval *build_context(const stv_report_input *in)
     stv__rpt_sec_perturbation(in, &sec[S_PERT]);
     stv__rpt_sec_absorber(in, &sec[S_ABS]);
     stv__rpt_sec_sensitivity(in, &sec[S_SENS]);
+    stv__rpt_sec_ride(in, &sec[S_RIDE]);
     stv__rpt_sec_conclusions(in, &sec[S_CONCL]);
     stv__rpt_conventions(in->study, sec[S_CONV].facts);
     drift_values(in, root);

@@ -316,7 +316,8 @@ static int set_value(parse_ctx *c, const stv_config_key *k, const char *value)
         return 1;
     }
     case STV_CFG_BOOL:
-        if (!parse_bool(value, &c->cfg.perturbation.absorber_retune))
+        /* Through the table's offset: there is more than one bool key. */
+        if (!parse_bool(value, (int *)(void *)at))
             return fail(c, k->name, "must be true or false (yes/no, on/off, 1/0), got '%s'",
                         show(value, shown, sizeof shown));
         return 1;
