@@ -122,8 +122,7 @@ int stv__fig_road_spectra(stv__figctx *c)
         stv_fig_vline(ax, s->ride.road.f_max / V,
                       &(stv_line_desc){ .color = STV_BLACK, .width = 1.0f, .dash = STV_DASH_DASHED });
     }
-    stv__fig_key(c, "class values: geometric means, A = 16×10^{-6} … H = 262144×10^{-6} m³ "
-                    "(some tools use the class upper limits)");
+    stv__fig_key(c, "G_d(n_0): geometric means of the classes; some tools use the class upper limits");
     char heads[STV_ROAD_CLASSES + 1][48];
     const char *head[STV_ROAD_CLASSES + 1];
     const double *col[STV_ROAD_CLASSES + 1];
@@ -233,8 +232,8 @@ int stv__fig_road_frf(stv__figctx *c)
     char key[256], V[32], L[32];
     stv__fmt_value(V, sizeof V, s->ride.road.speed);
     stv__fmt_value(L, sizeof L, wheelbase_of(s));
-    snprintf(key, sizeof key, "%sclass %c, V = %s m/s, L = %s m; per unit road amplitude",
-             tmd ? "solid: vehicle alone, dashed: with tuned mass damper; " : "", s->ride.road.road_class, V, L);
+    snprintf(key, sizeof key, "%sclass %c, V = %s m/s, L = %s m", tmd ? "dashed: with tuned mass damper; " : "",
+             s->ride.road.road_class, V, L);
     stv__fig_key(c, key);
     frf_csv(c->csv, &s->ride.response, tmd, "vehicle alone", "with tuned mass damper");
     return 0;
@@ -297,7 +296,7 @@ static void class_curves(const stv_study *s, stv_axes *ax, double *const *y, int
     const int mine = s->ride.road.road_class - 'A';
     for (int k = 0; k < STV_ROAD_CLASSES; k++) {
         char lab[32];
-        snprintf(lab, sizeof lab, "class %c%s", 'A' + k, k == mine ? " (this study)" : "");
+        snprintf(lab, sizeof lab, "%c%s", 'A' + k, k == mine ? " (this study)" : "");
         stv_fig_line(ax, s->ride.sweep.speed, y[k], s->ride.sweep.nspeeds,
                      &(stv_line_desc){ .label = labels ? lab : NULL,
                                        .color = stv_palette_color(STV_PALETTE_VIRIDIS, k, STV_ROAD_CLASSES),
@@ -305,7 +304,7 @@ static void class_curves(const stv_study *s, stv_axes *ax, double *const *y, int
     }
     char v[32], lab[48];
     stv__fmt_value(v, sizeof v, s->ride.road.speed);
-    snprintf(lab, sizeof lab, "study speed %s m/s", v);
+    snprintf(lab, sizeof lab, "V = %s m/s (study)", v);
     stv_fig_vline(ax, s->ride.road.speed, &(stv_line_desc){ .label = labels ? lab : NULL, .color = STV_BLACK,
                                                             .width = 1.0f, .dash = STV_DASH_DASHED });
 }
@@ -343,7 +342,7 @@ int stv__fig_comfort_speed(stv__figctx *c)
                                                   .x = { .label = "speed V [m/s]", .fixed = 1, .min = 0,
                                                          .max = s->ride.sweep.speed[s->ride.sweep.nspeeds - 1] },
                                                   .y = { .label = "a_w [m/s²]", .scale = STV_SCALE_LOG },
-                                                  .legend = STV_LEGEND_OUTSIDE_RIGHT });
+                                                  .legend = STV_LEGEND_OUTSIDE_RIGHT, .legend_title = "road class" });
     double *const *y = s->ride.sweep.rms_wk;
     class_curves(s, ax, y, 1);
     /* Comfort reactions: each band's lower limit solid, its upper limit
@@ -392,23 +391,24 @@ int stv__fig_stroke_speed(stv__figctx *c)
                                                       .y = { .label = q ? "s_R RMS [m]" : "s_F RMS [m]",
                                                              .scale = STV_SCALE_LOG },
                                                       .legend = q ? STV_LEGEND_NONE : STV_LEGEND_UPPER_LEFT,
-                                                      .legend_columns = 3 });
+                                                      .legend_title = "road class",
+                                                      .legend_columns = 2 });
         class_curves(s, ax, sets[q], q == 0);
-        /* Two decades of headroom on both panels (the same) for the legend. */
+        /* The same headroom on both panels, for the legend's five rows. */
         double top = 0;
         for (int k = 0; k < STV_ROAD_CLASSES; k++)
             for (size_t i = 0; i < s->ride.sweep.nspeeds; i++)
                 top = fmax(top, fmax(s->ride.sweep.rms[k][STV_ROAD_STROKE_FRONT][i],
                                      s->ride.sweep.rms[k][STV_ROAD_STROKE_REAR][i]));
-        if (top > 0 && isfinite(top)) stv_axes_ylim(ax, NAN, 100 * top);
+        if (top > 0 && isfinite(top)) stv_axes_ylim(ax, NAN, 300 * top);
         char lab[64], v[32];
         stv__fmt_value(v, sizeof v, s->cfg.optimize.stroke_limit);
-        snprintf(lab, sizeof lab, "stroke limit %s m RMS", v);
+        snprintf(lab, sizeof lab, "limit %s m", v);
         stv_fig_hline(ax, s->cfg.optimize.stroke_limit,
                       &(stv_line_desc){ .label = q == 0 ? lab : NULL, .color = STV_RED, .width = 1.6f,
                                         .dash = STV_DASH_DASHED, .z = 3 });
     }
-    stv__fig_key(c, "stroke: deflection relative to the road; limit: [optimize] stroke_limit");
+    stv__fig_key(c, "stroke: deflection relative to the road; limit: [optimize] stroke\\_limit");
     static const char *const what[2] = { "front stroke RMS [m]", "rear stroke RMS [m]" };
     class_csv(s, c->csv, sets, 2, what);
     return 0;
@@ -496,7 +496,7 @@ int stv__fig_opt_responses(stv__figctx *c)
     stv__fmt_value(V, sizeof V, s->ride.road.speed);
     stv__fmt_sig(jb, sizeof jb, b->rms_wk, 3);
     stv__fmt_sig(ja, sizeof ja, a->rms_wk, 3);
-    snprintf(key, sizeof key, "solid: nominal, dashed: optimum; class %c, V = %s m/s: a_w %s → %s m/s²",
+    snprintf(key, sizeof key, "dashed: optimum; class %c, V = %s m/s: a_w %s → %s m/s²",
              s->ride.road.road_class, V, jb, ja);
     stv__fig_key(c, key);
     frf_csv(c->csv, b, a, "nominal", "optimum");
