@@ -69,7 +69,7 @@ expect 0 "$STV" results -c "$work/init.ini" -o "$work/r2"
 cmp <(grep -v config_digest "$work/r/results.json") <(grep -v config_digest "$work/r2/results.json")
 
 echo "optimize: a result with its margins"
-printf '[optimize]\nfree = kF, cF\nstarts = 2\n' > "$work/opt.ini"
+printf '[optimize]\nfree = kF, cF\nstarts = 2\nstroke_limit = 0.1\n' > "$work/opt.ini"
 expect 0 "$STV" optimize -c "$work/opt.ini"
 grep -q "better" "$work/stdout"
 grep -q "margin" "$work/stdout"

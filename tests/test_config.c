@@ -65,7 +65,7 @@ static void defaults_should_be_the_thesis_case(void)
     CHECK(c.report.width == 1600 && c.report.height == 1000 && c.report.drift_tolerance == 1e-6);
     CHECK(c.road.road_class == 'C' && c.road.nspeeds == 1 && c.road.speeds[0] == 20);
     CHECK(c.road.speed_weights[0] == 1 && c.road.wheelbase == 0 && c.road.rider_position == -0.3);
-    CHECK(c.road.f_min == 0.5 && c.road.f_max == 80);
+    CHECK(c.road.f_min == 0.2 && c.road.f_max == 80);
     CHECK(c.optimize.free_mask == 15 && c.optimize.bound_lo == 0.25 && c.optimize.bound_hi == 4);
     CHECK(c.optimize.stroke_limit == 0.03 && c.optimize.starts == 6 && c.optimize.seed == 1);
     stv_error err = {0};

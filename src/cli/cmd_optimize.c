@@ -35,8 +35,8 @@ int stv_cmd_optimize(int argc, char **argv)
                a != 0 ? 100 * (b / a - 1) : 0.0, units[i], freed ? "" : "  (held)");
     }
     printf("\n  %-28s %12s %12s\n", "", "nominal", "optimum");
-    printf("  %-28s %12.5g %12.5g  (%.1f %% better)\n", "objective J [m/s^2]",
-           r.before.objective, r.after.objective, r.improvement_pct);
+    printf("  %-28s %12.5g %12.5g  (%.1f %% %s)\n", "objective J [m/s^2]", r.before.objective,
+           r.after.objective, fabs(r.improvement_pct), r.improvement_pct >= 0 ? "better" : "worse");
     for (int i = 0; i < p.nspeeds; i++)
         printf("  a_w at %6.3g m/s [m/s^2]      %12.5g %12.5g\n", p.speeds[i], r.before.aw[i], r.after.aw[i]);
     static const char *side[2] = {"front", "rear"};

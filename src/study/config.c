@@ -42,7 +42,7 @@ void stv_config_default(stv_config *cfg)
     cfg->road.speed_weights[0] = 1.0;
     cfg->road.wheelbase = 0.0;
     cfg->road.rider_position = -0.3;
-    cfg->road.f_min = 0.5;
+    cfg->road.f_min = 0.2; /* below the thesis vehicle's 0.33 Hz bounce mode */
     cfg->road.f_max = 80.0;
     cfg->optimize.free_mask = 15u;
     cfg->optimize.bound_lo = 0.25;
