@@ -171,7 +171,7 @@ int stv_road_rms(const stv_vehicle *v, const stv_absorber *absorber, const stv_r
 {
     stv_road_system sys;
     stv_road_grid g;
-    double gd0, ms[STV_ROAD_NOUT], ms_wk;
+    double gd0 = 0, ms[STV_ROAD_NOUT], ms_wk;
     int rc_ = stv_iso8608_gd0(rc->road_class, &gd0, err);
     if (!rc_) rc_ = stv_road_system_init(&sys, v, absorber, rc->wheelbase, rc->rider_position,
                                          rc->speed, err);
@@ -205,7 +205,7 @@ int stv_road_response_compute(const stv_vehicle *v, const stv_absorber *absorber
 {
     stv_road_system sys;
     stv_road_grid g;
-    double gd0;
+    double gd0 = 0;
     memset(out, 0, sizeof *out);
     int st = stv_iso8608_gd0(rc->road_class, &gd0, err);
     if (!st) st = stv_road_system_init(&sys, v, absorber, rc->wheelbase, rc->rider_position,
@@ -301,7 +301,7 @@ int stv_road_sweep_compute(const stv_vehicle *v, const stv_absorber *absorber,
         stv_road_sweep_free(out);
         return st;
     }
-    double gd0a;
+    double gd0a = 0;
     stv_iso8608_gd0('A', &gd0a, NULL);
     for (size_t j = 0; j < n; j++) {
         stv_road_system sys;
