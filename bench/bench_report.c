@@ -36,14 +36,19 @@ int main(int argc, char **argv)
             fprintf(stderr, "bench_report: %s\n", err.msg);
             return 1;
         }
-        total[i] = st.total_ms; num[i] = st.numerics_ms; fig[i] = st.figures_ms;
-        ren[i] = st.render_ms; enc[i] = st.encode_ms; html[i] = st.html_ms;
+        total[i] = st.total_ms;
+        num[i] = st.numerics_ms;
+        fig[i] = st.figures_ms;
+        ren[i] = st.render_ms;
+        enc[i] = st.encode_ms;
+        html[i] = st.html_ms;
     }
-    printf("stv report, thesis case, 41 figures %dx%d, -j%d, %d runs (median ms):\n", cfg.report.width,
-           cfg.report.height, jobs, runs);
-    printf("  total %.1f  numerics %.1f  figures(wall) %.1f  [render %.1f + encode %.1f summed over "
-           "threads]  json+html+commit %.1f\n",
-           median(total, runs), median(num, runs), median(fig, runs), median(ren, runs),
-           median(enc, runs), median(html, runs));
+    printf("stv report, thesis case, 41 figures %dx%d, -j%d, %d runs (median ms):\n",
+           cfg.report.width, cfg.report.height, jobs, runs);
+    printf(
+        "  total %.1f  numerics %.1f  figures(wall) %.1f  [render %.1f + encode %.1f summed over "
+        "threads]  json+html+commit %.1f\n",
+        median(total, runs), median(num, runs), median(fig, runs), median(ren, runs),
+        median(enc, runs), median(html, runs));
     return 0;
 }

@@ -1,4 +1,5 @@
-/* fuzz_config.c: libFuzzer target: any bytes as a study file must parse to a valid config or fail with "file:line: ...". */
+/* fuzz_config.c: libFuzzer target: any bytes as a study file must parse to a valid config or fail
+ * with "file:line: ...". */
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>

@@ -1,4 +1,5 @@
-/* fuzz_template.c: libFuzzer target: any template against a fixed context must render or fail cleanly. */
+/* fuzz_template.c: libFuzzer target: any template against a fixed context must render or fail
+ * cleanly. */
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -35,8 +36,8 @@ static stv_tval *make_context(const char *user)
     stv_tval_list_push_str(l, user);
     stv_tval_list_push_bool(l, 1);
     stv_tval_list_push_list(l);
-    const char *cols[] = { "f", "zeta" };
-    const double cells[] = { 1, 0.1, 8, 0.3 };
+    const char *cols[] = {"f", "zeta"};
+    const double cells[] = {1, 0.1, 8, 0.3};
     stv_tval_set_table(o, "modes", 2, 2, cols, cells, NULL);
     return o;
 }
@@ -46,22 +47,26 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     const char *t = (const char *)data;
     const char *nul = memchr(t, '\0', size);
     size_t tlen = nul ? (size_t)(nul - t) : size;
-    char *user = malloc(size - tlen + 1);   /* the rest, NUL-terminated */
+    char *user = malloc(size - tlen + 1); /* the rest, NUL-terminated */
     if (!user) return 0;
     if (nul) memcpy(user, nul + 1, size - tlen - 1);
     user[nul ? size - tlen - 1 : 0] = '\0';
 
     stv_tval *ctx = make_context(user);
-    if (!ctx || stv_tval_failed(ctx)) { stv_tval_free(ctx); free(user); return 0; }
+    if (!ctx || stv_tval_failed(ctx)) {
+        stv_tval_free(ctx);
+        free(user);
+        return 0;
+    }
 
     /* Small limits keep each run fast: exponential templates must hit them. */
-    stv_template_opts opts = { .name = "fuzz", .max_output = 1 << 20, .max_steps = 1 << 18,
-                               .strict = size & 1 };
+    stv_template_opts opts = {
+        .name = "fuzz", .max_output = 1 << 20, .max_steps = 1 << 18, .strict = size & 1};
     stv_buf out = {0};
     stv_error err = {0};
     int rc = stv_template_render_opts(t, tlen, ctx, &opts, &out, &err);
     if (rc == 0 && out.len && !out.data) abort();
-    if (rc != 0 && (out.len != 0 || err.msg[0] == '\0')) abort();   /* out restored, message set */
+    if (rc != 0 && (out.len != 0 || err.msg[0] == '\0')) abort(); /* out restored, message set */
 
     /* Property: an escaped variable never lets markup through. */
     stv_buf esc = {0};

@@ -15,59 +15,58 @@ static int check_failures_;
 static int check_count_;
 static const char *check_current_ = "";
 
-#define CHECK(cond)                                                                       \
-    do {                                                                                  \
-        check_count_++;                                                                   \
-        if (!(cond)) {                                                                    \
-            check_failures_++;                                                            \
-            fprintf(stderr, "%s:%d: %s: CHECK(%s) failed\n", __FILE__, __LINE__,          \
-                    check_current_, #cond);                                               \
-        }                                                                                 \
+#define CHECK(cond)                                                                                \
+    do {                                                                                           \
+        check_count_++;                                                                            \
+        if (!(cond)) {                                                                             \
+            check_failures_++;                                                                     \
+            fprintf(stderr, "%s:%d: %s: CHECK(%s) failed\n", __FILE__, __LINE__, check_current_,   \
+                    #cond);                                                                        \
+        }                                                                                          \
     } while (0)
 
-#define CHECK_MSG(cond, ...)                                                              \
-    do {                                                                                  \
-        check_count_++;                                                                   \
-        if (!(cond)) {                                                                    \
-            check_failures_++;                                                            \
-            fprintf(stderr, "%s:%d: %s: CHECK(%s) failed: ", __FILE__, __LINE__,          \
-                    check_current_, #cond);                                               \
-            fprintf(stderr, __VA_ARGS__);                                                 \
-            fputc('\n', stderr);                                                          \
-        }                                                                                 \
+#define CHECK_MSG(cond, ...)                                                                       \
+    do {                                                                                           \
+        check_count_++;                                                                            \
+        if (!(cond)) {                                                                             \
+            check_failures_++;                                                                     \
+            fprintf(stderr, "%s:%d: %s: CHECK(%s) failed: ", __FILE__, __LINE__, check_current_,   \
+                    #cond);                                                                        \
+            fprintf(stderr, __VA_ARGS__);                                                          \
+            fputc('\n', stderr);                                                                   \
+        }                                                                                          \
     } while (0)
 
 /* |a - b| <= tol, printing both on failure (NaN never passes). */
-#define CHECK_NEAR(a, b, tol)                                                             \
-    do {                                                                                  \
-        double ca_ = (a), cb_ = (b), ct_ = (tol);                                         \
-        check_count_++;                                                                   \
-        if (!(fabs(ca_ - cb_) <= ct_)) {                                                  \
-            check_failures_++;                                                            \
-            fprintf(stderr, "%s:%d: %s: %s = %.17g vs %s = %.17g (diff %.3g > tol %.3g)\n", \
-                    __FILE__, __LINE__, check_current_, #a, ca_, #b, cb_,                 \
-                    fabs(ca_ - cb_), ct_);                                                \
-        }                                                                                 \
+#define CHECK_NEAR(a, b, tol)                                                                      \
+    do {                                                                                           \
+        double ca_ = (a), cb_ = (b), ct_ = (tol);                                                  \
+        check_count_++;                                                                            \
+        if (!(fabs(ca_ - cb_) <= ct_)) {                                                           \
+            check_failures_++;                                                                     \
+            fprintf(stderr, "%s:%d: %s: %s = %.17g vs %s = %.17g (diff %.3g > tol %.3g)\n",        \
+                    __FILE__, __LINE__, check_current_, #a, ca_, #b, cb_, fabs(ca_ - cb_), ct_);   \
+        }                                                                                          \
     } while (0)
 
 /* Relative: |a - b| <= rel * max(|a|, |b|, tiny). */
-#define CHECK_REL(a, b, rel)                                                              \
-    do {                                                                                  \
-        double ra_ = (a), rb_ = (b);                                                      \
-        double rs_ = fmax(fmax(fabs(ra_), fabs(rb_)), 1e-300);                            \
-        CHECK_NEAR(ra_, rb_, (rel) * rs_);                                                \
+#define CHECK_REL(a, b, rel)                                                                       \
+    do {                                                                                           \
+        double ra_ = (a), rb_ = (b);                                                               \
+        double rs_ = fmax(fmax(fabs(ra_), fabs(rb_)), 1e-300);                                     \
+        CHECK_NEAR(ra_, rb_, (rel)*rs_);                                                           \
     } while (0)
 
-#define CHECK_STR_CONTAINS(hay, needle)                                                   \
-    CHECK_MSG((hay) && strstr((hay), (needle)), "\"%s\" does not contain \"%s\"",         \
+#define CHECK_STR_CONTAINS(hay, needle)                                                            \
+    CHECK_MSG((hay) && strstr((hay), (needle)), "\"%s\" does not contain \"%s\"",                  \
               (hay) ? (hay) : "(null)", (needle))
 
-#define RUN(fn)                                                                           \
-    do {                                                                                  \
-        check_current_ = #fn;                                                             \
-        int before_ = check_failures_;                                                    \
-        fn();                                                                             \
-        fprintf(stderr, "%s %s\n", check_failures_ == before_ ? "ok  " : "FAIL", #fn);    \
+#define RUN(fn)                                                                                    \
+    do {                                                                                           \
+        check_current_ = #fn;                                                                      \
+        int before_ = check_failures_;                                                             \
+        fn();                                                                                      \
+        fprintf(stderr, "%s %s\n", check_failures_ == before_ ? "ok  " : "FAIL", #fn);             \
     } while (0)
 
 static inline int check_finish(void)

@@ -1,4 +1,5 @@
-/* test_absorber.c: Den Hartog closed forms, the min-max search and vehicle tuning, checked independently. */
+/* test_absorber.c: Den Hartog closed forms, the min-max search and vehicle tuning, checked
+ * independently. */
 #include <complex.h>
 #include <gsl/gsl_math.h> /* M_PI (not in strict C11) */
 #include <gsl/gsl_integration.h>
@@ -85,9 +86,11 @@ static void numerical_min_max_should_reach_den_hartogs_peak(void)
         double fo, zo, pdh;
         stv_den_hartog_optimum(mus[i], &fo, &zo);
         stv_tmd_peak(mus[i], fo, zo, 0.3, 2.0, &pdh, NULL, NULL);
-        fprintf(stderr, "  mu %.2f: search f %.6f zeta %.6f peak %.6f (restarts %d); DH f %.6f "
-                        "zeta %.6f peak %.6f; sqrt(1+2/mu) %.6f\n",
-                mus[i], r.f, r.zeta, r.peak, r.starts_used, fo, zo, pdh, stv_den_hartog_peak(mus[i]));
+        fprintf(stderr,
+                "  mu %.2f: search f %.6f zeta %.6f peak %.6f (restarts %d); DH f %.6f "
+                "zeta %.6f peak %.6f; sqrt(1+2/mu) %.6f\n",
+                mus[i], r.f, r.zeta, r.peak, r.starts_used, fo, zo, pdh,
+                stv_den_hartog_peak(mus[i]));
         CHECK_REL(r.peak, stv_den_hartog_peak(mus[i]), 0.01);
         /* A true min-max can only do as well as Den Hartog's rule or better. */
         CHECK(r.peak <= pdh * (1 + 1e-9));
@@ -107,8 +110,12 @@ static void tuning_on_a_decoupled_vehicle_should_be_the_single_mass_problem(void
     /* a = b, kF = kR, no damping: bounce is a single mass m on 2k (first mode
      * when 2k/m < 2ka²/I). An absorber at the CG tuned by Den Hartog must
      * give exactly the closed-form curve × F0/(2k). */
-    stv_vehicle v = {.mass = 200, .pitch_inertia = 30, .cg_to_front = 0.7, .cg_to_rear = 0.7,
-                     .front_stiffness = 10000, .rear_stiffness = 10000};
+    stv_vehicle v = {.mass = 200,
+                     .pitch_inertia = 30,
+                     .cg_to_front = 0.7,
+                     .cg_to_rear = 0.7,
+                     .front_stiffness = 10000,
+                     .rear_stiffness = 10000};
     stv_absorber_tuning t;
     CHECK(stv_absorber_tune_den_hartog(&v, 20, 0.0, &t, NULL) == 0);
     CHECK_REL(t.omega1, sqrt(20000.0 / 200), 1e-12);
@@ -155,7 +162,8 @@ static void tuned_damper_on_the_thesis_vehicle_should_beat_the_undamped_absorber
     const double w_exc = 2.0481, mA = 0.1 * v.mass, w1 = 3 * 2.7512;
     stv_absorber_comparison c;
     CHECK(stv_absorber_compare(&v, 10.0, mA, 0.0, w_exc, 0.0, w1, 3001, &c, NULL) == 0);
-    fprintf(stderr, "  tuned: omega1 %.5f modal mass %.2f kg mu %.4f f %.4f zeta %.4f kA %.2f cA %.2f\n",
+    fprintf(stderr,
+            "  tuned: omega1 %.5f modal mass %.2f kg mu %.4f f %.4f zeta %.4f kA %.2f cA %.2f\n",
             c.tuned.omega1, c.tuned.modal_mass, c.tuned.mu, c.tuned.f, c.tuned.zeta,
             c.tuned.absorber.stiffness, c.tuned.absorber.damping);
     fprintf(stderr, "  peak |Y| (m): none %.5g @%.4f, undamped %.5g @%.4f, tuned %.5g @%.4f\n",

@@ -7,7 +7,7 @@
 #include <dirent.h>
 #include <math.h>
 
-#define DATA STV_TEST_DATA
+#define DATA   STV_TEST_DATA
 #define TWO_PI 6.283185307179586
 
 static int load(stv_config *cfg, const char *path, stv_error *err)
@@ -22,8 +22,8 @@ static void check_same_config(const stv_config *a, const stv_config *b, const ch
     for (size_t i = 0; i < stv_config_key_count(); i++) {
         const stv_config_key *k = stv_config_key_at(i);
         const char *pa = (const char *)a + k->offset, *pb = (const char *)b + k->offset;
-        size_t n = k->type == STV_CFG_DOUBLE                                 ? sizeof(double)
-                   : k->type == STV_CFG_NAME                                 ? sizeof a->vehicle.name
+        size_t n = k->type == STV_CFG_DOUBLE ? sizeof(double)
+                   : k->type == STV_CFG_NAME ? sizeof a->vehicle.name
                    : k->type == STV_CFG_SPEEDS || k->type == STV_CFG_WEIGHTS ? sizeof a->road.speeds
                    : k->type == STV_CFG_CLASS                                ? 1
                                                                              : sizeof(int);
@@ -57,7 +57,8 @@ static void defaults_should_be_the_thesis_case(void)
     CHECK(c.frequency.unit == STV_UNIT_RAD_S && c.frequency.max_auto && c.frequency.points == 2001);
     CHECK(c.perturbation.levels == 5 && c.perturbation.mass == 0.5);
     CHECK(c.perturbation.front_stiffness == 1.0 && c.perturbation.front_damping == 1.0);
-    CHECK(c.perturbation.absorber_stiffness_min == 0.5 && c.perturbation.absorber_stiffness_max == 1.5);
+    CHECK(c.perturbation.absorber_stiffness_min == 0.5 &&
+          c.perturbation.absorber_stiffness_max == 1.5);
     CHECK(c.perturbation.absorber_mass_ratio_min == 0.05 &&
           c.perturbation.absorber_mass_ratio_max == 0.25);
     CHECK(c.perturbation.absorber_retune == 1);
@@ -146,8 +147,10 @@ static void values_should_be_applied(void)
     CHECK(c.vehicle.cg_to_front == 1.1 && c.vehicle.cg_to_rear == 1.3);
     CHECK(c.vehicle.front_stiffness == 20000 && c.vehicle.rear_stiffness == 30000);
     CHECK(c.vehicle.front_damping == 1500 && c.vehicle.rear_damping == 1800);
-    CHECK(c.excitation.force == 25 && c.excitation.frequency == 12.5 && !c.excitation.frequency_auto);
-    CHECK(c.absorber.mass_ratio == 0.2 && c.absorber.stiffness == 4000 && !c.absorber.stiffness_auto);
+    CHECK(c.excitation.force == 25 && c.excitation.frequency == 12.5 &&
+          !c.excitation.frequency_auto);
+    CHECK(c.absorber.mass_ratio == 0.2 && c.absorber.stiffness == 4000 &&
+          !c.absorber.stiffness_auto);
     CHECK(c.absorber.damping == 30 && c.absorber.position == 0.4);
     CHECK(c.time.duration == 20 && c.time.samples == 1001 && c.time.bounce0 == 0.02);
     CHECK(c.time.pitch0 == -0.01 && c.time.bounce_rate0 == 0.5 && c.time.pitch_rate0 == -0.25);
@@ -155,7 +158,8 @@ static void values_should_be_applied(void)
     CHECK_REL(c.frequency.max, 25 * TWO_PI, 1e-15);
     CHECK(c.perturbation.levels == 7 && c.perturbation.mass == 0.25);
     CHECK(c.perturbation.front_stiffness == 0.5 && c.perturbation.front_damping == 2);
-    CHECK(c.perturbation.absorber_stiffness_min == 0.8 && c.perturbation.absorber_stiffness_max == 1.2);
+    CHECK(c.perturbation.absorber_stiffness_min == 0.8 &&
+          c.perturbation.absorber_stiffness_max == 1.2);
     CHECK(c.perturbation.absorber_mass_ratio_min == 0.1 &&
           c.perturbation.absorber_mass_ratio_max == 0.3);
     CHECK(c.perturbation.absorber_retune == 0);
@@ -163,10 +167,12 @@ static void values_should_be_applied(void)
     CHECK(c.report.width == 800 && c.report.height == 600 && c.report.drift_tolerance == 1e-9);
     CHECK(c.road.road_class == 'B' && c.road.nspeeds == 3);
     CHECK(c.road.speeds[0] == 10 && c.road.speeds[1] == 20.5 && c.road.speeds[2] == 30);
-    CHECK(c.road.speed_weights[0] == 1 && c.road.speed_weights[1] == 2 && c.road.speed_weights[2] == 0);
+    CHECK(c.road.speed_weights[0] == 1 && c.road.speed_weights[1] == 2 &&
+          c.road.speed_weights[2] == 0);
     CHECK(c.road.wheelbase == 2.5 && c.road.rider_position == 0.1);
     CHECK(c.road.f_min == 1 && c.road.f_max == 40);
-    CHECK(c.optimize.free_mask == (1u | 8u) && c.optimize.bound_lo == 0.5 && c.optimize.bound_hi == 2);
+    CHECK(c.optimize.free_mask == (1u | 8u) && c.optimize.bound_lo == 0.5 &&
+          c.optimize.bound_hi == 2);
     CHECK(c.optimize.stroke_limit == 0.05 && c.optimize.starts == 3 && c.optimize.seed == 42);
 }
 
@@ -175,7 +181,8 @@ static void unusual_but_valid_files_should_mean_what_they_say(void)
     stv_config c;
     stv_error err;
     CHECK(load(&c, DATA "/good/crlf.ini", &err) == 0);
-    CHECK(c.vehicle.mass == 600 && c.vehicle.pitch_inertia == 2100 && c.frequency.unit == STV_UNIT_HZ);
+    CHECK(c.vehicle.mass == 600 && c.vehicle.pitch_inertia == 2100 &&
+          c.frequency.unit == STV_UNIT_HZ);
     CHECK(load(&c, DATA "/good/bom.ini", &err) == 0 && c.vehicle.mass == 600);
     CHECK(load(&c, DATA "/good/inline_comments.ini", &err) == 0);
     CHECK(c.vehicle.mass == 600 && c.vehicle.pitch_inertia == 2100 && c.excitation.force == 5);

@@ -26,8 +26,9 @@ static void pole_derivative_should_match_central_differences(void)
         for (int k = 0; k < 4; k++) {
             double complex ds = stv_pole_derivative(&m, &dm, md.pole[k].s, md.v[k]);
             double complex fd = (dp.pole[k].s - dmn.pole[k].s) / (2 * h);
-            CHECK_MSG(cabs(ds - fd) <= 1e-5 * cabs(fd) + 1e-12, "param %s pole %d: %g%+gi vs %g%+gi",
-                      stv_param_key((stv_param)p), k, creal(ds), cimag(ds), creal(fd), cimag(fd));
+            CHECK_MSG(cabs(ds - fd) <= 1e-5 * cabs(fd) + 1e-12,
+                      "param %s pole %d: %g%+gi vs %g%+gi", stv_param_key((stv_param)p), k,
+                      creal(ds), cimag(ds), creal(fd), cimag(fd));
         }
     }
 }
@@ -46,8 +47,10 @@ static void model_derivative_should_match_finite_differences_of_the_assembly(voi
         stv_model_vehicle(&mm, &vm, 10);
         for (int i = 0; i < 2; i++)
             for (int j = 0; j < 2; j++) {
-                CHECK_NEAR(d.K[i][j], (mp.K[i][j] - mm.K[i][j]) / (2 * h), 1e-6 * (1 + fabs(d.K[i][j])));
-                CHECK_NEAR(d.C[i][j], (mp.C[i][j] - mm.C[i][j]) / (2 * h), 1e-6 * (1 + fabs(d.C[i][j])));
+                CHECK_NEAR(d.K[i][j], (mp.K[i][j] - mm.K[i][j]) / (2 * h),
+                           1e-6 * (1 + fabs(d.K[i][j])));
+                CHECK_NEAR(d.C[i][j], (mp.C[i][j] - mm.C[i][j]) / (2 * h),
+                           1e-6 * (1 + fabs(d.C[i][j])));
                 CHECK_NEAR(d.M[i][j], (mp.M[i][j] - mm.M[i][j]) / (2 * h), 1e-6);
             }
     }

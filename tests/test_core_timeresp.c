@@ -18,7 +18,10 @@ static void compare(const stv_model *m, const stv_time_case *c)
     CHECK(stv_modal_analyze(m, &md, NULL) == 0);
     static double t[NS], xa[STV_MAX_DOF][NS], xo[STV_MAX_DOF][NS];
     double *pa[STV_MAX_DOF], *po[STV_MAX_DOF];
-    for (int i = 0; i < STV_MAX_DOF; i++) { pa[i] = xa[i]; po[i] = xo[i]; }
+    for (int i = 0; i < STV_MAX_DOF; i++) {
+        pa[i] = xa[i];
+        po[i] = xo[i];
+    }
     for (int k = 0; k < NS; k++) t[k] = 60.0 * k / (NS - 1);
     stv_error e = {0};
     CHECK_MSG(stv_time_analytic(m, &md, c, t, NS, pa, &e) == 0, "%s", e.msg);
@@ -51,9 +54,14 @@ static void analytic_response_with_absorber_should_match_ode_integration(void)
 
 static void repeated_poles_should_fall_back_to_integration(void)
 {
-    stv_vehicle v = {.mass = 500, .pitch_inertia = 500 * 1.2 * 1.2, .cg_to_front = 1.2,
-                     .cg_to_rear = 1.2, .front_stiffness = 10000, .rear_stiffness = 10000,
-                     .front_damping = 300, .rear_damping = 300};
+    stv_vehicle v = {.mass = 500,
+                     .pitch_inertia = 500 * 1.2 * 1.2,
+                     .cg_to_front = 1.2,
+                     .cg_to_rear = 1.2,
+                     .front_stiffness = 10000,
+                     .rear_stiffness = 10000,
+                     .front_damping = 300,
+                     .rear_damping = 300};
     stv_model m;
     stv_modal md;
     stv_model_vehicle(&m, &v, 10);
@@ -71,7 +79,8 @@ static void repeated_poles_should_fall_back_to_integration(void)
     double wn = sqrt(20000.0 / 500), zeta = 600 * 1.44 / (2 * wn * 500 * 1.44);
     double wd = wn * sqrt(1 - zeta * zeta);
     for (int k = 0; k < NS; k += 50) {
-        double th = 0.05 * exp(-zeta * wn * t[k]) * (cos(wd * t[k]) + zeta * wn / wd * sin(wd * t[k]));
+        double th =
+            0.05 * exp(-zeta * wn * t[k]) * (cos(wd * t[k]) + zeta * wn / wd * sin(wd * t[k]));
         CHECK_NEAR(x[1][k], th, 1e-7 * 0.05);
     }
 }
@@ -81,8 +90,13 @@ static void critically_damped_modes_should_fall_back_to_integration(void)
     /* Decoupled, equal, critically damped modes: a four-fold real pole with a
      * defective eigenspace, so V is singular. θ(t) = θ0 (1 + ωn t) e^{−ωn t}. */
     const double m = 500, a = 1.2, k = 10000, wn = sqrt(2 * k / m), c = m * wn;
-    stv_vehicle v = {.mass = m, .pitch_inertia = m * a * a, .cg_to_front = a, .cg_to_rear = a,
-                     .front_stiffness = k, .rear_stiffness = k, .front_damping = c,
+    stv_vehicle v = {.mass = m,
+                     .pitch_inertia = m * a * a,
+                     .cg_to_front = a,
+                     .cg_to_rear = a,
+                     .front_stiffness = k,
+                     .rear_stiffness = k,
+                     .front_damping = c,
                      .rear_damping = c};
     stv_model mo;
     stv_modal md;

@@ -1,4 +1,6 @@
-/* test_figures.c: the study figures (41 of the thesis, 42-49 beyond it) build at two sizes, their CSVs parse with units, families label every level, all render without overlapping labels, and odd vehicles build too. */
+/* test_figures.c: the study figures (41 of the thesis, 42-49 beyond it) build at two sizes, their
+ * CSVs parse with units, families label every level, all render without overlapping labels, and odd
+ * vehicles build too. */
 #include <errno.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -65,7 +67,7 @@ static int check_csv(int fig, const stv_buf *csv)
 {
     CHECK_MSG(csv->len > 0 && csv->data, "figure %d: empty CSV", fig);
     if (!csv->len) return 0;
-    static csv_rec head, row;   /* big; the test is single-threaded */
+    static csv_rec head, row; /* big; the test is single-threaded */
     const char *p = csv->data;
     CHECK(csv_next(&p, &head));
     for (int i = 0; i < head.n; i++)
@@ -104,7 +106,7 @@ static void setup(void)
 {
     stv_config cfg;
     stv_config_default(&cfg);
-    stv_error err = { 0 };
+    stv_error err = {0};
     thesis_ok = stv_study_run(&cfg, &thesis, &err) == 0;
     CHECK_MSG(thesis_ok, "study: %s", err.msg);
 }
@@ -116,7 +118,9 @@ static void catalogue_should_hold_the_41_thesis_figures_in_order(void)
         const stv_figure_entry *e = stv_figures_entry(i);
         CHECK(e && e->number == i + 1 && e->slug && e->caption && e->section);
         /* The figures beyond the thesis follow its 41, all in section "ride". */
-        if (e) CHECK_MSG((i >= 41) == !strcmp(e->section, "ride"), "figure %d in section %s", i + 1, e->section);
+        if (e)
+            CHECK_MSG((i >= 41) == !strcmp(e->section, "ride"), "figure %d in section %s", i + 1,
+                      e->section);
     }
     CHECK(stv_figures_entry(49) == NULL && stv_figures_entry(-1) == NULL);
     CHECK_STR_CONTAINS(stv_figures_entry(41)->caption, "Road Profile Spectra (ISO 8608)");
@@ -129,13 +133,13 @@ static void catalogue_should_hold_the_41_thesis_figures_in_order(void)
 static void every_figure_should_build_at_both_sizes_with_a_csv_with_units(void)
 {
     if (!thesis_ok) return;
-    static const int sizes[2][2] = { { 1600, 1000 }, { 800, 500 } };
+    static const int sizes[2][2] = {{1600, 1000}, {800, 500}};
     for (int z = 0; z < 2; z++)
         for (int i = 0; i < stv_figures_count(); i++) {
-            stv_figure_style st = { .width = sizes[z][0], .height = sizes[z][1], .source = "test" };
+            stv_figure_style st = {.width = sizes[z][0], .height = sizes[z][1], .source = "test"};
             stv_figure *f = NULL;
-            stv_buf csv = { 0 };
-            stv_error err = { 0 };
+            stv_buf csv = {0};
+            stv_error err = {0};
             int rc = stv_figures_build(&thesis, i, &st, &f, &csv, &err);
             CHECK_MSG(rc == 0 && f, "figure %d at %dx%d: %s", i + 1, st.width, st.height, err.msg);
             if (f) {
@@ -153,12 +157,12 @@ static void every_figure_should_build_at_both_sizes_with_a_csv_with_units(void)
 static void frequency_figures_should_label_one_series_per_level(void)
 {
     if (!thesis_ok) return;
-    static const stv_sweep_kind kinds[3] = { STV_SWEEP_MASS, STV_SWEEP_FRONT_STIFFNESS,
-                                             STV_SWEEP_FRONT_DAMPING };
+    static const stv_sweep_kind kinds[3] = {STV_SWEEP_MASS, STV_SWEEP_FRONT_STIFFNESS,
+                                            STV_SWEEP_FRONT_DAMPING};
     for (int num = 11; num <= 26; num++) {
-        stv_figure_style st = { .width = 1600, .height = 1000 };
+        stv_figure_style st = {.width = 1600, .height = 1000};
         stv_figure *f = NULL;
-        stv_buf csv = { 0 };
+        stv_buf csv = {0};
         if (stv_figures_build(&thesis, num - 1, &st, &f, &csv, NULL) == 0) {
             int levels = num <= 14 ? 1 : thesis.sweep[kinds[(num - 15) / 4]].nlevels;
             CHECK_MSG(labelled_lines(f) == levels, "figure %d: %d labelled series, %d levels", num,
@@ -185,15 +189,15 @@ static void every_figure_should_render_without_overlapping_labels(void)
     mkdir(env && *env ? env : STV_TEST_OUT, 0777);
     mkdir(dir, 0777);
     stv_renderer *r = NULL;
-    stv_error err = { 0 };
+    stv_error err = {0};
     if (stv_renderer_open(&r, NULL, &err)) {
         CHECK_MSG(0, "renderer: %s", err.msg);
         return;
     }
     for (int i = 0; i < stv_figures_count(); i++) {
-        stv_figure_style st = { .width = 1600, .height = 1000, .source = "test" };
+        stv_figure_style st = {.width = 1600, .height = 1000, .source = "test"};
         stv_figure *f = NULL;
-        stv_buf csv = { 0 };
+        stv_buf csv = {0};
         if (stv_figures_build(&thesis, i, &st, &f, &csv, &err)) {
             CHECK_MSG(0, "figure %d: %s", i + 1, err.msg);
             continue;
@@ -233,7 +237,7 @@ static void *par_build(void *arg)
 {
     par_job *j = arg;
     for (int i = j->first; i < stv_figures_count(); i += j->step) {
-        stv_figure_style st = { .width = 800, .height = 500 };
+        stv_figure_style st = {.width = 800, .height = 500};
         stv_figure *f = NULL;
         if (stv_figures_build(&thesis, i, &st, &f, &j->csv[i], NULL)) j->failed++;
         stv_figure_free(f);
@@ -248,15 +252,15 @@ static void builders_should_give_the_same_csv_in_parallel_threads(void)
     static par_job jobs[T];
     pthread_t th[T];
     for (int t = 0; t < T; t++) {
-        jobs[t] = (par_job){ .first = t, .step = T };
+        jobs[t] = (par_job){.first = t, .step = T};
         CHECK(pthread_create(&th[t], NULL, par_build, &jobs[t]) == 0);
     }
     for (int t = 0; t < T; t++) pthread_join(th[t], NULL);
     for (int i = 0; i < stv_figures_count(); i++) {
         par_job *j = &jobs[i % T];
-        stv_figure_style st = { .width = 800, .height = 500 };
+        stv_figure_style st = {.width = 800, .height = 500};
         stv_figure *f = NULL;
-        stv_buf serial = { 0 };
+        stv_buf serial = {0};
         CHECK(stv_figures_build(&thesis, i, &st, &f, &serial, NULL) == 0);
         CHECK_MSG(serial.len == j->csv[i].len && !memcmp(serial.data, j->csv[i].data, serial.len),
                   "figure %d: parallel CSV differs", i + 1);
@@ -274,9 +278,9 @@ static void builders_should_give_the_same_csv_in_parallel_threads(void)
 /* Figure num's CSV as the first line's field count, and whether it is a note. */
 static int csv_columns(const stv_study *s, int num, int *is_note)
 {
-    stv_figure_style st = { .width = 800, .height = 500 };
+    stv_figure_style st = {.width = 800, .height = 500};
     stv_figure *f = NULL;
-    stv_buf csv = { 0 };
+    stv_buf csv = {0};
     int n = -1;
     *is_note = 0;
     static csv_rec head;
@@ -309,14 +313,14 @@ static void optimization_figures_should_be_a_note_unless_in_report(void)
     cfg.optimize.free_mask = 1;
     cfg.optimize.starts = 2;
     stv_study s;
-    stv_error err = { 0 };
+    stv_error err = {0};
     if (stv_study_run(&cfg, &s, &err)) {
         CHECK_MSG(0, "study: %s", err.msg);
         return;
     }
     CHECK(s.opt.run == 1 && s.opt.nscans == 1 && s.opt.scan[0].param == 0);
-    CHECK(csv_columns(&s, 48, &note) == 11 && !note);   /* f, 5 outputs nominal, 5 optimum */
-    CHECK(csv_columns(&s, 49, &note) == 4 && !note);    /* kF, J, front and rear stroke */
+    CHECK(csv_columns(&s, 48, &note) == 11 && !note); /* f, 5 outputs nominal, 5 optimum */
+    CHECK(csv_columns(&s, 49, &note) == 4 && !note);  /* kF, J, front and rear stroke */
     /* Every figure builds with valid CSVs, and 42-49 render without overlaps. */
     stv_renderer *r = NULL;
     if (stv_renderer_open(&r, NULL, &err)) {
@@ -325,10 +329,11 @@ static void optimization_figures_should_be_a_note_unless_in_report(void)
         return;
     }
     for (int i = 0; i < stv_figures_count(); i++) {
-        stv_figure_style st = { .width = 1600, .height = 1000 };
+        stv_figure_style st = {.width = 1600, .height = 1000};
         stv_figure *f = NULL;
-        stv_buf csv = { 0 };
-        CHECK_MSG(stv_figures_build(&s, i, &st, &f, &csv, &err) == 0, "figure %d: %s", i + 1, err.msg);
+        stv_buf csv = {0};
+        CHECK_MSG(stv_figures_build(&s, i, &st, &f, &csv, &err) == 0, "figure %d: %s", i + 1,
+                  err.msg);
         if (f) check_csv(i + 1, &csv);
         stv_figure_layout *l = NULL;
         if (f && i >= 41 && stv_renderer_layout(r, f, &l, &err) == 0) {
@@ -355,9 +360,9 @@ static void ride_figures_should_show_the_note_of_a_vehicle_without_a_ride(void)
     }
     CHECK(!s.ride.ok && s.ride.note[0]);
     for (int num = 43; num <= 49; num++) {
-        stv_figure_style st = { .width = 800, .height = 500 };
+        stv_figure_style st = {.width = 800, .height = 500};
         stv_figure *f = NULL;
-        stv_buf csv = { 0 };
+        stv_buf csv = {0};
         CHECK(stv_figures_build(&s, num - 1, &st, &f, &csv, NULL) == 0);
         CHECK_MSG(csv.data && strstr(csv.data, s.ride.note), "figure %d lacks the ride note", num);
         stv_figure_free(f);
@@ -369,15 +374,15 @@ static void ride_figures_should_show_the_note_of_a_vehicle_without_a_ride(void)
 static void build_all(const char *what, const stv_config *cfg)
 {
     stv_study s;
-    stv_error err = { 0 };
+    stv_error err = {0};
     if (stv_study_run(cfg, &s, &err)) {
         CHECK_MSG(0, "%s: study failed: %s", what, err.msg);
         return;
     }
     for (int i = 0; i < stv_figures_count(); i++) {
-        stv_figure_style st = { .width = 800, .height = 500 };
+        stv_figure_style st = {.width = 800, .height = 500};
         stv_figure *f = NULL;
-        stv_buf csv = { 0 };
+        stv_buf csv = {0};
         int rc = stv_figures_build(&s, i, &st, &f, &csv, &err);
         CHECK_MSG(rc == 0 && f, "%s: figure %d: %s", what, i + 1, err.msg);
         if (!rc) check_csv(i + 1, &csv);
@@ -430,9 +435,9 @@ static void hz_axis_should_build_every_figure(void)
 static void bad_arguments_should_fail_cleanly(void)
 {
     stv_figure *f = (stv_figure *)1;
-    stv_buf csv = { 0 };
-    stv_error err = { 0 };
-    stv_figure_style st = { .width = 800, .height = 500 };
+    stv_buf csv = {0};
+    stv_error err = {0};
+    stv_figure_style st = {.width = 800, .height = 500};
     CHECK(stv_figures_build(&thesis, stv_figures_count(), &st, &f, &csv, &err) != 0 && f == NULL);
     CHECK(stv_figures_build(NULL, 0, &st, &f, &csv, &err) != 0);
     stv_buf_free(&csv);

@@ -1,23 +1,42 @@
-/* test_optimize.c: the comfort optimum is a constrained local minimum, start-independent, and consistent with scans. */
+/* test_optimize.c: the comfort optimum is a constrained local minimum, start-independent, and
+ * consistent with scans. */
 #include "check.h"
 #include "stv/optimize.h"
 
 static stv_vehicle bike(void)
 {
     return (stv_vehicle){
-        .name = "test bike", .mass = 300.0, .pitch_inertia = 90.0, .cg_to_front = 0.70,
-        .cg_to_rear = 0.75, .front_stiffness = 22000.0, .rear_stiffness = 28000.0,
-        .front_damping = 1400.0, .rear_damping = 1800.0,
+        .name = "test bike",
+        .mass = 300.0,
+        .pitch_inertia = 90.0,
+        .cg_to_front = 0.70,
+        .cg_to_rear = 0.75,
+        .front_stiffness = 22000.0,
+        .rear_stiffness = 28000.0,
+        .front_damping = 1400.0,
+        .rear_damping = 1800.0,
     };
 }
 
 static stv_opt_problem problem(unsigned mask, double limit_factor)
 {
     stv_opt_problem p = {
-        .nominal = bike(), .road_class = 'C', .nspeeds = 2, .speeds = {12.0, 28.0},
-        .weights = {2.0, 1.0}, .wheelbase = 1.45, .rider_position = -0.2, .f_min = 0.5,
-        .f_max = 80.0, .points = 0, .free_mask = mask, .bound_lo = 0.2, .bound_hi = 2.5,
-        .stroke_limit = 0, .starts = 5, .seed = 7,
+        .nominal = bike(),
+        .road_class = 'C',
+        .nspeeds = 2,
+        .speeds = {12.0, 28.0},
+        .weights = {2.0, 1.0},
+        .wheelbase = 1.45,
+        .rider_position = -0.2,
+        .f_min = 0.5,
+        .f_max = 80.0,
+        .points = 0,
+        .free_mask = mask,
+        .bound_lo = 0.2,
+        .bound_hi = 2.5,
+        .stroke_limit = 0,
+        .starts = 5,
+        .seed = 7,
     };
     stv_opt_eval e;
     if (stv_opt_evaluate(&p, &p.nominal, &e, NULL)) return p;
@@ -52,22 +71,23 @@ static void check_local_minimum(const stv_opt_problem *p, const stv_opt_result *
             if (!holds(p, &e)) continue;
             (*moves_tried)++;
             CHECK_MSG(e.objective >= r->after.objective * (1 - 1e-12),
-                      "%s %+d %%: J %.12g < optimum %.12g", stv_opt_param_name(i), sgn,
-                      e.objective, r->after.objective);
+                      "%s %+d %%: J %.12g < optimum %.12g", stv_opt_param_name(i), sgn, e.objective,
+                      r->after.objective);
         }
     }
 }
 
 static void report(const stv_opt_problem *p, const stv_opt_result *r)
 {
-    fprintf(stderr, "  J %.6g -> %.6g m/s² (%.2f %%), strokes %.4g/%.4g -> %.4g/%.4g m (limit %.4g), "
-                    "%d/%d starts same optimum, %ld evaluations\n",
+    fprintf(stderr,
+            "  J %.6g -> %.6g m/s² (%.2f %%), strokes %.4g/%.4g -> %.4g/%.4g m (limit %.4g), "
+            "%d/%d starts same optimum, %ld evaluations\n",
             r->before.objective, r->after.objective, r->improvement_pct, r->before.stroke_rms[0],
             r->before.stroke_rms[1], r->after.stroke_rms[0], r->after.stroke_rms[1],
             p->stroke_limit, r->same_optimum, r->starts, r->evaluations);
     for (int i = 0; i < STV_OPT_NPARAM; i++)
-        fprintf(stderr, "    %-16s %10.4g -> %10.4g (x %.4f)\n", stv_opt_param_name(i), r->params0[i],
-                r->params[i], r->params[i] / r->params0[i]);
+        fprintf(stderr, "    %-16s %10.4g -> %10.4g (x %.4f)\n", stv_opt_param_name(i),
+                r->params0[i], r->params[i], r->params[i] / r->params0[i]);
     for (int k = 0; k < r->starts; k++)
         fprintf(stderr, "    start %d: J %.10g%s\n", k, r->start_objective[k],
                 r->start_feasible[k] ? "" : " (infeasible)");
@@ -91,8 +111,7 @@ static void optimum_should_be_a_constrained_local_minimum_of_all_four(void)
     fprintf(stderr, "  feasible ±1 %% moves tested: %d\n", tried);
     /* Start independence: every seeded start ends at the same objective. */
     CHECK(r.same_optimum == r.starts);
-    for (int k = 0; k < r.starts; k++)
-        CHECK_REL(r.start_objective[k], r.after.objective, 1e-4);
+    for (int k = 0; k < r.starts; k++) CHECK_REL(r.start_objective[k], r.after.objective, 1e-4);
     for (int i = 0; i < STV_OPT_NPARAM; i++) {
         CHECK(r.params[i] >= p.bound_lo * r.params0[i] * (1 - 1e-12));
         CHECK(r.params[i] <= p.bound_hi * r.params0[i] * (1 + 1e-12));

@@ -35,7 +35,8 @@ static const unsigned char *px(const img *m, int x, int y)
 
 static int near_color(const unsigned char *c, stv_color want, int tol)
 {
-    return abs(c[0] - (int)lroundf(want.r * 255)) <= tol && abs(c[1] - (int)lroundf(want.g * 255)) <= tol &&
+    return abs(c[0] - (int)lroundf(want.r * 255)) <= tol &&
+           abs(c[1] - (int)lroundf(want.g * 255)) <= tol &&
            abs(c[2] - (int)lroundf(want.b * 255)) <= tol;
 }
 
@@ -62,7 +63,7 @@ static int count_outside(const img *m, stv_rect r, int g, stv_color want)
 
 static int render(const stv_figure *f, img *m)
 {
-    stv_error err = { 0 };
+    stv_error err = {0};
     int rc = stv_render_rgb(R, f, &m->p, &m->w, &m->h, &err);
     CHECK_MSG(rc == 0, "%s", err.msg);
     return rc;
@@ -70,20 +71,22 @@ static int render(const stv_figure *f, img *m)
 
 static stv_figure *diagonal(stv_color col, double y_hi)
 {
-    stv_figure *f = stv_figure_new(&(stv_figure_desc){ .width = 640, .height = 400, .title = "Diagonal" });
-    stv_axes *ax = stv_fig_axes(f, 0, 0, &(stv_axes_desc){ .x = { .label = "x [m]" }, .y = { .label = "y [m]" } });
-    double x[2] = { 0, 1 }, y[2] = { 0, y_hi };
-    stv_fig_line(ax, x, y, 2, &(stv_line_desc){ .color = col, .width = 2 });
+    stv_figure *f =
+        stv_figure_new(&(stv_figure_desc){.width = 640, .height = 400, .title = "Diagonal"});
+    stv_axes *ax =
+        stv_fig_axes(f, 0, 0, &(stv_axes_desc){.x = {.label = "x [m]"}, .y = {.label = "y [m]"}});
+    double x[2] = {0, 1}, y[2] = {0, y_hi};
+    stv_fig_line(ax, x, y, 2, &(stv_line_desc){.color = col, .width = 2});
     return f;
 }
 
 static void image_should_have_the_exact_size_and_text_chunks(void)
 {
-    stv_figure *f = stv_figure_new(&(stv_figure_desc){ .width = 333, .height = 217, .title = "Size θ",
-                                                       .source = "sha256:abc" });
+    stv_figure *f = stv_figure_new(
+        &(stv_figure_desc){.width = 333, .height = 217, .title = "Size θ", .source = "sha256:abc"});
     stv_fig_axes(f, 0, 0, NULL);
-    stv_buf b = { 0 };
-    stv_error err = { 0 };
+    stv_buf b = {0};
+    stv_error err = {0};
     CHECK(stv_render_png_buf(R, f, &b, &err) == 0);
     png_image im;
     memset(&im, 0, sizeof im);
@@ -104,7 +107,10 @@ static void line_colour_should_be_along_its_path_and_not_outside(void)
 {
     stv_figure *f = diagonal(STV_RED, 1);
     img m;
-    if (render(f, &m)) { stv_figure_free(f); return; }
+    if (render(f, &m)) {
+        stv_figure_free(f);
+        return;
+    }
     stv_figure_layout *l;
     stv_renderer_layout(R, f, &l, NULL);
     const stv_axes_layout *a = &l->axes[0];
@@ -117,7 +123,8 @@ static void line_colour_should_be_along_its_path_and_not_outside(void)
     /* frame: dark pixels on the left spine; tick labels: ink in their boxes */
     int dark = 0;
     for (int y = (int)a->plot.y; y < (int)(a->plot.y + a->plot.h); y++)
-        dark += px(&m, (int)floorf(a->plot.x), y)[0] < 80 || px(&m, (int)floorf(a->plot.x) - 1, y)[0] < 80;
+        dark += px(&m, (int)floorf(a->plot.x), y)[0] < 80 ||
+                px(&m, (int)floorf(a->plot.x) - 1, y)[0] < 80;
     CHECK(dark > a->plot.h * 0.9);
     for (size_t k = 0; k < a->x.n_ticks; k++) {
         stv_rect b = a->x.ticks[k].label_box;
@@ -136,7 +143,10 @@ static void diagonal_edges_should_be_antialiased(void)
 {
     stv_figure *f = diagonal(STV_BLACK, 1);
     img m;
-    if (render(f, &m)) { stv_figure_free(f); return; }
+    if (render(f, &m)) {
+        stv_figure_free(f);
+        return;
+    }
     stv_figure_layout *l;
     stv_renderer_layout(R, f, &l, NULL);
     const stv_axes_layout *a = &l->axes[0];
@@ -159,12 +169,15 @@ static void diagonal_edges_should_be_antialiased(void)
 
 static void huge_values_should_be_clipped_not_wrapped(void)
 {
-    stv_figure *f = stv_figure_new(&(stv_figure_desc){ .width = 640, .height = 400 });
-    stv_axes *ax = stv_fig_axes(f, 0, 0, &(stv_axes_desc){ .y = { .fixed = 1, .min = 0, .max = 1 } });
-    double x[6] = { 0, 1, 2, 3, 4, 5 }, y[6] = { 0.5, 1e300, -1e300, 0.5, 0.5, INFINITY };
-    stv_fig_line(ax, x, y, 6, &(stv_line_desc){ .color = STV_BLUE });
+    stv_figure *f = stv_figure_new(&(stv_figure_desc){.width = 640, .height = 400});
+    stv_axes *ax = stv_fig_axes(f, 0, 0, &(stv_axes_desc){.y = {.fixed = 1, .min = 0, .max = 1}});
+    double x[6] = {0, 1, 2, 3, 4, 5}, y[6] = {0.5, 1e300, -1e300, 0.5, 0.5, INFINITY};
+    stv_fig_line(ax, x, y, 6, &(stv_line_desc){.color = STV_BLUE});
     img m;
-    if (render(f, &m)) { stv_figure_free(f); return; }
+    if (render(f, &m)) {
+        stv_figure_free(f);
+        return;
+    }
     stv_figure_layout *l;
     stv_renderer_layout(R, f, &l, NULL);
     const stv_axes_layout *a = &l->axes[0];
@@ -183,12 +196,15 @@ static void huge_values_should_be_clipped_not_wrapped(void)
 
 static void nan_should_leave_a_gap(void)
 {
-    stv_figure *f = stv_figure_new(&(stv_figure_desc){ .width = 640, .height = 400 });
+    stv_figure *f = stv_figure_new(&(stv_figure_desc){.width = 640, .height = 400});
     stv_axes *ax = stv_fig_axes(f, 0, 0, NULL);
-    double x[5] = { 0, 1, 2, 3, 4 }, y[5] = { 1, 1, NAN, 1, 1 };
-    stv_fig_line(ax, x, y, 5, &(stv_line_desc){ .color = STV_GREEN, .width = 3 });
+    double x[5] = {0, 1, 2, 3, 4}, y[5] = {1, 1, NAN, 1, 1};
+    stv_fig_line(ax, x, y, 5, &(stv_line_desc){.color = STV_GREEN, .width = 3});
     img m;
-    if (render(f, &m)) { stv_figure_free(f); return; }
+    if (render(f, &m)) {
+        stv_figure_free(f);
+        return;
+    }
     stv_figure_layout *l;
     stv_renderer_layout(R, f, &l, NULL);
     const stv_axes_layout *a = &l->axes[0];
@@ -203,12 +219,16 @@ static void nan_should_leave_a_gap(void)
 
 static void log_axis_should_draw_decade_ticks(void)
 {
-    stv_figure *f = stv_figure_new(&(stv_figure_desc){ .width = 800, .height = 500 });
-    stv_axes *ax = stv_fig_axes(f, 0, 0, &(stv_axes_desc){ .x = { .scale = STV_SCALE_LOG, .label = "f [Hz]" } });
-    double x[2] = { 0.01, 1000 }, y[2] = { 0, 1 };
+    stv_figure *f = stv_figure_new(&(stv_figure_desc){.width = 800, .height = 500});
+    stv_axes *ax =
+        stv_fig_axes(f, 0, 0, &(stv_axes_desc){.x = {.scale = STV_SCALE_LOG, .label = "f [Hz]"}});
+    double x[2] = {0.01, 1000}, y[2] = {0, 1};
     stv_fig_line(ax, x, y, 2, NULL);
     img m;
-    if (render(f, &m)) { stv_figure_free(f); return; }
+    if (render(f, &m)) {
+        stv_figure_free(f);
+        return;
+    }
     stv_figure_layout *l;
     stv_renderer_layout(R, f, &l, NULL);
     const stv_axes_layout *a = &l->axes[0];
@@ -217,7 +237,8 @@ static void log_axis_should_draw_decade_ticks(void)
         CHECK_NEAR(log10(a->x.ticks[k].value), round(log10(a->x.ticks[k].value)), 1e-12);
         /* the tick mark is drawn just below the frame */
         int tx = (int)floorf(a->x.ticks[k].pos), ty = (int)lroundf(a->plot.y + a->plot.h + 3);
-        int mark = px(&m, tx - 1, ty)[0] < 100 || px(&m, tx, ty)[0] < 100 || px(&m, tx + 1, ty)[0] < 100;
+        int mark =
+            px(&m, tx - 1, ty)[0] < 100 || px(&m, tx, ty)[0] < 100 || px(&m, tx + 1, ty)[0] < 100;
         CHECK_MSG(mark, "no tick mark at %g", a->x.ticks[k].value);
     }
     stv_figure_layout_free(l);
@@ -229,7 +250,7 @@ static void same_spec_should_give_the_same_bytes(void)
 {
     stv_figure *f = diagonal(STV_RED, 1);
     stv_fig_text(stv_fig_axes(f, 0, 0, NULL), 0.2, 0.8, "k_F = 2·10^4 N/m, ω^2", NULL);
-    stv_buf a = { 0 }, b = { 0 }, c = { 0 };
+    stv_buf a = {0}, b = {0}, c = {0};
     CHECK(stv_render_png_buf(R, f, &a, NULL) == 0);
     CHECK(stv_render_png_buf(R, f, &b, NULL) == 0);
     stv_renderer *r2;
@@ -266,7 +287,7 @@ static void *worker(void *p)
 static void renderers_in_threads_should_agree(void)
 {
     stv_figure *f = diagonal(STV_BLUE, 2);
-    job j[3] = { { f, { 0 }, 0 }, { f, { 0 }, 0 }, { f, { 0 }, 0 } };
+    job j[3] = {{f, {0}, 0}, {f, {0}, 0}, {f, {0}, 0}};
     pthread_t t[3];
     for (int i = 0; i < 3; i++) pthread_create(&t[i], NULL, worker, &j[i]);
     for (int i = 0; i < 3; i++) pthread_join(t[i], NULL);
@@ -279,18 +300,19 @@ static void renderers_in_threads_should_agree(void)
 
 static void failures_should_be_reported_not_fatal(void)
 {
-    stv_error err = { 0 };
+    stv_error err = {0};
     stv_figure *f = diagonal(STV_RED, 1);
     CHECK(stv_render_png_file(R, f, "/nonexistent-dir/x.png", &err) == STV_ERR_IO);
     CHECK_STR_CONTAINS(err.msg, "/nonexistent-dir/x.png");
     stv_fig_axes(f, 3, 3, NULL); /* makes the figure failed */
-    stv_buf b = { 0 };
+    stv_buf b = {0};
     CHECK(stv_render_png_buf(R, f, &b, &err) == STV_ERR_INPUT);
     CHECK_STR_CONTAINS(err.msg, "grid");
     stv_buf_free(&b);
     stv_figure_free(f);
     stv_renderer *r;
-    CHECK(stv_renderer_open(&r, &(stv_render_options){ .font = "No Such Font XYZ" }, &err) == STV_ERR_GL);
+    CHECK(stv_renderer_open(&r, &(stv_render_options){.font = "No Such Font XYZ"}, &err) ==
+          STV_ERR_GL);
     CHECK(r == NULL);
     CHECK_STR_CONTAINS(err.msg, "font");
     stv_renderer_close(NULL);
@@ -298,7 +320,7 @@ static void failures_should_be_reported_not_fatal(void)
 
 int main(void)
 {
-    stv_error err = { 0 };
+    stv_error err = {0};
     if (stv_renderer_open(&R, NULL, &err)) {
         fprintf(stderr, "cannot open a renderer: %s\n", err.msg);
         return 1;

@@ -21,7 +21,8 @@ static void check_linear(double lo, double hi, int max)
     CHECK_MSG(nice_mantissa(t.step), "[%g, %g]: step %g is not 1/2/2.5/5 x 10^k", lo, hi, t.step);
     for (size_t i = 0; i < t.n; i++) {
         double tol = (b - a) * 1e-9;
-        CHECK_MSG(t.v[i] >= a - tol && t.v[i] <= b + tol, "[%g, %g]: tick %g outside", lo, hi, t.v[i]);
+        CHECK_MSG(t.v[i] >= a - tol && t.v[i] <= b + tol, "[%g, %g]: tick %g outside", lo, hi,
+                  t.v[i]);
         if (i) CHECK_REL(t.v[i] - t.v[i - 1], t.step, 1e-6);
     }
     /* labels distinct */
@@ -40,7 +41,7 @@ static void linear_ticks_should_be_nice_from_1e_minus12_to_1e12(void)
         check_linear(1.3 * s, 7.9 * s, 10);
         check_linear(0, 3 * s, 6);
         check_linear(-s, s, 5);
-        check_linear(s, s * 1.0001, 8);   /* narrow range at a large offset */
+        check_linear(s, s * 1.0001, 8); /* narrow range at a large offset */
     }
 }
 
@@ -76,7 +77,10 @@ static void zero_tick_should_read_0_and_negative_labels_use_the_minus_sign(void)
     int saw_zero = 0;
     for (size_t i = 0; i < t.n; i++) {
         stv_tick_label(&t, 0, t.v[i], buf, sizeof buf);
-        if (t.v[i] == 0) { CHECK(strcmp(buf, "0.0") == 0 || strcmp(buf, "0") == 0 || strcmp(buf, "0.00") == 0); saw_zero = 1; }
+        if (t.v[i] == 0) {
+            CHECK(strcmp(buf, "0.0") == 0 || strcmp(buf, "0") == 0 || strcmp(buf, "0.00") == 0);
+            saw_zero = 1;
+        }
         if (t.v[i] < 0) CHECK(strstr(buf, "\xe2\x88\x92") != NULL);
     }
     CHECK(saw_zero);
@@ -106,7 +110,8 @@ static void log_ticks_should_sit_on_decades(void)
     CHECK(t.n >= 2 && t.n <= 7);
     for (size_t i = 0; i < t.n; i++) CHECK_NEAR(log10(t.v[i]), round(log10(t.v[i])), 1e-9);
     stv_tick_label(&t, 1, 1e-12, buf, sizeof buf);
-    CHECK(strcmp(buf, "10^{\xe2\x88\x92" "12}") == 0);
+    CHECK(strcmp(buf, "10^{\xe2\x88\x92"
+                      "12}") == 0);
 }
 
 static void short_log_range_should_get_1_2_5_ticks(void)

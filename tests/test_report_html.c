@@ -1,4 +1,5 @@
-/* test_report_html.c: the HTML report of the thesis study: sections, figures, check, escaping, drift, warnings, tidy. */
+/* test_report_html.c: the HTML report of the thesis study: sections, figures, check, escaping,
+ * drift, warnings, tidy. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,9 +14,9 @@
 #include "stv/thesis_check.h"
 
 /* Contains, without printing a whole page on failure. */
-#define CHECK_HAS(page, needle) \
+#define CHECK_HAS(page, needle)                                                                    \
     CHECK_MSG((page) && strstr((page), (needle)), "the page lacks \"%s\"", (needle))
-#define CHECK_HASNT(page, needle) \
+#define CHECK_HASNT(page, needle)                                                                  \
     CHECK_MSG(!(page) || !strstr((page), (needle)), "the page holds \"%s\"", (needle))
 
 /* A figure list as the report command would hand it over, from the catalogue. */
@@ -39,8 +40,8 @@ static int fake_figures_make(fake_figures *ff)
         stv_figures_basename(e, base, sizeof base);
         snprintf(ff->src[i], sizeof ff->src[i], "figures/%s.png", base);
         snprintf(ff->csv[i], sizeof ff->csv[i], "data/%s.csv", base);
-        ff->fig[i] = (stv_report_figure){.entry = e, .src = ff->src[i], .csv = ff->csv[i],
-                                         .width = 1600, .height = 1000};
+        ff->fig[i] = (stv_report_figure){
+            .entry = e, .src = ff->src[i], .csv = ff->csv[i], .width = 1600, .height = 1000};
     }
     ff->n = n;
     return 0;
@@ -67,19 +68,25 @@ static int render(const stv_config *cfg, const stv_drift *drift, int with_figure
     stv_thesis_check(&s, &chk);
     fake_figures ff = {0};
     int rc = with_figures ? fake_figures_make(&ff) : 0;
-    stv_report_input in = {.study = &s, .check = &chk, .digest = "0123456789abcdef0123",
-                           .figures = ff.fig, .nfigures = ff.n, .drift = drift};
+    stv_report_input in = {.study = &s,
+                           .check = &chk,
+                           .digest = "0123456789abcdef0123",
+                           .figures = ff.fig,
+                           .nfigures = ff.n,
+                           .drift = drift};
     stv_buf out = {0};
     if (!rc) rc = stv_report_html(&in, &out, &err);
-    if (rc) fprintf(stderr, "report: %s\n", err.msg);
-    else *page = out.data;
+    if (rc)
+        fprintf(stderr, "report: %s\n", err.msg);
+    else
+        *page = out.data;
     if (rc) stv_buf_free(&out);
     fake_figures_free(&ff);
     stv_study_free(&s);
     return rc;
 }
 
-static char *thesis_page;   /* rendered once, shared by the read-only tests */
+static char *thesis_page; /* rendered once, shared by the read-only tests */
 
 static void report_should_render_the_thesis_case(void)
 {
@@ -95,9 +102,9 @@ static void report_should_render_the_thesis_case(void)
 
 static void report_should_hold_every_section(void)
 {
-    static const char *const ids[] = {"intro", "model", "modal", "check", "frequency", "time",
-                                      "perturbation", "absorber", "sensitivity", "conclusions",
-                                      "conventions"};
+    static const char *const ids[] = {"intro",       "model",       "modal",        "check",
+                                      "frequency",   "time",        "perturbation", "absorber",
+                                      "sensitivity", "conclusions", "conventions"};
     for (size_t i = 0; i < sizeof ids / sizeof ids[0]; i++) {
         char needle[64];
         snprintf(needle, sizeof needle, "id=\"%s\"", ids[i]);
@@ -112,7 +119,7 @@ static void report_should_hold_every_section(void)
     CHECK_HASNT(thesis_page, "<script");
     CHECK_HASNT(thesis_page, "http://");
     CHECK_HASNT(thesis_page, "https://");
-    CHECK_HASNT(thesis_page, "class=\"warning\"");   /* the thesis case is ordinary */
+    CHECK_HASNT(thesis_page, "class=\"warning\""); /* the thesis case is ordinary */
 }
 
 static void report_should_reference_every_figure_with_caption_and_csv(void)
@@ -121,7 +128,8 @@ static void report_should_reference_every_figure_with_caption_and_csv(void)
         const stv_figure_entry *e = stv_figures_entry(i);
         char base[96], needle[512];
         stv_figures_basename(e, base, sizeof base);
-        snprintf(needle, sizeof needle, "<img src=\"figures/%s.png\" width=\"1600\" height=\"1000\"", base);
+        snprintf(needle, sizeof needle,
+                 "<img src=\"figures/%s.png\" width=\"1600\" height=\"1000\"", base);
         CHECK_HAS(thesis_page, needle);
         snprintf(needle, sizeof needle, "href=\"data/%s.csv\"", base);
         CHECK_HAS(thesis_page, needle);
@@ -139,17 +147,27 @@ static void report_should_show_the_thesis_check_passing(void)
     CHECK_HAS(thesis_page, "✓ pass");
     CHECK_HASNT(thesis_page, "✗ fail");
     CHECK_HAS(thesis_page, "15 of 15 within tolerance");
-    CHECK_HAS(thesis_page, "-0.0888 + 2.0464i");   /* printed pole */
+    CHECK_HAS(thesis_page, "-0.0888 + 2.0464i"); /* printed pole */
 }
 
 static void report_should_show_the_tables_of_the_issue(void)
 {
-    static const char *const ids[] = {"parameters", "matrix-M", "matrix-C", "matrix-K", "poles",
-                                      "undamped", "peaks", "sweep-mass-modes", "sweep-mass-peaks",
-                                      "sweep-front_stiffness-peaks", "sweep-front_damping-peaks",
+    static const char *const ids[] = {"parameters",
+                                      "matrix-M",
+                                      "matrix-C",
+                                      "matrix-K",
+                                      "poles",
+                                      "undamped",
+                                      "peaks",
+                                      "sweep-mass-modes",
+                                      "sweep-mass-peaks",
+                                      "sweep-front_stiffness-peaks",
+                                      "sweep-front_damping-peaks",
                                       "sweep-absorber_stiffness-peaks",
-                                      "sweep-absorber_mass_ratio-peaks", "absorber-effect",
-                                      "sens-matrix", "conclusions-table"};
+                                      "sweep-absorber_mass_ratio-peaks",
+                                      "absorber-effect",
+                                      "sens-matrix",
+                                      "conclusions-table"};
     for (size_t i = 0; i < sizeof ids / sizeof ids[0]; i++) {
         char needle[96];
         snprintf(needle, sizeof needle, "<table id=\"%s\"", ids[i]);
@@ -157,9 +175,9 @@ static void report_should_show_the_tables_of_the_issue(void)
     }
     CHECK_HAS(thesis_page, "The thesis prints the off-diagonal as −a kF − b kR");
     CHECK_HAS(thesis_page, "thesis ch. 3: printed M[1][1]");
-    CHECK_HAS(thesis_page, "2.0481");            /* first natural frequency, rad/s */
-    CHECK_HAS(thesis_page, "14232.3");           /* K[2][2], 6 significant digits */
-    CHECK_HASNT(thesis_page, "2.0481366685");    /* not 17 digits */
+    CHECK_HAS(thesis_page, "2.0481");         /* first natural frequency, rad/s */
+    CHECK_HAS(thesis_page, "14232.3");        /* K[2][2], 6 significant digits */
+    CHECK_HASNT(thesis_page, "2.0481366685"); /* not 17 digits */
     /* The absorber cancels the bounce at ω and splits the resonance. */
     CHECK_HAS(thesis_page, "bounce is cancelled at that frequency.</th><td class=\"txt\">");
     CHECK_HAS(thesis_page, "Two new resonances appear.</th>");
@@ -169,8 +187,8 @@ static void report_should_hold_the_ride_section(void)
 {
     CHECK_HAS(thesis_page, "<section id=\"ride\">");
     CHECK_HAS(thesis_page, "href=\"#ride\">Ride on a road and optimization (beyond the thesis)");
-    static const char *const ids[] = {"ride-road", "ride-rms", "ride-tmd-tuning", "ride-tmd-compare",
-                                      "ride-references"};
+    static const char *const ids[] = {"ride-road", "ride-rms", "ride-tmd-tuning",
+                                      "ride-tmd-compare", "ride-references"};
     for (size_t i = 0; i < sizeof ids / sizeof ids[0]; i++) {
         char needle[96];
         snprintf(needle, sizeof needle, "<table id=\"%s\"", ids[i]);
@@ -203,7 +221,7 @@ static void report_should_show_the_optimization_when_in_report(void)
     stv_config cfg;
     stv_config_default(&cfg);
     cfg.optimize.in_report = 1;
-    cfg.optimize.free_mask = 1;   /* fast: kF alone, two starts */
+    cfg.optimize.free_mask = 1; /* fast: kF alone, two starts */
     cfg.optimize.starts = 2;
     char *page = NULL;
     CHECK(render(&cfg, NULL, 1, &page) == 0);
@@ -228,7 +246,7 @@ static void report_should_escape_a_hostile_vehicle_name_and_source(void)
     CHECK_HASNT(page, "<script>");
     CHECK_HAS(page, "&lt;img src=x onerror=alert(1)&gt;");
     CHECK_HAS(page, "&lt;script&gt;alert(2)&lt;/script&gt;");
-    CHECK_HAS(page, "study file /tmp/&quot;&gt;&lt;script&gt;");   /* parameter sources */
+    CHECK_HAS(page, "study file /tmp/&quot;&gt;&lt;script&gt;"); /* parameter sources */
     free(page);
 }
 
@@ -238,8 +256,12 @@ static void report_should_render_a_drift_table(void)
         {.key = "poles[0][1]", .baseline = 2.0462083, .current = 2.0462090, .deviation = 3.4e-7},
         {.key = "sensitivity.<b>", .baseline = 1.0, .current = 1.5, .deviation = 0.5, .beyond = 1},
     };
-    stv_drift d = {.baseline_path = "old/results.json", .tolerance = 1e-6, .compared = 412,
-                   .nrows = 2, .rows = rows, .beyond = 1};
+    stv_drift d = {.baseline_path = "old/results.json",
+                   .tolerance = 1e-6,
+                   .compared = 412,
+                   .nrows = 2,
+                   .rows = rows,
+                   .beyond = 1};
     stv_config cfg;
     stv_config_default(&cfg);
     char *page;
@@ -259,7 +281,7 @@ static void report_should_warn_about_an_unstable_vehicle(void)
 {
     stv_config cfg;
     stv_config_default(&cfg);
-    cfg.vehicle.front_stiffness = -3000;   /* negative stiffness: a pole with Re s > 0 */
+    cfg.vehicle.front_stiffness = -3000; /* negative stiffness: a pole with Re s > 0 */
     snprintf(cfg.source, sizeof cfg.source, "unstable.ini");
     char *page;
     CHECK(render(&cfg, NULL, 0, &page) == 0);

@@ -12,8 +12,8 @@ extern void *__libc_malloc(size_t n);
 extern void *__libc_calloc(size_t k, size_t n);
 extern void *__libc_realloc(void *p, size_t n);
 extern void __libc_free(void *p);
-static long oom_countdown = -1;   /* allocations left before one fails; -1: none will */
-static long oom_live;             /* blocks allocated and not yet freed */
+static long oom_countdown = -1; /* allocations left before one fails; -1: none will */
+static long oom_live;           /* blocks allocated and not yet freed */
 static long oom_calls;
 
 static int oom_should_fail(void)
@@ -61,7 +61,7 @@ static char *render_opts(const char *tmpl, const stv_tval *ctx, const stv_templa
         stv_buf_free(&b);
         return NULL;
     }
-    return b.data;   /* the buffer's memory becomes the result */
+    return b.data; /* the buffer's memory becomes the result */
 }
 
 static char *render(const char *tmpl, const stv_tval *ctx)
@@ -69,25 +69,25 @@ static char *render(const char *tmpl, const stv_tval *ctx)
     return render_opts(tmpl, ctx, NULL, NULL);
 }
 
-#define CHECK_RENDERS(tmpl, ctx, want)                                                  \
-    do {                                                                                \
-        stv_error e_ = {0};                                                             \
-        char *got_ = render_opts((tmpl), (ctx), NULL, &e_);                             \
-        CHECK_MSG(got_ && strcmp(got_, (want)) == 0, "got \"%s\" want \"%s\" (%s)",     \
-                  got_ ? got_ : "(error)", (want), e_.msg);                             \
-        free(got_);                                                                     \
+#define CHECK_RENDERS(tmpl, ctx, want)                                                             \
+    do {                                                                                           \
+        stv_error e_ = {0};                                                                        \
+        char *got_ = render_opts((tmpl), (ctx), NULL, &e_);                                        \
+        CHECK_MSG(got_ &&strcmp(got_, (want)) == 0, "got \"%s\" want \"%s\" (%s)",                 \
+                  got_ ? got_ : "(error)", (want), e_.msg);                                        \
+        free(got_);                                                                                \
     } while (0)
 
 /* The template must fail with STV_ERR_INPUT and a message containing want. */
-#define CHECK_FAILS(tmpl, want)                                                         \
-    do {                                                                                \
-        stv_error e_ = {0};                                                             \
-        stv_template_opts o_ = { .name = "report.html" };                               \
-        char *got_ = render_opts((tmpl), NULL, &o_, &e_);                               \
-        CHECK_MSG(!got_, "rendered \"%s\"", got_ ? got_ : "");                          \
-        CHECK(e_.code == STV_ERR_INPUT);                                                \
-        CHECK_STR_CONTAINS(e_.msg, (want));                                             \
-        free(got_);                                                                     \
+#define CHECK_FAILS(tmpl, want)                                                                    \
+    do {                                                                                           \
+        stv_error e_ = {0};                                                                        \
+        stv_template_opts o_ = {.name = "report.html"};                                            \
+        char *got_ = render_opts((tmpl), NULL, &o_, &e_);                                          \
+        CHECK_MSG(!got_, "rendered \"%s\"", got_ ? got_ : "");                                     \
+        CHECK(e_.code == STV_ERR_INPUT);                                                           \
+        CHECK_STR_CONTAINS(e_.msg, (want));                                                        \
+        free(got_);                                                                                \
     } while (0)
 
 static void variables_should_escape_html_special_characters_by_default(void)
@@ -104,7 +104,8 @@ static void a_hostile_string_should_come_out_escaped(void)
     stv_tval_set_str(o, "vehicle", "<img src=x onerror=alert(1)>");
     stv_tval *l = stv_tval_set_list(o, "names");
     stv_tval_list_push_str(l, "<script>alert('x')</script>");
-    char *got = render("<h1>{{vehicle}}</h1><a title=\"{{vehicle}}\">{{#names}}{{.}}{{/names}}</a>", o);
+    char *got =
+        render("<h1>{{vehicle}}</h1><a title=\"{{vehicle}}\">{{#names}}{{.}}{{/names}}</a>", o);
     CHECK(got != NULL);
     CHECK_STR_CONTAINS(got, "&lt;img src=x onerror=alert(1)&gt;");
     CHECK_STR_CONTAINS(got, "&lt;script&gt;alert(&#39;x&#39;)&lt;/script&gt;");
@@ -117,8 +118,9 @@ static void triple_braces_and_ampersand_should_insert_raw_text(void)
 {
     stv_tval *o = stv_tval_object();
     stv_tval_set_str(o, "svg", "<svg a=\"1\">&</svg>");
-    CHECK_RENDERS("{{{svg}}}|{{& svg }}|{{svg}}", o,
-                  "<svg a=\"1\">&</svg>|<svg a=\"1\">&</svg>|&lt;svg a=&quot;1&quot;&gt;&amp;&lt;/svg&gt;");
+    CHECK_RENDERS(
+        "{{{svg}}}|{{& svg }}|{{svg}}", o,
+        "<svg a=\"1\">&</svg>|<svg a=\"1\">&</svg>|&lt;svg a=&quot;1&quot;&gt;&amp;&lt;/svg&gt;");
     stv_tval_free(o);
 }
 
@@ -151,7 +153,7 @@ static void nested_sections_should_see_the_inner_and_outer_items(void)
 {
     stv_tval *o = stv_tval_object();
     stv_tval *figs = stv_tval_set_list(o, "figs");
-    const char *names[] = { "A", "B" };
+    const char *names[] = {"A", "B"};
     for (int i = 0; i < 2; i++) {
         stv_tval *f = stv_tval_list_push_object(figs);
         stv_tval_set_str(f, "name", names[i]);
@@ -171,8 +173,9 @@ static void a_section_over_an_object_or_true_should_render_once(void)
     stv_tval_set_str(v, "name", "Yamaha");
     stv_tval_set_bool(o, "embed", 1);
     stv_tval_set_str(o, "note", "wet road");
-    CHECK_RENDERS("{{#vehicle}}<b>{{name}}</b>{{/vehicle}}{{#embed}}E{{/embed}}{{#note}}({{.}}){{/note}}",
-                  o, "<b>Yamaha</b>E(wet road)");
+    CHECK_RENDERS(
+        "{{#vehicle}}<b>{{name}}</b>{{/vehicle}}{{#embed}}E{{/embed}}{{#note}}({{.}}){{/note}}", o,
+        "<b>Yamaha</b>E(wet road)");
     stv_tval_free(o);
 }
 
@@ -216,7 +219,7 @@ static void a_dotted_name_should_not_walk_up_once_its_first_part_is_found(void)
     stv_tval *o = stv_tval_object();
     stv_tval_set_str(stv_tval_set_object(o, "a"), "b", "outer");
     stv_tval *inner = stv_tval_set_object(o, "inner");
-    stv_tval_set_object(inner, "a");   /* an a without b */
+    stv_tval_set_object(inner, "a"); /* an a without b */
     CHECK_RENDERS("{{#inner}}[{{a.b}}]{{/inner}}", o, "[]");
     stv_tval_free(o);
 }
@@ -269,7 +272,7 @@ static void missing_variables_should_render_empty_unless_strict(void)
     stv_tval_set_list(o, "list");
     CHECK_RENDERS("[{{nope}}][{{list}}]", o, "[][]");
     stv_error e = {0};
-    stv_template_opts strict = { .strict = 1, .name = "t.html" };
+    stv_template_opts strict = {.strict = 1, .name = "t.html"};
     char *got = render_opts("ok\n{{nope}}", o, &strict, &e);
     CHECK(got == NULL);
     CHECK_STR_CONTAINS(e.msg, "t.html:2: no value named 'nope'");
@@ -338,7 +341,7 @@ static void nesting_deeper_than_the_limit_should_be_refused(void)
     char *got = render_opts(t.data, NULL, NULL, &e);
     CHECK(got == NULL);
     CHECK_STR_CONTAINS(e.msg, "line 1: sections nested deeper than 64");
-    stv_template_opts shallow = { .max_depth = 2 };
+    stv_template_opts shallow = {.max_depth = 2};
     got = render_opts("{{#a}}{{#b}}{{#c}}{{/c}}{{/b}}{{/a}}", NULL, &shallow, &e);
     CHECK(got == NULL);
     CHECK_STR_CONTAINS(e.msg, "deeper than 2");
@@ -358,7 +361,7 @@ static void an_exponential_template_should_hit_the_limits_not_hang(void)
     stv_buf_adds(&t, "{{.}}");
     for (int i = 0; i < 20; i++) stv_buf_adds(&t, "{{/l}}");
     stv_error e = {0};
-    stv_template_opts small = { .max_output = 1000 };
+    stv_template_opts small = {.max_output = 1000};
     char *got = render_opts(t.data, o, &small, &e);
     CHECK(got == NULL);
     CHECK_STR_CONTAINS(e.msg, "output exceeds 1000 bytes");
@@ -366,7 +369,7 @@ static void an_exponential_template_should_hit_the_limits_not_hang(void)
     stv_buf_reset(&t);
     for (int i = 0; i < 20; i++) stv_buf_adds(&t, "{{#l}}");
     for (int i = 0; i < 20; i++) stv_buf_adds(&t, "{{/l}}");
-    stv_template_opts few = { .max_steps = 100000 };
+    stv_template_opts few = {.max_steps = 100000};
     got = render_opts(t.data, o, &few, &e);
     CHECK(got == NULL);
     CHECK_STR_CONTAINS(e.msg, "more than 100000 steps");
@@ -382,7 +385,7 @@ static void a_failed_render_should_leave_the_output_buffer_as_it_was(void)
     const char *t = "text{{#a}}";
     CHECK(stv_template_render(t, strlen(t), NULL, &b, &e) == STV_ERR_INPUT);
     CHECK(b.len == 6 && strcmp(b.data, "before") == 0);
-    stv_template_opts strict = { .strict = 1 };
+    stv_template_opts strict = {.strict = 1};
     t = "lots of text {{x}}";
     CHECK(stv_template_render_opts(t, strlen(t), NULL, &strict, &b, &e) == STV_ERR_INPUT);
     CHECK(b.len == 6 && strcmp(b.data, "before") == 0);
@@ -408,7 +411,7 @@ static void setting_a_key_twice_should_replace_the_value_in_place(void)
     stv_tval *o = stv_tval_object();
     stv_tval_set_str(o, "a", "1");
     stv_tval_set_str(o, "b", "2");
-    stv_tval_set_list(o, "a");   /* replaced by a list */
+    stv_tval_set_list(o, "a"); /* replaced by a list */
     stv_tval_set_str(o, "a", "3");
     CHECK(stv_tval_count(o) == 2);
     CHECK(strcmp(stv_tval_key_at(o, 0), "a") == 0);
@@ -425,7 +428,7 @@ static void builder_calls_on_null_should_fail_harmlessly(void)
     CHECK(stv_tval_list_push_fmt(NULL, "%d", 1) != 0);
     CHECK(stv_tval_failed(NULL));
     stv_tval *l = stv_tval_list();
-    CHECK(stv_tval_set_str(l, "key", "on a list") != 0);   /* wrong container: refused */
+    CHECK(stv_tval_set_str(l, "key", "on a list") != 0); /* wrong container: refused */
     CHECK(stv_tval_failed(l));
     stv_buf b = {0};
     stv_error e = {0};
@@ -441,7 +444,7 @@ static void a_failure_deep_in_the_tree_should_mark_the_root(void)
     stv_tval *o = stv_tval_object();
     stv_tval *deep = stv_tval_set_object(stv_tval_set_object(o, "a"), "b");
     CHECK(!stv_tval_failed(o));
-    stv_tval_set_str(deep, NULL, "no key");   /* an object member needs a key */
+    stv_tval_set_str(deep, NULL, "no key"); /* an object member needs a key */
     CHECK(stv_tval_failed(deep));
     CHECK(stv_tval_failed(o));
     stv_tval_free(o);
@@ -450,13 +453,14 @@ static void a_failure_deep_in_the_tree_should_mark_the_root(void)
 static void the_table_helper_should_give_cells_and_named_columns(void)
 {
     stv_tval *o = stv_tval_object();
-    const char *cols[] = { "f", "zeta" };
-    const double cells[] = { 1.25, 0.5, 8.125, 0.25 };
+    const char *cols[] = {"f", "zeta"};
+    const double cells[] = {1.25, 0.5, 8.125, 0.25};
     CHECK(stv_tval_set_table(o, "modes", 2, 2, cols, cells, "%.2f") != NULL);
     CHECK_RENDERS("{{#modes.columns}}<th>{{.}}</th>{{/modes.columns}}"
                   "{{#modes.rows}}<tr>{{#cells}}<td>{{.}}</td>{{/cells}}</tr>{{/modes.rows}}",
-                  o, "<th>f</th><th>zeta</th><tr><td>1.25</td><td>0.50</td></tr>"
-                     "<tr><td>8.12</td><td>0.25</td></tr>");
+                  o,
+                  "<th>f</th><th>zeta</th><tr><td>1.25</td><td>0.50</td></tr>"
+                  "<tr><td>8.12</td><td>0.25</td></tr>");
     CHECK_RENDERS("{{#modes.rows}}{{zeta}};{{/modes.rows}}", o, "0.50;0.25;");
     CHECK(stv_tval_set_table(o, "raw", 1, 1, cols, cells, NULL) != NULL);
     CHECK_RENDERS("{{#raw.rows}}{{f}}{{/raw.rows}}", o, "1.25");
@@ -468,10 +472,11 @@ static void the_table_helper_should_give_cells_and_named_columns(void)
  * failure seen (a failed tree or a render error). */
 static int build_and_render(void)
 {
-    static const char tmpl[] = "{{name}} {{#rows}}<tr>{{#cells}}<td>{{.}}</td>{{/cells}}</tr>{{/rows}}"
-                               "{{#t.rows}}{{f}}{{/t.rows}}{{^none}}-{{/none}}{{a.b}}";
-    const char *cols[] = { "f", "g" };
-    const double cells[] = { 1, 2, 3, 4, 5, 6 };
+    static const char tmpl[] =
+        "{{name}} {{#rows}}<tr>{{#cells}}<td>{{.}}</td>{{/cells}}</tr>{{/rows}}"
+        "{{#t.rows}}{{f}}{{/t.rows}}{{^none}}-{{/none}}{{a.b}}";
+    const char *cols[] = {"f", "g"};
+    const double cells[] = {1, 2, 3, 4, 5, 6};
     int rc = STV_ERR_NOMEM;
     stv_tval *o = stv_tval_object();
     stv_tval_set_str(o, "name", "<Yamaha>");
@@ -512,12 +517,16 @@ static void every_allocation_failure_should_be_reported_and_leak_nothing(void)
         int injected = oom_countdown < 0;
         oom_countdown = -1;
         CHECK_MSG(oom_live == live, "failing allocation %d leaked %ld blocks", k, oom_live - live);
-        if (!injected) { CHECK(rc == 0); break; }   /* k is past the last allocation */
+        if (!injected) {
+            CHECK(rc == 0);
+            break;
+        } /* k is past the last allocation */
         CHECK_MSG(rc == STV_ERR_NOMEM, "failing allocation %d gave %d", k, rc);
         failures++;
     }
     CHECK(failures > 20);
-    fprintf(stderr, "  %d allocations failed one at a time, each reported, none leaked\n", failures);
+    fprintf(stderr, "  %d allocations failed one at a time, each reported, none leaked\n",
+            failures);
 #else
     fprintf(stderr, "  skipped: allocation-failure injection needs glibc without ASan\n");
 #endif

@@ -15,16 +15,22 @@
 static stv_vehicle bike(void)
 {
     return (stv_vehicle){
-        .name = "test bike", .mass = 300.0, .pitch_inertia = 90.0, .cg_to_front = 0.70,
-        .cg_to_rear = 0.75, .front_stiffness = 22000.0, .rear_stiffness = 28000.0,
-        .front_damping = 1400.0, .rear_damping = 1800.0,
+        .name = "test bike",
+        .mass = 300.0,
+        .pitch_inertia = 90.0,
+        .cg_to_front = 0.70,
+        .cg_to_rear = 0.75,
+        .front_stiffness = 22000.0,
+        .rear_stiffness = 28000.0,
+        .front_damping = 1400.0,
+        .rear_damping = 1800.0,
     };
 }
 
 static void iso8608_classes_should_be_geometric_means_times_four(void)
 {
-    const double expect[STV_ROAD_CLASSES] = {16e-6, 64e-6, 256e-6, 1024e-6, 4096e-6,
-                                             16384e-6, 65536e-6, 262144e-6};
+    const double expect[STV_ROAD_CLASSES] = {16e-6,   64e-6,    256e-6,   1024e-6,
+                                             4096e-6, 16384e-6, 65536e-6, 262144e-6};
     for (int c = 0; c < STV_ROAD_CLASSES; c++) {
         double g = 0;
         CHECK(stv_iso8608_gd0((char)('A' + c), &g, NULL) == 0);
@@ -97,7 +103,8 @@ static void road_frf_should_satisfy_the_force_balance(void)
             residual(&vs[j], L, V, w, H, &ry, &rt);
             CHECK_MSG(ry < 1e-10 && rt < 1e-10, "f %g: residuals %g %g", f, ry, rt);
             double a = vs[j].cg_to_front, b = vs[j].cg_to_rear;
-            CHECK(cabs(H[STV_ROAD_ACCEL] + w * w * (H[0] - 0.3 * H[1])) < 1e-9 * cabs(H[2]) + 1e-300);
+            CHECK(cabs(H[STV_ROAD_ACCEL] + w * w * (H[0] - 0.3 * H[1])) <
+                  1e-9 * cabs(H[2]) + 1e-300);
             CHECK(cabs(H[STV_ROAD_STROKE_FRONT] - (H[0] - a * H[1] - 1)) < 1e-12);
             CHECK(cabs(H[STV_ROAD_STROKE_REAR] - (H[0] + b * H[1] - cexp(-I * w * L / V))) < 1e-12);
         }
@@ -116,8 +123,13 @@ static void wheelbase_filtering_should_give_pure_bounce_or_pure_pitch(void)
      * decouple. Where ωL/V = 2π the wheels move together: pure bounce,
      * Y = 2z / (2z − ω²m), z = k + iωc. Where ωL/V = π they move opposite:
      * no bounce, Θ = −2az / (2a²z − ω² I) with U_F = 1, U_R = −1. */
-    stv_vehicle v = {.mass = 200, .pitch_inertia = 60, .cg_to_front = 0.7, .cg_to_rear = 0.7,
-                     .front_stiffness = 20000, .rear_stiffness = 20000, .front_damping = 900,
+    stv_vehicle v = {.mass = 200,
+                     .pitch_inertia = 60,
+                     .cg_to_front = 0.7,
+                     .cg_to_rear = 0.7,
+                     .front_stiffness = 20000,
+                     .rear_stiffness = 20000,
+                     .front_damping = 900,
                      .rear_damping = 900};
     const double L = 1.4, V = 10;
     stv_road_system sys;
@@ -158,8 +170,13 @@ static void rms_should_converge_and_agree_with_adaptive_quadrature(void)
     stv_vehicle vs[2] = {stv_vehicle_thesis(), bike()};
     gsl_integration_workspace *ws = gsl_integration_workspace_alloc(2000);
     for (int j = 0; j < 2; j++) {
-        stv_road_case rc = {.road_class = 'C', .speed = 20, .wheelbase = 0, .rider_position = -0.2,
-                            .f_min = 0.1, .f_max = 50, .points = 0};
+        stv_road_case rc = {.road_class = 'C',
+                            .speed = 20,
+                            .wheelbase = 0,
+                            .rider_position = -0.2,
+                            .f_min = 0.1,
+                            .f_max = 50,
+                            .points = 0};
         double rms[STV_ROAD_NOUT], wk, rms2[STV_ROAD_NOUT], wk2;
         CHECK(stv_road_rms(&vs[j], NULL, &rc, rms, &wk, NULL) == 0);
         rc.points = 2 * STV_ROAD_DEFAULT_POINTS - 1;
@@ -182,8 +199,8 @@ static void rms_should_converge_and_agree_with_adaptive_quadrature(void)
             CHECK(st == 0);
             ms = ms1 + ms2;
             double a = k == STV_ROAD_NOUT ? wk : rms[k], b = k == STV_ROAD_NOUT ? wk2 : rms2[k];
-            CHECK_REL(a, sqrt(ms), 1e-6);    /* default grid vs adaptive */
-            CHECK_REL(a, b, 1e-6);           /* grid doubling */
+            CHECK_REL(a, sqrt(ms), 1e-6); /* default grid vs adaptive */
+            CHECK_REL(a, b, 1e-6);        /* grid doubling */
             fprintf(stderr, "  vehicle %d out %d: rms %.9g (qag %.9g, doubled %.9g)\n", j, k, a,
                     sqrt(ms), b);
         }
@@ -350,10 +367,9 @@ static void time_simulation_should_match_spectral_rms(void)
                 double fy, ft, dx[4];
                 sim_rhs(t, x, dx, &s);
                 sim_forces(&s, i, x, &fy, &ft);
-                double out[STV_ROAD_NOUT] = {
-                    x[0], x[1], dx[2] - d * dx[3],
-                    x[0] - v->cg_to_front * x[1] - s.uf[i],
-                    x[0] + v->cg_to_rear * x[1] - s.ur[i]};
+                double out[STV_ROAD_NOUT] = {x[0], x[1], dx[2] - d * dx[3],
+                                             x[0] - v->cg_to_front * x[1] - s.uf[i],
+                                             x[0] + v->cg_to_rear * x[1] - s.ur[i]};
                 for (int k = 0; k < STV_ROAD_NOUT; k++) sum[k] += out[k] * out[k];
                 acc[n - per] = out[STV_ROAD_ACCEL];
             }
@@ -373,8 +389,12 @@ static void time_simulation_should_match_spectral_rms(void)
             double re = c[2 * k] / per, im = c[2 * k + 1] / per, w = stv_iso2631_wk_abs(k * df);
             ms_wk += 2 * (re * re + im * im) * w * w;
         }
-        stv_road_case rc = {.road_class = 'D', .speed = V, .wheelbase = Ls[j], .rider_position = d,
-                            .f_min = (k0 - 0.5) * df, .f_max = (k1 + 0.5) * df};
+        stv_road_case rc = {.road_class = 'D',
+                            .speed = V,
+                            .wheelbase = Ls[j],
+                            .rider_position = d,
+                            .f_min = (k0 - 0.5) * df,
+                            .f_max = (k1 + 0.5) * df};
         double rms[STV_ROAD_NOUT], wk;
         CHECK(stv_road_rms(v, NULL, &rc, rms, &wk, NULL) == 0);
         for (int k = 0; k < STV_ROAD_NOUT; k++) {

@@ -39,9 +39,11 @@ static void sweeps_should_start_at_nominal_and_step_equally(void)
     CHECK_REL(m->level[4].model.M[1][1] / m->level[4].model.M[0][0], 2051.1 / 570.0, 1e-14);
     CHECK_NEAR(s.sweep[STV_SWEEP_FRONT_STIFFNESS].level[4].factor, 2.0, 1e-15);
     /* The nominal level reproduces the nominal poles. */
-    for (int k = 0; k < 4; k++) CHECK_NEAR(cabs(m->level[0].modal.pole[k].s - s.modal.pole[k].s), 0, 1e-12);
+    for (int k = 0; k < 4; k++)
+        CHECK_NEAR(cabs(m->level[0].modal.pole[k].s - s.modal.pole[k].s), 0, 1e-12);
     /* More mass: lower frequencies, level after level. */
-    for (int i = 1; i < 5; i++) CHECK(m->level[i].modal.pole[0].wn < m->level[i - 1].modal.pole[0].wn);
+    for (int i = 1; i < 5; i++)
+        CHECK(m->level[i].modal.pole[0].wn < m->level[i - 1].modal.pole[0].wn);
     stv_study_free(&s);
 }
 
@@ -121,7 +123,8 @@ static void drift_should_list_only_what_moved(void)
     CHECK(stv_drift_compare(&d, moved, NULL) == 0);
     CHECK(d.nrows == 2 && d.beyond == 1);
     for (int i = 0; i < d.nrows; i++)
-        if (!strcmp(d.rows[i].key, "poles[0][1]")) CHECK(d.rows[i].beyond && fabs(d.rows[i].deviation - 1e-3) < 1e-6);
+        if (!strcmp(d.rows[i].key, "poles[0][1]"))
+            CHECK(d.rows[i].beyond && fabs(d.rows[i].deviation - 1e-3) < 1e-6);
     stv_drift_free(&d);
     free(moved);
     cJSON_Delete(root);
@@ -142,7 +145,8 @@ static void ride_should_be_analysed_and_references_compared(void)
     CHECK(s.ride.absorber_cmp.tuned_stats.peak < s.ride.absorber_cmp.undamped_stats.peak);
     /* The thesis vehicle is the study's own: only the other vehicles are references. */
     CHECK(s.nreferences >= 1);
-    for (int i = 0; i < s.nreferences; i++) CHECK(strcmp(s.reference[i].file, "(built-in thesis case)") != 0);
+    for (int i = 0; i < s.nreferences; i++)
+        CHECK(strcmp(s.reference[i].file, "(built-in thesis case)") != 0);
     stv_study_free(&s);
 
     stv_config c;
@@ -157,8 +161,11 @@ static void ride_should_be_analysed_and_references_compared(void)
 
 static void odd_systems_should_run_the_whole_study(void)
 {
-    static const struct { const char *what; double kf, cf, cr, mu; } cases[] = {
-        {"zero front spring", 0, 45, 72, 0.1}, {"zero damping", 1062.8, 0, 0, 0.1},
+    static const struct {
+        const char *what;
+        double kf, cf, cr, mu;
+    } cases[] = {
+        {"zero front spring", 0, 45, 72, 0.1},      {"zero damping", 1062.8, 0, 0, 0.1},
         {"over-damped", 1062.8, 20000, 20000, 0.1}, {"no absorber", 1062.8, 45, 72, 0},
         {"negative spring", -3000, 45, 72, 0.1},
     };
@@ -189,9 +196,10 @@ static void optimize_in_report_should_put_the_optimization_in_results_json(void)
 {
     stv_config c;
     stv_error e = {0};
-    CHECK_MSG(stv_config_load(&c, STV_TEST_DATA "/good/optimize_in_report.ini", &e) == 0, "%s", e.msg);
+    CHECK_MSG(stv_config_load(&c, STV_TEST_DATA "/good/optimize_in_report.ini", &e) == 0, "%s",
+              e.msg);
     CHECK(c.optimize.in_report == 1 && c.optimize.free_mask == 1u && c.optimize.starts == 2);
-    CHECK(c.perturbation.absorber_retune == 1);   /* the bool went to its own key */
+    CHECK(c.perturbation.absorber_retune == 1); /* the bool went to its own key */
     stv_study s;
     if (stv_study_run(&c, &s, &e)) {
         CHECK_MSG(0, "%s", e.msg);
@@ -209,9 +217,11 @@ static void optimize_in_report_should_put_the_optimization_in_results_json(void)
     CHECK(cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(o, "run")));
     const cJSON *best = cJSON_GetObjectItemCaseSensitive(o, "best");
     const cJSON *kf = cJSON_GetObjectItemCaseSensitive(best, "front_stiffness");
-    CHECK(cJSON_IsNumber(kf) && fabs(kf->valuedouble - s.opt.result.params[0]) <= 1e-9 * s.opt.result.params[0]);
+    CHECK(cJSON_IsNumber(kf) &&
+          fabs(kf->valuedouble - s.opt.result.params[0]) <= 1e-9 * s.opt.result.params[0]);
     CHECK(cJSON_IsNumber(cJSON_GetObjectItemCaseSensitive(o, "improvement_pct")));
-    const cJSON *cfg = cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(root, "config"), "optimize");
+    const cJSON *cfg = cJSON_GetObjectItemCaseSensitive(
+        cJSON_GetObjectItemCaseSensitive(root, "config"), "optimize");
     CHECK(cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(cfg, "in_report")));
     cJSON_Delete(root);
     stv_buf_free(&j);
@@ -226,7 +236,8 @@ static void optimize_in_report_should_put_the_optimization_in_results_json(void)
     o = cJSON_GetObjectItemCaseSensitive(root, "optimization");
     CHECK(cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(o, "run")));
     CHECK(!cJSON_GetObjectItemCaseSensitive(o, "best"));
-    CHECK_STR_CONTAINS(cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(o, "note")), "in_report");
+    CHECK_STR_CONTAINS(cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(o, "note")),
+                       "in_report");
     cJSON_Delete(root);
     stv_buf_free(&k);
     stv_study_free(&s);

@@ -16,9 +16,12 @@ static void doubles_should_read_back_exactly(void)
         CHECK_MSG(strtod(b.data, NULL) == x, "%s != %.17g", b.data, x);
     }
     gsl_rng_free(r);
-    const struct { double x; const char *s; } tidy[] = {
-        {0.1, "0.1"}, {570, "570"}, {-2.5e-3, "-0.0025"}, {0, "0"}, {1e300, "1e+300"},
-        {NAN, "nan"}, {INFINITY, "inf"}, {-INFINITY, "-inf"},
+    const struct {
+        double x;
+        const char *s;
+    } tidy[] = {
+        {0.1, "0.1"},      {570, "570"}, {-2.5e-3, "-0.0025"}, {0, "0"},
+        {1e300, "1e+300"}, {NAN, "nan"}, {INFINITY, "inf"},    {-INFINITY, "-inf"},
     };
     for (size_t i = 0; i < sizeof tidy / sizeof tidy[0]; i++) {
         stv_buf_reset(&b);

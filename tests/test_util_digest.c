@@ -12,8 +12,7 @@ static int hex_of_is(const char *msg, size_t n, const char *want)
 
 static void sha256_of_abc_should_match_fips_180_2(void)
 {
-    CHECK(hex_of_is("abc", 3,
-                    "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"));
+    CHECK(hex_of_is("abc", 3, "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"));
 }
 
 static void sha256_of_the_empty_string_should_match_the_known_digest(void)

@@ -1,5 +1,5 @@
 /* test_util_outdir.c: atomic output folder, checked writes, mkdir -p, leftovers. */
-#define _GNU_SOURCE   /* mkdtemp, lstat, symlink, fork with -std=c11 */
+#define _GNU_SOURCE /* mkdtemp, lstat, symlink, fork with -std=c11 */
 #include "check.h"
 #include "stv/outdir.h"
 
@@ -13,7 +13,7 @@
 /* Test paths are short; snprintf into fixed buffers is fine here. */
 #pragma GCC diagnostic ignored "-Wformat-truncation"
 
-static char scratch[STV_PATH_MAX];   /* a fresh folder per test under STV_TEST_OUT */
+static char scratch[STV_PATH_MAX]; /* a fresh folder per test under STV_TEST_OUT */
 
 static void scratch_begin(void)
 {
@@ -66,10 +66,12 @@ static void snapshot_into(const char *dir, const char *prefix, char *out, size_t
         snprintf(names[n++], 256, "%s", e->d_name);
     }
     closedir(d);
-    for (int i = 1; i < n; i++)   /* insertion sort: a handful of names */
+    for (int i = 1; i < n; i++) /* insertion sort: a handful of names */
         for (int j = i; j > 0 && strcmp(names[j - 1], names[j]) > 0; j--) {
             char t[256];
-            memcpy(t, names[j], 256); memcpy(names[j], names[j - 1], 256); memcpy(names[j - 1], t, 256);
+            memcpy(t, names[j], 256);
+            memcpy(names[j], names[j - 1], 256);
+            memcpy(names[j - 1], t, 256);
         }
     for (int i = 0; i < n; i++) {
         char p[STV_PATH_MAX], rel[STV_PATH_MAX];
@@ -86,7 +88,10 @@ static void snapshot_into(const char *dir, const char *prefix, char *out, size_t
         } else {
             char body[256] = "";
             FILE *f = fopen(p, "rb");
-            if (f) { body[fread(body, 1, sizeof body - 1, f)] = '\0'; fclose(f); }
+            if (f) {
+                body[fread(body, 1, sizeof body - 1, f)] = '\0';
+                fclose(f);
+            }
             snprintf(out + len, cap - len, "%s=%s;", rel, body);
         }
     }
@@ -137,7 +142,7 @@ static void commit_should_create_a_new_folder_with_figures_and_data(void)
 {
     scratch_begin();
     char dir[STV_PATH_MAX], snap[4096];
-    path_in(dir, "new/out");   /* the parent is missing too */
+    path_in(dir, "new/out"); /* the parent is missing too */
     stv_outdir o;
     stv_error e = {0};
     CHECK_MSG(stv_outdir_begin(&o, dir, &e) == 0, "%s", e.msg);
@@ -145,7 +150,7 @@ static void commit_should_create_a_new_folder_with_figures_and_data(void)
     CHECK(put_tmp(&o, "report.html", "<html>") == 0);
     CHECK_MSG(stv_outdir_commit(&o, &e) == 0, "%s", e.msg);
     CHECK(stv_outdir_tmp(&o)[0] == '\0');
-    stv_outdir_abort(&o);   /* cleanup path after a commit: a no-op */
+    stv_outdir_abort(&o); /* cleanup path after a commit: a no-op */
     snapshot("new/out", snap, sizeof snap);
     CHECK_MSG(strcmp(snap, "data/;figures/;report.html=<html>;") == 0, "%s", snap);
     CHECK(leftovers() == 0);
@@ -160,7 +165,7 @@ static void commit_should_replace_an_existing_folder(void)
     put("out/stale.txt", "old");
     put("out/figures/fig01.png", "old png");
     char dir[STV_PATH_MAX], snap[4096];
-    path_in(dir, "out/");   /* a trailing slash is the same folder */
+    path_in(dir, "out/"); /* a trailing slash is the same folder */
     stv_outdir o;
     stv_error e = {0};
     CHECK_MSG(stv_outdir_begin(&o, dir, &e) == 0, "%s", e.msg);
@@ -168,8 +173,8 @@ static void commit_should_replace_an_existing_folder(void)
     CHECK(put_tmp(&o, "figures/fig01.png", "new png") == 0);
     CHECK_MSG(stv_outdir_commit(&o, &e) == 0, "%s", e.msg);
     snapshot("out", snap, sizeof snap);
-    CHECK_MSG(strcmp(snap, "data/;figures/;figures/fig01.png=new png;report.html=new;") == 0,
-              "%s", snap);
+    CHECK_MSG(strcmp(snap, "data/;figures/;figures/fig01.png=new png;report.html=new;") == 0, "%s",
+              snap);
     CHECK(leftovers() == 0);
     scratch_end();
 }
@@ -190,7 +195,7 @@ static void abort_should_leave_the_old_folder_byte_for_byte(void)
     CHECK(put_tmp(&o, "report.html", "half written") == 0);
     CHECK(put_tmp(&o, "data/fig01.csv", "partial") == 0);
     stv_outdir_abort(&o);
-    stv_outdir_abort(&o);   /* twice is harmless */
+    stv_outdir_abort(&o); /* twice is harmless */
     snapshot("out", after, sizeof after);
     CHECK_MSG(strcmp(before, after) == 0, "before %s\nafter %s", before, after);
     CHECK(leftovers() == 0);
@@ -251,10 +256,10 @@ static void a_full_disk_should_surface_the_file_name(void)
     stv_error e = {0};
     char big[70000];
     memset(big, 'x', sizeof big);
-    CHECK(stv_write_file("/dev/full", "tiny", 4, &e) == STV_ERR_IO);   /* fails at fclose */
+    CHECK(stv_write_file("/dev/full", "tiny", 4, &e) == STV_ERR_IO); /* fails at fclose */
     CHECK_STR_CONTAINS(e.msg, "/dev/full: write failed: No space left on device");
     e = (stv_error){0};
-    CHECK(stv_write_file("/dev/full", big, sizeof big, &e) == STV_ERR_IO);   /* at fwrite */
+    CHECK(stv_write_file("/dev/full", big, sizeof big, &e) == STV_ERR_IO); /* at fwrite */
     CHECK_STR_CONTAINS(e.msg, "/dev/full: write failed: No space left on device");
 }
 
@@ -276,7 +281,7 @@ static void a_full_disk_mid_report_should_keep_the_old_report(void)
     CHECK_STR_CONTAINS(e.msg, "figures/fig01.png: write failed: No space left on device");
     stv_outdir_abort(&o);
     struct stat st;
-    CHECK(stat("/dev/full", &st) == 0 && S_ISCHR(st.st_mode));   /* the link went, not its target */
+    CHECK(stat("/dev/full", &st) == 0 && S_ISCHR(st.st_mode)); /* the link went, not its target */
     snapshot("out", after, sizeof after);
     CHECK_MSG(strcmp(before, after) == 0, "before %s\nafter %s", before, after);
     CHECK(leftovers() == 0);
@@ -294,7 +299,7 @@ static void a_failed_final_rename_should_put_the_old_folder_back(void)
     stv_outdir o;
     stv_error e = {0};
     CHECK_MSG(stv_outdir_begin(&o, dir, &e) == 0, "%s", e.msg);
-    stv_outdir_remove_tmp_now(&o);   /* the temp folder vanishes: the rename must fail */
+    stv_outdir_remove_tmp_now(&o); /* the temp folder vanishes: the rename must fail */
     CHECK(stv_outdir_commit(&o, &e) == STV_ERR_IO);
     CHECK_STR_CONTAINS(e.msg, "cannot move");
     stv_outdir_abort(&o);
@@ -334,7 +339,7 @@ static void dot_and_empty_names_should_be_refused(void)
     CHECK(stv_outdir_begin(&o, ".", &e) == STV_ERR_INPUT);
     CHECK_STR_CONTAINS(e.msg, "not '.' or '..'");
     CHECK(stv_outdir_begin(&o, "a/..", &e) == STV_ERR_INPUT);
-    CHECK(stv_outdir_commit(&o, &e) == STV_ERR_INPUT);   /* nothing begun */
+    CHECK(stv_outdir_commit(&o, &e) == STV_ERR_INPUT); /* nothing begun */
 }
 
 static void mkdir_p_should_create_missing_parents_and_accept_existing_ones(void)
@@ -366,15 +371,15 @@ static void a_second_signal_should_remove_the_temp_folder_and_exit(void)
     char dir[STV_PATH_MAX];
     path_in(dir, "out");
     pid_t pid = fork();
-    if (pid == 0) {   /* child: handlers installed here only */
+    if (pid == 0) { /* child: handlers installed here only */
         stv_outdir o;
         stv_error e = {0};
         if (stv_outdir_begin(&o, dir, &e) || stv_outdir_watch_signals(&o, &e)) _exit(2);
         put_tmp(&o, "figures/fig01.png", "partial");
         raise(SIGINT);
-        if (stv_interrupted() != SIGINT) _exit(3);   /* first: only a flag */
+        if (stv_interrupted() != SIGINT) _exit(3); /* first: only a flag */
         if (stv_outdir_tmp(&o)[0] == '\0') _exit(4);
-        raise(SIGINT);   /* second: remove and _exit(130) */
+        raise(SIGINT); /* second: remove and _exit(130) */
         _exit(5);
     }
     int status = 0;

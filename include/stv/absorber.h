@@ -1,4 +1,5 @@
-/* absorber.h: the damped vibration absorber (tuned mass damper): Den Hartog's optimum, its amplitude curves, a numerical min-max tuning, and tuning on the vehicle. */
+/* absorber.h: the damped vibration absorber (tuned mass damper): Den Hartog's optimum, its
+ * amplitude curves, a numerical min-max tuning, and tuning on the vehicle. */
 #ifndef STV_ABSORBER_H
 #define STV_ABSORBER_H
 
@@ -22,7 +23,7 @@
  * height √(1 + 2/μ) at the fixed points g² = (1 ∓ √(μ/(2+μ))) / (1+μ). */
 
 void stv_den_hartog_optimum(double mu, double *f, double *zeta);
-double stv_den_hartog_peak(double mu);   /* √(1 + 2/μ) */
+double stv_den_hartog_peak(double mu); /* √(1 + 2/μ) */
 
 /* |X/x_st| at g. mu = 0: the primary alone, 1/|1 − g²|. zeta = INFINITY:
  * absorber locked to the primary, 1/|1 − (1+μ)g²|. */
@@ -35,17 +36,17 @@ void stv_tmd_curve(double mu, double f, double zeta, const double *g, size_t n, 
 /* Numerical min over (f, ζ) of max over g of |X/x_st| (GSL nmsimplex2 in
  * (f, ln ζ); inner maxima located on a grid and refined with Brent). */
 typedef struct stv_tmd_minmax {
-    double f, zeta;       /* optimum tuning */
-    double peak;          /* min-max amplitude ratio */
-    double g_peak[2];     /* where the two (equal) peaks are */
-    int starts_used;      /* simplex restarts until no further improvement */
+    double f, zeta;   /* optimum tuning */
+    double peak;      /* min-max amplitude ratio */
+    double g_peak[2]; /* where the two (equal) peaks are */
+    int starts_used;  /* simplex restarts until no further improvement */
 } stv_tmd_minmax;
 
 int stv_tmd_minmax_search(double mu, stv_tmd_minmax *out, stv_error *err);
 
 /* Max over g in [g0, g1] of |X/x_st| for given tuning, with its location. */
-int stv_tmd_peak(double mu, double f, double zeta, double g0, double g1, double *peak,
-                 double *g_at, stv_error *err);
+int stv_tmd_peak(double mu, double f, double zeta, double g0, double g1, double *peak, double *g_at,
+                 stv_error *err);
 
 /* ---- On the vehicle ---------------------------------------------------------
  * Modal reduction (our choice): the first UNDAMPED mode φ of the 2-DOF body
@@ -57,12 +58,12 @@ int stv_tmd_peak(double mu, double f, double zeta, double g0, double g1, double 
  * cA = 2 ζ mA ω1. The body's own damping and the second mode are ignored in
  * the tuning (not in the responses computed below). */
 typedef struct stv_absorber_tuning {
-    double omega1;        /* first undamped natural frequency of the body, rad/s */
-    double shape[2];      /* φ = (φ_y, φ_θ), normalized φᵀMφ = 1 */
-    double modal_mass;    /* m1, kg */
-    double mu;            /* mA / m1 */
-    double f, zeta;       /* Den Hartog tuning for that μ */
-    stv_absorber absorber;/* mA, kA, cA, e ready for stv_model_with_absorber */
+    double omega1;         /* first undamped natural frequency of the body, rad/s */
+    double shape[2];       /* φ = (φ_y, φ_θ), normalized φᵀMφ = 1 */
+    double modal_mass;     /* m1, kg */
+    double mu;             /* mA / m1 */
+    double f, zeta;        /* Den Hartog tuning for that μ */
+    stv_absorber absorber; /* mA, kA, cA, e ready for stv_model_with_absorber */
 } stv_absorber_tuning;
 
 /* mass = mA (kg, > 0), position = e (m forward of the CG). STV_ERR_NUMERIC if
@@ -73,11 +74,11 @@ int stv_absorber_tune_den_hartog(const stv_vehicle *v, double mass, double posit
 /* Bounce amplitude |Y(ω)| of the vehicle (absorber NULL or mass 0: none) under
  * a vertical force F0 at the CG, over the band [w0, w1] rad/s: */
 typedef struct stv_band_stats {
-    double peak;          /* max |Y| over the band, m (grid maximum refined by Brent) */
-    double peak_omega;    /* rad/s */
-    double rms;           /* √( ∫ |Y|² dω / (w1 − w0) ): band-averaged mean square
-                           * (Simpson on the uniform grid), i.e. the RMS response
-                           * to a force with a flat spectrum over the band */
+    double peak;       /* max |Y| over the band, m (grid maximum refined by Brent) */
+    double peak_omega; /* rad/s */
+    double rms;        /* √( ∫ |Y|² dω / (w1 − w0) ): band-averaged mean square
+                        * (Simpson on the uniform grid), i.e. the RMS response
+                        * to a force with a flat spectrum over the band */
 } stv_band_stats;
 
 /* amp (may be NULL) receives |Y| on the grid of `points` equal steps
@@ -91,17 +92,17 @@ int stv_absorber_band(const stv_vehicle *v, const stv_absorber *a, double force,
  * Curves on a common grid, owned by the struct. */
 typedef struct stv_absorber_comparison {
     stv_absorber_tuning tuned;
-    stv_absorber undamped;            /* the thesis's */
+    stv_absorber undamped; /* the thesis's */
     stv_band_stats none_stats, undamped_stats, tuned_stats;
     size_t points;
-    double *omega;                    /* rad/s */
-    double *amp_none, *amp_undamped, *amp_tuned;   /* |Y|, m */
+    double *omega;                               /* rad/s */
+    double *amp_none, *amp_undamped, *amp_tuned; /* |Y|, m */
 } stv_absorber_comparison;
 
 /* mass = mA, position = e, omega_exc = the thesis's tuning frequency. */
 int stv_absorber_compare(const stv_vehicle *v, double force, double mass, double position,
                          double omega_exc, double w0, double w1, size_t points,
                          stv_absorber_comparison *out, stv_error *err);
-void stv_absorber_comparison_free(stv_absorber_comparison *c);   /* NULL/zeroed: no-op */
+void stv_absorber_comparison_free(stv_absorber_comparison *c); /* NULL/zeroed: no-op */
 
 #endif

@@ -9,10 +9,10 @@
  * allocation fails the buffer is marked failed, further appends are no-ops
  * and stv_buf_failed() says so: check once at the end, not after each add. */
 typedef struct stv_buf {
-    char *data;     /* always NUL-terminated when len > 0 or after any add */
-    size_t len;     /* bytes used, excluding the terminating NUL */
-    size_t cap;     /* bytes allocated */
-    int failed;     /* an allocation failed: contents are incomplete */
+    char *data; /* always NUL-terminated when len > 0 or after any add */
+    size_t len; /* bytes used, excluding the terminating NUL */
+    size_t cap; /* bytes allocated */
+    int failed; /* an allocation failed: contents are incomplete */
 } stv_buf;
 
 void stv_buf_add(stv_buf *b, const void *bytes, size_t n);
@@ -28,7 +28,7 @@ void stv_buf_add_csv(stv_buf *b, const char *s);
  * shortest that reads back equal); "nan"/"inf" spelled out. */
 void stv_buf_add_double(stv_buf *b, double x);
 int stv_buf_failed(const stv_buf *b);
-void stv_buf_reset(stv_buf *b);   /* len = 0, keeps memory */
-void stv_buf_free(stv_buf *b);    /* frees; NULL or zeroed buffer is a no-op */
+void stv_buf_reset(stv_buf *b); /* len = 0, keeps memory */
+void stv_buf_free(stv_buf *b);  /* frees; NULL or zeroed buffer is a no-op */
 
 #endif

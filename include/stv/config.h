@@ -12,75 +12,75 @@ typedef enum stv_freq_unit { STV_UNIT_RAD_S = 0, STV_UNIT_HZ = 1 } stv_freq_unit
 /* Every key of the study file. `*_auto` flags record the value `auto`,
  * resolved by the study pipeline (e.g. the first undamped frequency). */
 typedef struct stv_config {
-    stv_vehicle vehicle;                 /* [vehicle] name, mass, ... */
+    stv_vehicle vehicle; /* [vehicle] name, mass, ... */
 
-    struct {                             /* [excitation] */
-        double force;                    /* F0, N, vertical at the CG */
-        double frequency;                /* ω, rad/s (when not auto) */
-        int frequency_auto;              /* ω = first undamped natural frequency */
+    struct {                /* [excitation] */
+        double force;       /* F0, N, vertical at the CG */
+        double frequency;   /* ω, rad/s (when not auto) */
+        int frequency_auto; /* ω = first undamped natural frequency */
     } excitation;
 
-    struct {                             /* [absorber] */
-        double mass_ratio;               /* μ = mA / m */
-        double stiffness;                /* kA, N/m (when not auto) */
-        int stiffness_auto;              /* kA = mA ω² (tuned) */
-        double damping;                  /* cA, N s/m */
-        double position;                 /* e, m forward of the CG */
+    struct {                /* [absorber] */
+        double mass_ratio;  /* μ = mA / m */
+        double stiffness;   /* kA, N/m (when not auto) */
+        int stiffness_auto; /* kA = mA ω² (tuned) */
+        double damping;     /* cA, N s/m */
+        double position;    /* e, m forward of the CG */
     } absorber;
 
-    struct {                             /* [time] */
-        double duration;                 /* s */
-        int samples;                     /* output points over [0, duration] */
-        double bounce0, pitch0;          /* y0 (m), θ0 (rad) */
-        double bounce_rate0, pitch_rate0;/* ẏ0 (m/s), θ̇0 (rad/s) */
+    struct {                              /* [time] */
+        double duration;                  /* s */
+        int samples;                      /* output points over [0, duration] */
+        double bounce0, pitch0;           /* y0 (m), θ0 (rad) */
+        double bounce_rate0, pitch_rate0; /* ẏ0 (m/s), θ̇0 (rad/s) */
     } time;
 
-    struct {                             /* [frequency] */
-        stv_freq_unit unit;              /* axis unit of figures and tables */
-        double max;                      /* rad/s (stored SI whatever the unit) */
-        int max_auto;                    /* 3 × highest natural frequency */
-        int points;                      /* grid points */
+    struct {                /* [frequency] */
+        stv_freq_unit unit; /* axis unit of figures and tables */
+        double max;         /* rad/s (stored SI whatever the unit) */
+        int max_auto;       /* 3 × highest natural frequency */
+        int points;         /* grid points */
     } frequency;
 
-    struct {                             /* [perturbation] */
-        int levels;                      /* including the nominal */
-        double mass;                     /* top level as a fraction: 0.5 = +50 % */
-        double front_stiffness;          /* 1.0 = +100 % */
-        double front_damping;            /* 1.0 = +100 % */
+    struct {                    /* [perturbation] */
+        int levels;             /* including the nominal */
+        double mass;            /* top level as a fraction: 0.5 = +50 % */
+        double front_stiffness; /* 1.0 = +100 % */
+        double front_damping;   /* 1.0 = +100 % */
         double absorber_stiffness_min, absorber_stiffness_max;   /* × tuned kA */
         double absorber_mass_ratio_min, absorber_mass_ratio_max; /* μ range */
-        int absorber_retune;             /* keep kA = mA ω² while μ varies */
+        int absorber_retune; /* keep kA = mA ω² while μ varies */
     } perturbation;
 
-    struct {                             /* [sensitivity] */
-        double uncertainty;              /* relative u_i of every parameter */
+    struct {                /* [sensitivity] */
+        double uncertainty; /* relative u_i of every parameter */
     } sensitivity;
 
-    struct {                             /* [report] */
-        int width, height;               /* figure size, px */
-        double drift_tolerance;          /* relative; --baseline fails above it */
+    struct {                    /* [report] */
+        int width, height;      /* figure size, px */
+        double drift_tolerance; /* relative; --baseline fails above it */
     } report;
 
-    struct {                             /* [road] (ISO 8608 ride analysis) */
-        char road_class;                 /* 'A' .. 'H' */
+    struct {             /* [road] (ISO 8608 ride analysis) */
+        char road_class; /* 'A' .. 'H' */
         int nspeeds;
-        double speeds[STV_MAX_SPEEDS];   /* m/s */
+        double speeds[STV_MAX_SPEEDS]; /* m/s */
         double speed_weights[STV_MAX_SPEEDS];
-        double wheelbase;                /* m; 0 = a + b */
-        double rider_position;           /* m forward of the CG (negative = behind) */
-        double f_min, f_max;             /* Hz, integration band */
+        double wheelbase;      /* m; 0 = a + b */
+        double rider_position; /* m forward of the CG (negative = behind) */
+        double f_min, f_max;   /* Hz, integration band */
     } road;
 
-    struct {                             /* [optimize] */
-        unsigned free_mask;              /* bits: 1 kF, 2 kR, 4 cF, 8 cR */
-        double bound_lo, bound_hi;       /* × nominal, for every freed parameter */
-        double stroke_limit;             /* m, RMS suspension stroke */
-        int starts;                      /* multistart count */
+    struct {                       /* [optimize] */
+        unsigned free_mask;        /* bits: 1 kF, 2 kR, 4 cF, 8 cR */
+        double bound_lo, bound_hi; /* × nominal, for every freed parameter */
+        double stroke_limit;       /* m, RMS suspension stroke */
+        int starts;                /* multistart count */
         unsigned seed;
-        int in_report;                   /* run it in `stv report` too (1-20 s) */
+        int in_report; /* run it in `stv report` too (1-20 s) */
     } optimize;
 
-    char source[1024];                   /* the file read, or "(built-in thesis case)" */
+    char source[1024]; /* the file read, or "(built-in thesis case)" */
 } stv_config;
 
 /* The built-in default: the thesis case with the study defaults (STUDY.md §3). */
@@ -105,38 +105,38 @@ const char *stv_config_template(void);
 /* ---- The key table (src/study/config_keys.c): one row per key of the study
  * file, shared by the reader, validation, tests and tools that list keys. */
 typedef enum stv_config_type {
-    STV_CFG_DOUBLE,   /* a finite number (or `auto` when auto_offset >= 0) */
-    STV_CFG_INT,      /* a decimal integer */
-    STV_CFG_UINT,     /* a decimal unsigned 32-bit integer */
-    STV_CFG_NAME,     /* UTF-8 text, no control characters */
-    STV_CFG_BOOL,     /* true/false/yes/no/on/off/1/0 */
-    STV_CFG_UNIT,     /* rad/s or Hz */
-    STV_CFG_CLASS,    /* road class letter A..H */
-    STV_CFG_SPEEDS,   /* comma list of numbers in [lo, hi] */
-    STV_CFG_WEIGHTS,  /* comma list, as many as speeds */
-    STV_CFG_FREE,     /* comma list of kF, kR, cF, cR */
+    STV_CFG_DOUBLE,  /* a finite number (or `auto` when auto_offset >= 0) */
+    STV_CFG_INT,     /* a decimal integer */
+    STV_CFG_UINT,    /* a decimal unsigned 32-bit integer */
+    STV_CFG_NAME,    /* UTF-8 text, no control characters */
+    STV_CFG_BOOL,    /* true/false/yes/no/on/off/1/0 */
+    STV_CFG_UNIT,    /* rad/s or Hz */
+    STV_CFG_CLASS,   /* road class letter A..H */
+    STV_CFG_SPEEDS,  /* comma list of numbers in [lo, hi] */
+    STV_CFG_WEIGHTS, /* comma list, as many as speeds */
+    STV_CFG_FREE,    /* comma list of kF, kR, cF, cR */
 } stv_config_type;
 
 enum {
-    STV_CFG_LO_OPEN = 1,  /* the value must be > lo (else >= lo) */
-    STV_CFG_HI_OPEN = 2,  /* the value must be < hi (else <= hi) */
-    STV_CFG_NONZERO = 4,  /* 0 is rejected too */
-    STV_CFG_IN_UNIT = 8,  /* read in the [frequency] unit, stored in rad/s */
-    STV_CFG_LATE = 16,    /* range checked after the whole file (depends on other keys) */
+    STV_CFG_LO_OPEN = 1, /* the value must be > lo (else >= lo) */
+    STV_CFG_HI_OPEN = 2, /* the value must be < hi (else <= hi) */
+    STV_CFG_NONZERO = 4, /* 0 is rejected too */
+    STV_CFG_IN_UNIT = 8, /* read in the [frequency] unit, stored in rad/s */
+    STV_CFG_LATE = 16,   /* range checked after the whole file (depends on other keys) */
 };
 
-#define STV_CONFIG_MAX_KEYS 64     /* bound on the table size (line arrays) */
+#define STV_CONFIG_MAX_KEYS     64 /* bound on the table size (line arrays) */
 #define STV_CONFIG_MAX_SECTIONS 16
-#define STV_CONFIG_MAX_LINE 196    /* longest line inih's 200-byte buffer takes whole */
+#define STV_CONFIG_MAX_LINE     196 /* longest line inih's 200-byte buffer takes whole */
 
 typedef struct stv_config_key {
     const char *section, *name;
     stv_config_type type;
-    size_t offset;        /* of the value in stv_config */
-    int auto_offset;      /* of the int `*_auto` flag, or -1 when `auto` is refused */
-    double lo, hi;        /* accepted range (of each item, for lists) */
-    unsigned flags;       /* STV_CFG_* above */
-    const char *unit;     /* shown in messages: "kg", "N/m", "" */
+    size_t offset;    /* of the value in stv_config */
+    int auto_offset;  /* of the int `*_auto` flag, or -1 when `auto` is refused */
+    double lo, hi;    /* accepted range (of each item, for lists) */
+    unsigned flags;   /* STV_CFG_* above */
+    const char *unit; /* shown in messages: "kg", "N/m", "" */
 } stv_config_key;
 
 size_t stv_config_key_count(void);

@@ -5,14 +5,14 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#define STV_SHA256_HEX_SIZE 65   /* 64 lowercase hex digits and the NUL */
+#define STV_SHA256_HEX_SIZE 65 /* 64 lowercase hex digits and the NUL */
 
 /* Incremental use: init, update any number of times, final. */
 typedef struct stv_sha256_ctx {
-    uint32_t h[8];          /* chaining state */
-    uint64_t bytes;         /* message length so far */
-    unsigned char blk[64];  /* partial block */
-    size_t fill;            /* bytes in blk */
+    uint32_t h[8];         /* chaining state */
+    uint64_t bytes;        /* message length so far */
+    unsigned char blk[64]; /* partial block */
+    size_t fill;           /* bytes in blk */
 } stv_sha256_ctx;
 
 void stv_sha256_init(stv_sha256_ctx *c);

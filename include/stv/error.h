@@ -7,17 +7,17 @@
 /* Functions return int status (0 = ok) and, on failure, describe the problem
  * here. Passing NULL for the error record is allowed: the message is dropped. */
 typedef struct stv_error {
-    int code;       /* STV_ERR_* of the failure, 0 while nothing failed */
-    char msg[512];  /* human-readable, no trailing newline */
+    int code;      /* STV_ERR_* of the failure, 0 while nothing failed */
+    char msg[512]; /* human-readable, no trailing newline */
 } stv_error;
 
 enum {
     STV_OK = 0,
-    STV_ERR_INPUT = 2,    /* bad user input (exit code 2) */
-    STV_ERR_NUMERIC = 3,  /* a numerical routine failed */
-    STV_ERR_IO = 4,       /* file system or encoder failure */
-    STV_ERR_NOMEM = 5,    /* allocation failed */
-    STV_ERR_GL = 6,       /* no GL context, font, etc. */
+    STV_ERR_INPUT = 2,   /* bad user input (exit code 2) */
+    STV_ERR_NUMERIC = 3, /* a numerical routine failed */
+    STV_ERR_IO = 4,      /* file system or encoder failure */
+    STV_ERR_NOMEM = 5,   /* allocation failed */
+    STV_ERR_GL = 6,      /* no GL context, font, etc. */
 };
 
 /* Sets err (if not NULL) and returns code, so callers write

@@ -61,27 +61,29 @@ typedef struct stv_color {
 } stv_color;
 
 /* 0xRRGGBB as an opaque colour, and with an alpha. */
-#define STV_RGB(hex) ((stv_color){ ((hex) >> 16 & 255) / 255.0f, ((hex) >> 8 & 255) / 255.0f, \
-                                   ((hex) & 255) / 255.0f, 1.0f })
-#define STV_RGBA(hex, alpha) ((stv_color){ ((hex) >> 16 & 255) / 255.0f, \
-                                           ((hex) >> 8 & 255) / 255.0f, ((hex) & 255) / 255.0f, (alpha) })
+#define STV_RGB(hex)                                                                               \
+    ((stv_color){((hex) >> 16 & 255) / 255.0f, ((hex) >> 8 & 255) / 255.0f, ((hex)&255) / 255.0f,  \
+                 1.0f})
+#define STV_RGBA(hex, alpha)                                                                       \
+    ((stv_color){((hex) >> 16 & 255) / 255.0f, ((hex) >> 8 & 255) / 255.0f, ((hex)&255) / 255.0f,  \
+                 (alpha)})
 
 /* The study's named colours (the thesis: bounce green, pitch blue, absorber
  * red), matplotlib's tab10 shades, so figures look familiar. */
-#define STV_GREEN STV_RGB(0x2ca02c)   /* bounce */
-#define STV_BLUE STV_RGB(0x1f77b4)    /* pitch */
-#define STV_RED STV_RGB(0xd62728)     /* absorber */
-#define STV_ORANGE STV_RGB(0xff7f0e)
-#define STV_PURPLE STV_RGB(0x9467bd)
-#define STV_BROWN STV_RGB(0x8c564b)
-#define STV_PINK STV_RGB(0xe377c2)
-#define STV_GRAY STV_RGB(0x7f7f7f)
-#define STV_OLIVE STV_RGB(0xbcbd22)
-#define STV_CYAN STV_RGB(0x17becf)
-#define STV_BLACK STV_RGB(0x000000)
-#define STV_WHITE STV_RGB(0xffffff)
-#define STV_BOUNCE STV_GREEN
-#define STV_PITCH STV_BLUE
+#define STV_GREEN    STV_RGB(0x2ca02c) /* bounce */
+#define STV_BLUE     STV_RGB(0x1f77b4) /* pitch */
+#define STV_RED      STV_RGB(0xd62728) /* absorber */
+#define STV_ORANGE   STV_RGB(0xff7f0e)
+#define STV_PURPLE   STV_RGB(0x9467bd)
+#define STV_BROWN    STV_RGB(0x8c564b)
+#define STV_PINK     STV_RGB(0xe377c2)
+#define STV_GRAY     STV_RGB(0x7f7f7f)
+#define STV_OLIVE    STV_RGB(0xbcbd22)
+#define STV_CYAN     STV_RGB(0x17becf)
+#define STV_BLACK    STV_RGB(0x000000)
+#define STV_WHITE    STV_RGB(0xffffff)
+#define STV_BOUNCE   STV_GREEN
+#define STV_PITCH    STV_BLUE
 #define STV_ABSORBER STV_RED
 
 /* The i-th colour of the default cycle (tab10 order: blue, orange, green,
@@ -111,18 +113,18 @@ typedef struct stv_figure stv_figure;
 typedef struct stv_axes stv_axes;
 
 typedef struct stv_figure_desc {
-    int width, height;      /* pixels; default 1600 x 1000; 16..8192 each */
-    float dpi;              /* pixels per inch for point sizes; default
-                               min(width / 8, height / 5) */
-    const char *title;      /* figure title (markup), top centre; NULL = none */
-    const char *footer;     /* subtitle line at the bottom (raw text, the
-                               vehicle's name goes here); NULL = none */
-    const char *source;     /* PNG "Source" text chunk, e.g. the config
-                               digest; NULL = none */
-    int rows, cols;         /* panel grid; default 1 x 1 */
-    float font_size;        /* base font size in points; default 10; titles
-                               are 1.2x, the figure title 1.4x */
-    stv_color background;   /* default white */
+    int width, height;    /* pixels; default 1600 x 1000; 16..8192 each */
+    float dpi;            /* pixels per inch for point sizes; default
+                             min(width / 8, height / 5) */
+    const char *title;    /* figure title (markup), top centre; NULL = none */
+    const char *footer;   /* subtitle line at the bottom (raw text, the
+                             vehicle's name goes here); NULL = none */
+    const char *source;   /* PNG "Source" text chunk, e.g. the config
+                             digest; NULL = none */
+    int rows, cols;       /* panel grid; default 1 x 1 */
+    float font_size;      /* base font size in points; default 10; titles
+                             are 1.2x, the figure title 1.4x */
+    stv_color background; /* default white */
 } stv_figure_desc;
 
 /* A new empty figure (copies every string of d), or NULL if out of memory or
@@ -144,16 +146,16 @@ int stv_figure_status(const stv_figure *f, stv_error *err);
 int stv_figure_width(const stv_figure *f);
 int stv_figure_height(const stv_figure *f);
 float stv_figure_dpi(const stv_figure *f);
-const char *stv_figure_title(const stv_figure *f);   /* NULL if none */
-const char *stv_figure_source(const stv_figure *f);  /* NULL if none */
+const char *stv_figure_title(const stv_figure *f);  /* NULL if none */
+const char *stv_figure_source(const stv_figure *f); /* NULL if none */
 
 /* ------------------------------------------------------------------ axes */
 
 typedef enum stv_scale {
     STV_SCALE_DEFAULT = 0, /* = linear */
     STV_SCALE_LINEAR,
-    STV_SCALE_LOG,         /* base 10; ticks at decades (and 2, 5 within a
-                              short range); values <= 0 are gaps */
+    STV_SCALE_LOG, /* base 10; ticks at decades (and 2, 5 within a
+                      short range); values <= 0 are gaps */
 } stv_scale;
 
 /* One axis (x, left y, or the optional right y2). Limits: leave min and max
@@ -163,27 +165,27 @@ typedef enum stv_scale {
  * used; ticks are "nice" (1, 2, 2.5, 5 x 10^k) and chosen so labels never
  * overlap. */
 typedef struct stv_axis_desc {
-    const char *label;     /* markup with units, e.g. "θ [rad]"; NULL = none */
-    stv_scale scale;       /* default linear */
-    int fixed;             /* 1: use min/max as the limits */
-    double min, max;       /* limits when fixed */
-    int include_zero;      /* 1: automatic limits always include 0 */
-    double margin;         /* automatic-limit margin as a fraction of the
-                              range; default 0.05 (y) / see above (x); a
-                              negative value means no margin */
-    int no_grid;           /* 1: no grid lines along this axis */
+    const char *label;              /* markup with units, e.g. "θ [rad]"; NULL = none */
+    stv_scale scale;                /* default linear */
+    int fixed;                      /* 1: use min/max as the limits */
+    double min, max;                /* limits when fixed */
+    int include_zero;               /* 1: automatic limits always include 0 */
+    double margin;                  /* automatic-limit margin as a fraction of the
+                                       range; default 0.05 (y) / see above (x); a
+                                       negative value means no margin */
+    int no_grid;                    /* 1: no grid lines along this axis */
     const char *const *tick_labels; /* categorical: label i at value i
                               (0..n_tick_labels-1), e.g. mode components */
     size_t n_tick_labels;
-    int enabled;           /* y2 only: 1 turns the right axis on (it also
-                              turns on when a series is added to it or it
-                              has a label) */
+    int enabled; /* y2 only: 1 turns the right axis on (it also
+                    turns on when a series is added to it or it
+                    has a label) */
 } stv_axis_desc;
 
 typedef enum stv_legend_pos {
-    STV_LEGEND_BEST = 0,       /* inside, where it hides the least data; if
-                                  every spot hides much, outside right */
-    STV_LEGEND_NONE,           /* no legend even if series have labels */
+    STV_LEGEND_BEST = 0, /* inside, where it hides the least data; if
+                            every spot hides much, outside right */
+    STV_LEGEND_NONE,     /* no legend even if series have labels */
     STV_LEGEND_UPPER_RIGHT,
     STV_LEGEND_UPPER_LEFT,
     STV_LEGEND_LOWER_LEFT,
@@ -220,10 +222,10 @@ int stv_axes_y2lim(stv_axes *ax, double min, double max);
 
 typedef enum stv_dash {
     STV_DASH_SOLID = 0,
-    STV_DASH_DASHED,   /* 3.7 on, 1.6 off (x width), as matplotlib */
+    STV_DASH_DASHED, /* 3.7 on, 1.6 off (x width), as matplotlib */
     STV_DASH_DOTTED,
     STV_DASH_DASHDOT,
-    STV_DASH_NONE,     /* no line: markers only */
+    STV_DASH_NONE, /* no line: markers only */
 } stv_dash;
 
 typedef enum stv_marker {
@@ -232,37 +234,36 @@ typedef enum stv_marker {
     STV_MARKER_SQUARE,
     STV_MARKER_DIAMOND,
     STV_MARKER_TRIANGLE,
-    STV_MARKER_CROSS,  /* x: the pole marker */
+    STV_MARKER_CROSS, /* x: the pole marker */
     STV_MARKER_PLUS,
 } stv_marker;
 
 typedef struct stv_line_desc {
-    const char *label;     /* legend entry (markup); NULL = not in legend */
-    stv_color color;       /* default: next colour of the cycle */
-    float width;           /* points; default 1.5 */
-    stv_dash dash;         /* default solid */
-    stv_marker marker;     /* default none */
-    float marker_size;     /* points (diameter); default 6 */
-    int mark_every;        /* marker on every n-th point; default 1 (but
-                              markers are thinned so they are >= 1 marker
-                              size apart) */
-    int y2;                /* 1: against the right y axis */
-    float alpha;           /* opacity 0..1 multiplied into color; default 1 */
-    int z;                 /* drawing order among series of the axes, low
-                              first; default 0, ties in insertion order */
+    const char *label; /* legend entry (markup); NULL = not in legend */
+    stv_color color;   /* default: next colour of the cycle */
+    float width;       /* points; default 1.5 */
+    stv_dash dash;     /* default solid */
+    stv_marker marker; /* default none */
+    float marker_size; /* points (diameter); default 6 */
+    int mark_every;    /* marker on every n-th point; default 1 (but
+                          markers are thinned so they are >= 1 marker
+                          size apart) */
+    int y2;            /* 1: against the right y axis */
+    float alpha;       /* opacity 0..1 multiplied into color; default 1 */
+    int z;             /* drawing order among series of the axes, low
+                          first; default 0, ties in insertion order */
 } stv_line_desc;
 
 /* A polyline through n points (x[i], y[i]). */
-int stv_fig_line(stv_axes *ax, const double *x, const double *y, size_t n,
-                 const stv_line_desc *d);
+int stv_fig_line(stv_axes *ax, const double *x, const double *y, size_t n, const stv_line_desc *d);
 
 typedef struct stv_scatter_desc {
-    const char *label;     /* legend entry; NULL = none */
-    stv_color color;       /* default: next of the cycle */
-    stv_marker marker;     /* default circle */
-    float size;            /* points (diameter); default 7 */
-    float edge_width;      /* points; default 1.5 for cross/plus, 0 else */
-    int hollow;            /* 1: outline only */
+    const char *label; /* legend entry; NULL = none */
+    stv_color color;   /* default: next of the cycle */
+    stv_marker marker; /* default circle */
+    float size;        /* points (diameter); default 7 */
+    float edge_width;  /* points; default 1.5 for cross/plus, 0 else */
+    int hollow;        /* 1: outline only */
     int y2;
     int z;
 } stv_scatter_desc;
@@ -273,24 +274,23 @@ int stv_fig_scatter(stv_axes *ax, const double *x, const double *y, size_t n,
 
 typedef struct stv_stem_desc {
     const char *label;
-    stv_color color;       /* default: next of the cycle */
-    float width;           /* stem line width, points; default 1.5 */
-    stv_marker marker;     /* head marker; default circle */
-    float marker_size;     /* points; default 6 */
-    double baseline;       /* stems start here; default 0 */
+    stv_color color;   /* default: next of the cycle */
+    float width;       /* stem line width, points; default 1.5 */
+    stv_marker marker; /* head marker; default circle */
+    float marker_size; /* points; default 6 */
+    double baseline;   /* stems start here; default 0 */
     int y2;
     int z;
 } stv_stem_desc;
 
 /* Vertical stems from baseline to (x[i], y[i]) with a marker on top. */
-int stv_fig_stem(stv_axes *ax, const double *x, const double *y, size_t n,
-                 const stv_stem_desc *d);
+int stv_fig_stem(stv_axes *ax, const double *x, const double *y, size_t n, const stv_stem_desc *d);
 
 typedef struct stv_bar_desc {
-    const char *label;     /* legend entry, e.g. "real" */
-    stv_color color;       /* default: next of the cycle */
-    double group_width;    /* fraction of the category pitch used by all the
-                              bars of a group; default 0.8 */
+    const char *label;  /* legend entry, e.g. "real" */
+    stv_color color;    /* default: next of the cycle */
+    double group_width; /* fraction of the category pitch used by all the
+                           bars of a group; default 0.8 */
     int y2;
     int z;
 } stv_bar_desc;
@@ -303,16 +303,16 @@ int stv_fig_bars(stv_axes *ax, const double *y, size_t n, const stv_bar_desc *d)
 
 typedef struct stv_fill_desc {
     const char *label;
-    stv_color color;       /* default: next of the cycle */
-    float alpha;           /* default 0.25 */
+    stv_color color; /* default: next of the cycle */
+    float alpha;     /* default 0.25 */
     int y2;
-    int z;                 /* default -1: fills go under lines */
+    int z; /* default -1: fills go under lines */
 } stv_fill_desc;
 
 /* The area between y1 and y2 over x (y2 NULL: between y1 and 0). Gaps
  * (NaN) split it. */
-int stv_fig_fill(stv_axes *ax, const double *x, const double *y1, const double *y2,
-                 size_t n, const stv_fill_desc *d);
+int stv_fig_fill(stv_axes *ax, const double *x, const double *y1, const double *y2, size_t n,
+                 const stv_fill_desc *d);
 
 /* Reference lines across the whole plot area (default: grey, 1 pt, solid;
  * pass .dash for dashed). They count for automatic limits. */
@@ -338,42 +338,40 @@ typedef enum stv_align {
 } stv_align;
 
 typedef struct stv_text_desc {
-    stv_coord coord;       /* default data */
-    stv_color color;       /* default near-black */
-    float size;            /* points; default the figure's font size */
-    stv_align halign;      /* default left */
-    stv_align valign;      /* default middle */
-    float rotation;        /* degrees counter-clockwise; 0 or 90 are exact */
-    int box;               /* 1: white rounded box with a thin border behind */
-    int raw;               /* 1: no sub/superscript markup */
-    int clip;              /* 1: clipped to the plot area (default: not,
-                              so annotations may sit in the margin) */
+    stv_coord coord;  /* default data */
+    stv_color color;  /* default near-black */
+    float size;       /* points; default the figure's font size */
+    stv_align halign; /* default left */
+    stv_align valign; /* default middle */
+    float rotation;   /* degrees counter-clockwise; 0 or 90 are exact */
+    int box;          /* 1: white rounded box with a thin border behind */
+    int raw;          /* 1: no sub/superscript markup */
+    int clip;         /* 1: clipped to the plot area (default: not,
+                         so annotations may sit in the margin) */
     int y2;
 } stv_text_desc;
 
-int stv_fig_text(stv_axes *ax, double x, double y, const char *text,
-                 const stv_text_desc *d);
+int stv_fig_text(stv_axes *ax, double x, double y, const char *text, const stv_text_desc *d);
 
 /* Figure-level text (pixel coordinates), e.g. a note in a corner. */
-int stv_fig_figtext(stv_figure *f, double x, double y, const char *text,
-                    const stv_text_desc *d);
+int stv_fig_figtext(stv_figure *f, double x, double y, const char *text, const stv_text_desc *d);
 
 typedef struct stv_shape_desc {
-    stv_coord coord;       /* default data */
-    stv_color color;       /* stroke; default near-black */
-    stv_color fill;        /* default none (all zero); rect, circle, polygon */
-    float width;           /* stroke width in points; default 1.25; a
-                              negative value means no stroke */
-    stv_dash dash;         /* default solid */
-    float head;            /* arrows: head length in points; default 8 */
-    int heads;             /* arrows: 1 = at the end (default), 2 = both
-                              ends (dimension arrows) */
-    int coils;             /* springs: number of zig-zag peaks; default 6 */
-    float size;            /* springs/dampers: zig-zag or cylinder width in
-                              points; default 14 */
-    int clip;              /* 1: clipped to the plot area */
+    stv_coord coord; /* default data */
+    stv_color color; /* stroke; default near-black */
+    stv_color fill;  /* default none (all zero); rect, circle, polygon */
+    float width;     /* stroke width in points; default 1.25; a
+                        negative value means no stroke */
+    stv_dash dash;   /* default solid */
+    float head;      /* arrows: head length in points; default 8 */
+    int heads;       /* arrows: 1 = at the end (default), 2 = both
+                        ends (dimension arrows) */
+    int coils;       /* springs: number of zig-zag peaks; default 6 */
+    float size;      /* springs/dampers: zig-zag or cylinder width in
+                        points; default 14 */
+    int clip;        /* 1: clipped to the plot area */
     int y2;
-    int z;                 /* shapes draw after series; by z, then order */
+    int z; /* shapes draw after series; by z, then order */
 } stv_shape_desc;
 
 /* Straight segment and arrow from (x0,y0) to (x1,y1). */
@@ -390,8 +388,7 @@ int stv_fig_arc_arrow(stv_axes *ax, double cx, double cy, double r, double a0, d
 
 /* Axis-aligned rectangle with corner (x, y) (the lower-left corner in data
  * or axes coordinates, the top-left in pixels) and size w x h. */
-int stv_fig_rect(stv_axes *ax, double x, double y, double w, double h,
-                 const stv_shape_desc *d);
+int stv_fig_rect(stv_axes *ax, double x, double y, double w, double h, const stv_shape_desc *d);
 
 /* Circle at (cx, cy) with radius r in x units (data, axes) or pixels; with
  * unequal x/y scales it is still drawn round (r measured along x). */
@@ -420,15 +417,15 @@ int stv_fig_ground(stv_axes *ax, double x0, double x1, double y, const stv_shape
 
 /* Tick values for one axis. */
 typedef struct stv_ticks {
-    size_t n;                       /* major ticks, ascending */
+    size_t n; /* major ticks, ascending */
     double v[STV_MAX_TICKS];
-    size_t n_minor;                 /* minor ticks (log axes: 2..9 x 10^k) */
+    size_t n_minor; /* minor ticks (log axes: 2..9 x 10^k) */
     double minor[STV_MAX_TICKS * 2];
-    double step;                    /* linear: spacing of major ticks;
-                                       log: decades between major ticks */
-    int exponent;                   /* linear: labels are v / 10^exponent
-                                       and the axis shows "×10^exponent"
-                                       (0 when not needed) */
+    double step;  /* linear: spacing of major ticks;
+                     log: decades between major ticks */
+    int exponent; /* linear: labels are v / 10^exponent
+                     and the axis shows "×10^exponent"
+                     (0 when not needed) */
 } stv_ticks;
 
 /* Nice linear ticks inside [lo, hi] (order of lo/hi does not matter), at
@@ -458,17 +455,17 @@ typedef struct stv_rect {
 } stv_rect;
 
 typedef struct stv_tick_layout {
-    double value;          /* data value */
-    float pos;             /* pixel position along the axis (x for the x
-                              axis, y for y axes) */
-    stv_rect label_box;    /* the label's ink box; w = 0 if unlabeled */
-    char label[48];        /* the label text (markup) */
+    double value;       /* data value */
+    float pos;          /* pixel position along the axis (x for the x
+                           axis, y for y axes) */
+    stv_rect label_box; /* the label's ink box; w = 0 if unlabeled */
+    char label[48];     /* the label text (markup) */
 } stv_tick_layout;
 
 typedef struct stv_axis_layout {
-    double lo, hi;         /* final limits (lo > hi for a reversed axis) */
-    int log;               /* 1 for a log scale */
-    int present;           /* 0 for a disabled y2 or a frameless panel */
+    double lo, hi; /* final limits (lo > hi for a reversed axis) */
+    int log;       /* 1 for a log scale */
+    int present;   /* 0 for a disabled y2 or a frameless panel */
     size_t n_ticks;
     stv_tick_layout ticks[STV_MAX_TICKS];
     size_t n_minor;
@@ -478,19 +475,19 @@ typedef struct stv_axis_layout {
 } stv_axis_layout;
 
 typedef struct stv_axes_layout {
-    stv_rect cell;         /* the grid cell(s) this panel occupies */
-    stv_rect plot;         /* the plot area (inside the frame) */
-    stv_rect title_box;    /* w = 0 if none */
+    stv_rect cell;      /* the grid cell(s) this panel occupies */
+    stv_rect plot;      /* the plot area (inside the frame) */
+    stv_rect title_box; /* w = 0 if none */
     stv_axis_layout x, y, y2;
-    stv_rect legend_box;   /* w = 0 if no legend */
+    stv_rect legend_box; /* w = 0 if no legend */
 } stv_axes_layout;
 
 typedef struct stv_figure_layout {
     int width, height;
     float dpi, px_per_pt;
-    stv_rect title_box;    /* w = 0 if none */
-    stv_rect footer_box;   /* w = 0 if none */
-    size_t n_axes;         /* panels in creation order */
+    stv_rect title_box;  /* w = 0 if none */
+    stv_rect footer_box; /* w = 0 if none */
+    size_t n_axes;       /* panels in creation order */
     stv_axes_layout *axes;
 } stv_figure_layout;
 
@@ -498,13 +495,13 @@ typedef struct stv_figure_layout {
  * fontconfig pattern such as "DejaVu Sans" or a font file path; NULL =
  * "DejaVu Sans"). The renderer draws exactly this layout. Free with
  * stv_figure_layout_free(). */
-int stv_figure_layout_compute(const stv_figure *f, const char *font,
-                              stv_figure_layout **out, stv_error *err);
+int stv_figure_layout_compute(const stv_figure *f, const char *font, stv_figure_layout **out,
+                              stv_error *err);
 void stv_figure_layout_free(stv_figure_layout *l);
 
 /* Pixel <-> data along one axis of a computed layout (x: horizontal, else
  * vertical); handles log and reversed axes. */
-double stv_axis_to_px(const stv_axes_layout *a, char which, double v);  /* 'x','y','2' */
+double stv_axis_to_px(const stv_axes_layout *a, char which, double v); /* 'x','y','2' */
 double stv_axis_from_px(const stv_axes_layout *a, char which, double px);
 
 /* 1 if any two tick labels of any axis (and the axis labels, titles) of the

@@ -9,20 +9,20 @@
 #include "stv/study.h"
 
 typedef struct stv_figure_style {
-    int width, height;     /* pixels */
-    const char *source;    /* PNG Source chunk: the config digest */
+    int width, height;  /* pixels */
+    const char *source; /* PNG Source chunk: the config digest */
 } stv_figure_style;
 
 typedef struct stv_figure_entry {
-    int number;            /* thesis numbering, 1..41 */
-    const char *slug;      /* file name part: figNN-slug.png / .csv */
-    const char *caption;   /* the thesis's caption (corrected where it repeats) */
-    const char *section;   /* report section key: "background", "model", "modal",
-                              "frequency", "perturbation", "absorber", "sensitivity" */
+    int number;          /* thesis numbering, 1..41 */
+    const char *slug;    /* file name part: figNN-slug.png / .csv */
+    const char *caption; /* the thesis's caption (corrected where it repeats) */
+    const char *section; /* report section key: "background", "model", "modal",
+                            "frequency", "perturbation", "absorber", "sensitivity" */
 } stv_figure_entry;
 
 int stv_figures_count(void);
-const stv_figure_entry *stv_figures_entry(int i);   /* i in 0..count-1 */
+const stv_figure_entry *stv_figures_entry(int i); /* i in 0..count-1 */
 
 /* "figNN-slug" into buf (no extension). */
 void stv_figures_basename(const stv_figure_entry *e, char *buf, size_t size);

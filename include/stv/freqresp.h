@@ -21,8 +21,8 @@ int stv_frf_solve_block(const stv_model *m, double omega, const double *h, const
 #define STV_MAX_PEAKS 8
 
 typedef struct stv_peak {
-    double omega;      /* rad/s, refined to 1e-6 relative or better */
-    double amplitude;  /* |X| at the peak; inf for an undamped resonance */
+    double omega;     /* rad/s, refined to 1e-6 relative or better */
+    double amplitude; /* |X| at the peak; inf for an undamped resonance */
 } stv_peak;
 
 /* Response of every coordinate to the model's force vector m->f sin ωt,
@@ -30,11 +30,11 @@ typedef struct stv_peak {
  * x_j = |X_j| sin(ωt + φ_j), degrees, unwrapped along the grid from a start
  * in (−180°, 180°]. Arrays are owned by the struct. */
 typedef struct stv_frf {
-    int n;                                /* coordinates */
+    int n; /* coordinates */
     size_t points;
-    double *omega;                        /* [points] */
-    double *amp[STV_MAX_DOF];             /* [points] per coordinate */
-    double *phase_deg[STV_MAX_DOF];       /* [points] per coordinate */
+    double *omega;                  /* [points] */
+    double *amp[STV_MAX_DOF];       /* [points] per coordinate */
+    double *phase_deg[STV_MAX_DOF]; /* [points] per coordinate */
     int npeaks[STV_MAX_DOF];
     stv_peak peaks[STV_MAX_DOF][STV_MAX_PEAKS]; /* ascending in frequency */
 } stv_frf;

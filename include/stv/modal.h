@@ -18,27 +18,27 @@ enum {
 
 /* One pole with the columns MATLAB's damp prints and more. */
 typedef struct stv_pole {
-    double complex s;        /* rad/s */
-    double wn;               /* |s|, rad/s */
-    double zeta;             /* −Re s / |s|; NaN for s = 0 */
-    double wd;               /* |Im s|, rad/s */
-    double tau;              /* 1 / |Re s|, s; inf when Re s = 0 */
-    double complex shape;    /* r_y / r_θ, m/rad (normalization-free); inf if r_θ = 0 */
+    double complex s;     /* rad/s */
+    double wn;            /* |s|, rad/s */
+    double zeta;          /* −Re s / |s|; NaN for s = 0 */
+    double wd;            /* |Im s|, rad/s */
+    double tau;           /* 1 / |Re s|, s; inf when Re s = 0 */
+    double complex shape; /* r_y / r_θ, m/rad (normalization-free); inf if r_θ = 0 */
 } stv_pole;
 
 typedef struct stv_modal {
-    int n;                                      /* coordinates */
-    int npoles;                                 /* 2n */
-    stv_pole pole[STV_MAX_STATE];               /* sorted by |s|, Im > 0 first */
+    int n;                        /* coordinates */
+    int npoles;                   /* 2n */
+    stv_pole pole[STV_MAX_STATE]; /* sorted by |s|, Im > 0 first */
     /* Eigenvectors of the first-order form, components (x, ẋ) = (r, s r),
      * scaled as LAPACK scales generalized eigenvectors (largest component
      * has |Re| + |Im| = 1) with that component's phase made real positive,
      * so the result is deterministic. v[j] belongs to pole[j]. */
     double complex v[STV_MAX_STATE][STV_MAX_STATE];
-    int nmodes;                                 /* poles with Im s > 0 */
-    int mode_pole[STV_MAX_STATE];               /* mode k -> index into pole[] */
-    double undamped_wn[STV_MAX_DOF];            /* from K r = ω² M r, ascending; NaN if ω² < 0 */
-    unsigned flags;                             /* STV_MODAL_* */
+    int nmodes;                      /* poles with Im s > 0 */
+    int mode_pole[STV_MAX_STATE];    /* mode k -> index into pole[] */
+    double undamped_wn[STV_MAX_DOF]; /* from K r = ω² M r, ascending; NaN if ω² < 0 */
+    unsigned flags;                  /* STV_MODAL_* */
 } stv_modal;
 
 /* Poles from A = [[0, I], [−M⁻¹K, −M⁻¹C]] with GSL's nonsymmetric solver. */

@@ -5,37 +5,37 @@
 /* Coordinates (ISO 8855, z up, pitch positive nose-down): x = (y, θ) for the
  * vehicle, x = (y, θ, xA) with the absorber. Everything in SI. */
 enum { STV_DOF_BOUNCE = 0, STV_DOF_PITCH = 1, STV_DOF_ABSORBER = 2 };
-#define STV_MAX_DOF 3
+#define STV_MAX_DOF   3
 #define STV_MAX_STATE (2 * STV_MAX_DOF)
 
 typedef struct stv_vehicle {
-    char name[128];          /* shown in titles and the report; may hold anything */
-    double mass;             /* m, sprung mass, kg */
-    double pitch_inertia;    /* I, about the CG, kg m² */
-    double cg_to_front;      /* a, CG to front suspension (distance, > 0), m */
-    double cg_to_rear;       /* b, CG to rear suspension (distance, > 0), m */
-    double front_stiffness;  /* kF, N/m */
-    double rear_stiffness;   /* kR, N/m */
-    double front_damping;    /* cF, N s/m */
-    double rear_damping;     /* cR, N s/m */
+    char name[128];         /* shown in titles and the report; may hold anything */
+    double mass;            /* m, sprung mass, kg */
+    double pitch_inertia;   /* I, about the CG, kg m² */
+    double cg_to_front;     /* a, CG to front suspension (distance, > 0), m */
+    double cg_to_rear;      /* b, CG to rear suspension (distance, > 0), m */
+    double front_stiffness; /* kF, N/m */
+    double rear_stiffness;  /* kR, N/m */
+    double front_damping;   /* cF, N s/m */
+    double rear_damping;    /* cR, N s/m */
 } stv_vehicle;
 
 /* A secondary mass on a spring (and damper) fixed to the frame at e. */
 typedef struct stv_absorber {
-    double mass;       /* mA, kg; 0 means no absorber */
-    double stiffness;  /* kA, N/m */
-    double damping;    /* cA, N s/m; 0 = classic undamped absorber */
-    double position;   /* e, m, positive forward of the CG */
+    double mass;      /* mA, kg; 0 means no absorber */
+    double stiffness; /* kA, N/m */
+    double damping;   /* cA, N s/m; 0 = classic undamped absorber */
+    double position;  /* e, m, positive forward of the CG */
 } stv_absorber;
 
 /* The assembled linear system M x'' + C x' + K x = f sin ωt. Fixed-size
  * storage (n <= 3) so models are plain values: copy, perturb, discard. */
 typedef struct stv_model {
-    int n;                                 /* 2 (vehicle) or 3 (with absorber) */
+    int n; /* 2 (vehicle) or 3 (with absorber) */
     double M[STV_MAX_DOF][STV_MAX_DOF];
     double C[STV_MAX_DOF][STV_MAX_DOF];
     double K[STV_MAX_DOF][STV_MAX_DOF];
-    double f[STV_MAX_DOF];                 /* force amplitude per coordinate */
+    double f[STV_MAX_DOF]; /* force amplitude per coordinate */
 } stv_model;
 
 /* The thesis case (STUDY.md §3), the built-in default. */

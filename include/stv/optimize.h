@@ -11,7 +11,7 @@
 
 /* Free parameters (bits of free_mask, as in the study file's [optimize]). */
 enum { STV_OPT_KF = 1, STV_OPT_KR = 2, STV_OPT_CF = 4, STV_OPT_CR = 8 };
-#define STV_OPT_NPARAM 4          /* index 0 kF, 1 kR, 2 cF, 3 cR */
+#define STV_OPT_NPARAM     4 /* index 0 kF, 1 kR, 2 cF, 3 cR */
 #define STV_OPT_MAX_STARTS 64
 
 /* The problem. Objective: the weighted mean over speeds of the ISO 2631-1
@@ -20,20 +20,20 @@ enum { STV_OPT_KF = 1, STV_OPT_KR = 2, STV_OPT_CF = 4, STV_OPT_CR = 8 };
  * speed. Bounds: bound_lo..bound_hi × nominal for each freed parameter. */
 typedef struct stv_opt_problem {
     stv_vehicle nominal;
-    stv_absorber absorber;                 /* mass 0 = none (kept fixed) */
-    char road_class;                       /* 'A'..'H' */
+    stv_absorber absorber; /* mass 0 = none (kept fixed) */
+    char road_class;       /* 'A'..'H' */
     int nspeeds;
-    double speeds[STV_MAX_SPEEDS];         /* m/s */
-    double weights[STV_MAX_SPEEDS];        /* >= 0, not all 0 */
-    double wheelbase;                      /* m, <= 0: a + b */
-    double rider_position;                 /* m forward of the CG */
-    double f_min, f_max;                   /* Hz */
-    size_t points;                         /* road grid; 0 = STV_OPT_DEFAULT_POINTS */
-    unsigned free_mask;                    /* STV_OPT_* bits */
-    double bound_lo, bound_hi;             /* × nominal, 0 < lo <= 1 <= hi typically */
-    double stroke_limit;                   /* m RMS; <= 0 or inf: unconstrained */
-    int starts;                            /* 1..STV_OPT_MAX_STARTS; start 0 is the nominal */
-    unsigned seed;                         /* GSL mt19937 seed for the other starts */
+    double speeds[STV_MAX_SPEEDS];  /* m/s */
+    double weights[STV_MAX_SPEEDS]; /* >= 0, not all 0 */
+    double wheelbase;               /* m, <= 0: a + b */
+    double rider_position;          /* m forward of the CG */
+    double f_min, f_max;            /* Hz */
+    size_t points;                  /* road grid; 0 = STV_OPT_DEFAULT_POINTS */
+    unsigned free_mask;             /* STV_OPT_* bits */
+    double bound_lo, bound_hi;      /* × nominal, 0 < lo <= 1 <= hi typically */
+    double stroke_limit;            /* m RMS; <= 0 or inf: unconstrained */
+    int starts;                     /* 1..STV_OPT_MAX_STARTS; start 0 is the nominal */
+    unsigned seed;                  /* GSL mt19937 seed for the other starts */
 } stv_opt_problem;
 
 #define STV_OPT_DEFAULT_POINTS 801
@@ -45,10 +45,10 @@ void stv_opt_problem_from_config(const stv_config *cfg, const stv_absorber *abso
 
 /* One evaluation of a candidate vehicle. */
 typedef struct stv_opt_eval {
-    double objective;                      /* J, m/s² */
-    double aw[STV_MAX_SPEEDS];             /* a_w at each speed, m/s² */
-    double stroke_rms[2];                  /* worst over speeds: front, rear, m */
-    double margin[2];                      /* stroke_limit − stroke_rms (>= 0: holds) */
+    double objective;          /* J, m/s² */
+    double aw[STV_MAX_SPEEDS]; /* a_w at each speed, m/s² */
+    double stroke_rms[2];      /* worst over speeds: front, rear, m */
+    double margin[2];          /* stroke_limit − stroke_rms (>= 0: holds) */
 } stv_opt_eval;
 
 int stv_opt_evaluate(const stv_opt_problem *p, const stv_vehicle *v, stv_opt_eval *out,
@@ -57,21 +57,21 @@ int stv_opt_evaluate(const stv_opt_problem *p, const stv_vehicle *v, stv_opt_eva
 /* Vehicle parameter i (0 kF, 1 kR, 2 cF, 3 cR): get and set. */
 double stv_opt_param_get(const stv_vehicle *v, int i);
 void stv_opt_param_set(stv_vehicle *v, int i, double value);
-const char *stv_opt_param_name(int i);     /* "front_stiffness", ... (study-file keys) */
+const char *stv_opt_param_name(int i); /* "front_stiffness", ... (study-file keys) */
 
 typedef struct stv_opt_result {
-    stv_vehicle best;                      /* nominal with the freed parameters at the optimum */
-    double params0[STV_OPT_NPARAM];        /* nominal kF, kR, cF, cR */
-    double params[STV_OPT_NPARAM];         /* optimum (= nominal where not freed) */
-    stv_opt_eval before, after;            /* nominal, optimum */
-    double improvement_pct;                /* 100 (1 − J_after / J_before) */
-    int starts;                            /* starts run */
-    int same_optimum;                      /* starts whose J is within 1e-4 relative of the best */
-    int best_start;                        /* which start found it */
-    double start_objective[STV_OPT_MAX_STARTS];            /* each start's final J */
+    stv_vehicle best;               /* nominal with the freed parameters at the optimum */
+    double params0[STV_OPT_NPARAM]; /* nominal kF, kR, cF, cR */
+    double params[STV_OPT_NPARAM];  /* optimum (= nominal where not freed) */
+    stv_opt_eval before, after;     /* nominal, optimum */
+    double improvement_pct;         /* 100 (1 − J_after / J_before) */
+    int starts;                     /* starts run */
+    int same_optimum;               /* starts whose J is within 1e-4 relative of the best */
+    int best_start;                 /* which start found it */
+    double start_objective[STV_OPT_MAX_STARTS]; /* each start's final J */
     double start_params[STV_OPT_MAX_STARTS][STV_OPT_NPARAM];
-    int start_feasible[STV_OPT_MAX_STARTS];                /* its final point meets the limit */
-    long evaluations;                      /* objective evaluations in total */
+    int start_feasible[STV_OPT_MAX_STARTS]; /* its final point meets the limit */
+    long evaluations;                       /* objective evaluations in total */
 } stv_opt_result;
 
 /* Multistart Nelder-Mead (GSL nmsimplex2). Each freed parameter is searched
@@ -97,16 +97,16 @@ int stv_optimize(const stv_opt_problem *p, stv_opt_result *out, stv_error *err);
  * bound_lo..bound_hi × nominal, with the point's own value inserted.
  * Arrays owned by the struct. */
 typedef struct stv_opt_scan {
-    int param;                             /* 0 kF, 1 kR, 2 cF, 3 cR */
+    int param; /* 0 kF, 1 kR, 2 cF, 3 cR */
     size_t points;
-    double *value;                         /* parameter value, SI */
-    double *objective;                     /* J, m/s² */
-    double *stroke_front, *stroke_rear;    /* worst RMS stroke over speeds, m */
-    size_t at_index;                       /* index of the point's own value */
+    double *value;                      /* parameter value, SI */
+    double *objective;                  /* J, m/s² */
+    double *stroke_front, *stroke_rear; /* worst RMS stroke over speeds, m */
+    size_t at_index;                    /* index of the point's own value */
 } stv_opt_scan;
 
 int stv_opt_scan_param(const stv_opt_problem *p, const stv_vehicle *at, int param, size_t points,
                        stv_opt_scan *out, stv_error *err);
-void stv_opt_scan_free(stv_opt_scan *s);  /* NULL/zeroed: no-op */
+void stv_opt_scan_free(stv_opt_scan *s); /* NULL/zeroed: no-op */
 
 #endif

@@ -25,8 +25,8 @@
  * Paths are held in fixed arrays inside the struct (no heap), so a signal
  * handler may read stv_outdir_tmp() and call stv_outdir_remove_tmp_now(). */
 typedef struct stv_outdir {
-    char dir[STV_PATH_MAX];   /* the final folder; symlinks to it resolved */
-    char tmp[STV_PATH_MAX];   /* folder being filled; "" when none */
+    char dir[STV_PATH_MAX]; /* the final folder; symlinks to it resolved */
+    char tmp[STV_PATH_MAX]; /* folder being filled; "" when none */
 } stv_outdir;
 
 /* Creates the temporary folder with figures/ and data/ inside, and DIR's
@@ -38,8 +38,7 @@ int stv_outdir_begin(stv_outdir *o, const char *dir, stv_error *err);
 const char *stv_outdir_tmp(const stv_outdir *o);
 
 /* Joins the temporary folder and rel ("figures/fig01.png") into path. */
-int stv_outdir_path(const stv_outdir *o, const char *rel, char *path, size_t cap,
-                    stv_error *err);
+int stv_outdir_path(const stv_outdir *o, const char *rel, char *path, size_t cap, stv_error *err);
 
 /* Puts the temporary folder in place of DIR (see above). On failure DIR is
  * as it was and the temporary folder is kept for stv_outdir_abort. Failing
@@ -64,7 +63,7 @@ void stv_outdir_remove_tmp_now(const stv_outdir *o);
  * o may be NULL (flag only) and must outlive the handlers. This is the only
  * global state in the module: a signal handler can reach nothing else. */
 int stv_outdir_watch_signals(const stv_outdir *o, stv_error *err);
-int stv_interrupted(void);   /* the signal number received, 0 if none */
+int stv_interrupted(void); /* the signal number received, 0 if none */
 
 /* Writes n bytes to path (created or truncated), checking every write and
  * the close, so a full disk is reported: "PATH: No space left on device". */

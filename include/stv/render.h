@@ -31,16 +31,16 @@
 typedef struct stv_renderer stv_renderer;
 
 typedef struct stv_render_options {
-    const char *font;      /* fontconfig pattern or .ttf path; default
-                              "DejaVu Sans" */
-    int samples;           /* multisample count 1..GL_MAX_SAMPLES; default 1:
-                              strokes, markers and bars are antialiased
-                              geometrically (1 px alpha fringe), so MSAA
-                              only smooths the edges of filled areas and
-                              costs ~30 ms per 1600x1000 figure on llvmpipe */
-    int png_level;         /* zlib level 1..9; default 6. The encoder uses
-                              zlib's RLE strategy and the UP filter (5x
-                              faster than libpng's defaults, 4% larger) */
+    const char *font;          /* fontconfig pattern or .ttf path; default
+                                  "DejaVu Sans" */
+    int samples;               /* multisample count 1..GL_MAX_SAMPLES; default 1:
+                                  strokes, markers and bars are antialiased
+                                  geometrically (1 px alpha fringe), so MSAA
+                                  only smooths the edges of filled areas and
+                                  costs ~30 ms per 1600x1000 figure on llvmpipe */
+    int png_level;             /* zlib level 1..9; default 6. The encoder uses
+                                  zlib's RLE strategy and the UP filter (5x
+                                  faster than libpng's defaults, 4% larger) */
     int max_width, max_height; /* largest figure accepted; default 8192 */
 } stv_render_options;
 
@@ -53,8 +53,7 @@ void stv_renderer_close(stv_renderer *r);
 
 /* Renders f and writes a PNG file at path (not atomically: the caller
  * writes into a temporary folder). */
-int stv_render_png_file(stv_renderer *r, const stv_figure *f, const char *path,
-                        stv_error *err);
+int stv_render_png_file(stv_renderer *r, const stv_figure *f, const char *path, stv_error *err);
 
 /* Renders f and appends the PNG bytes to out (for data: URIs). */
 int stv_render_png_buf(stv_renderer *r, const stv_figure *f, stv_buf *out, stv_error *err);
@@ -71,14 +70,14 @@ int stv_renderer_layout(stv_renderer *r, const stv_figure *f, stv_figure_layout 
 
 /* Where the time of the last render went, in milliseconds. */
 typedef struct stv_render_stats {
-    double layout_ms;      /* ticks, text measuring, legend placement */
-    double draw_ms;        /* geometry building and GL drawing (to finish) */
-    double text_ms;        /* glyph layout, rasterizing, atlas upload (part
-                              of draw_ms) */
-    double readback_ms;    /* multisample resolve + glReadPixels */
-    double encode_ms;      /* PNG encoding (and writing) */
-    size_t png_bytes;      /* size of the last PNG */
-    size_t triangles;      /* triangles drawn */
+    double layout_ms;   /* ticks, text measuring, legend placement */
+    double draw_ms;     /* geometry building and GL drawing (to finish) */
+    double text_ms;     /* glyph layout, rasterizing, atlas upload (part
+                           of draw_ms) */
+    double readback_ms; /* multisample resolve + glReadPixels */
+    double encode_ms;   /* PNG encoding (and writing) */
+    size_t png_bytes;   /* size of the last PNG */
+    size_t triangles;   /* triangles drawn */
 } stv_render_stats;
 
 stv_render_stats stv_renderer_stats(const stv_renderer *r);

@@ -6,24 +6,24 @@
 #include "stv/error.h"
 
 typedef struct stv_report_options {
-    const char *outdir;       /* default "out" */
-    int jobs;                 /* rendering threads; 0 = number of cores */
-    int width, height;        /* figure size; 0 = from the config */
-    int embed;                /* figures inlined as data URIs */
-    int progress;             /* "[12/41] fig12-...png" lines on stderr */
-    const char *baseline;     /* previous results.json, or NULL */
+    const char *outdir;   /* default "out" */
+    int jobs;             /* rendering threads; 0 = number of cores */
+    int width, height;    /* figure size; 0 = from the config */
+    int embed;            /* figures inlined as data URIs */
+    int progress;         /* "[12/41] fig12-...png" lines on stderr */
+    const char *baseline; /* previous results.json, or NULL */
 } stv_report_options;
 
 /* Where the time went (wall clock, ms), for the benchmark. */
 typedef struct stv_report_stats {
-    double numerics_ms;       /* stv_study_run and the thesis check */
-    double figures_ms;        /* building specs, rendering, encoding, writing (wall) */
-    double render_ms;         /* summed over threads: layout + draw + readback */
-    double encode_ms;         /* summed over threads: PNG encoding */
-    double html_ms;           /* results.json, drift, report.html */
+    double numerics_ms; /* stv_study_run and the thesis check */
+    double figures_ms;  /* building specs, rendering, encoding, writing (wall) */
+    double render_ms;   /* summed over threads: layout + draw + readback */
+    double encode_ms;   /* summed over threads: PNG encoding */
+    double html_ms;     /* results.json, drift, report.html */
     double total_ms;
     int figures;
-    int drift_beyond;         /* numbers beyond the drift tolerance */
+    int drift_beyond; /* numbers beyond the drift tolerance */
 } stv_report_stats;
 
 /* Runs everything and commits the folder. Returns 0; STV_ERR_INPUT for bad

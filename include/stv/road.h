@@ -1,4 +1,5 @@
-/* road.h: ride on a random road: ISO 8608 spectra, road FRFs, response spectra, RMS, ISO 2631-1 Wk. */
+/* road.h: ride on a random road: ISO 8608 spectra, road FRFs, response spectra, RMS, ISO 2631-1 Wk.
+ */
 #ifndef STV_ROAD_H
 #define STV_ROAD_H
 
@@ -15,8 +16,8 @@
  * A = 16e-6 m³, ×4 per class, H = 262144e-6 m³.
  * Driving at speed V (m/s): temporal frequency f = n V, G(f) = Gd(f/V) / V
  * (one-sided, m²/Hz). */
-#define STV_ISO8608_N0 0.1
-#define STV_ROAD_CLASSES 8   /* 'A' .. 'H' */
+#define STV_ISO8608_N0   0.1
+#define STV_ROAD_CLASSES 8 /* 'A' .. 'H' */
 
 /* Gd(n0) of a class letter (upper or lower case). STV_ERR_INPUT for others. */
 int stv_iso8608_gd0(char road_class, double *gd0, stv_error *err);
@@ -53,11 +54,11 @@ enum {
 
 /* Everything an FRF evaluation needs, set up once (no allocation). */
 typedef struct stv_road_system {
-    stv_model model;         /* 2-DOF, or 3-DOF with an absorber */
+    stv_model model; /* 2-DOF, or 3-DOF with an absorber */
     stv_vehicle vehicle;
-    double wheelbase;        /* L, m: the road delay is L/V */
-    double rider_position;   /* d, m forward of the CG (negative = behind) */
-    double speed;            /* V, m/s */
+    double wheelbase;      /* L, m: the road delay is L/V */
+    double rider_position; /* d, m forward of the CG (negative = behind) */
+    double speed;          /* V, m/s */
 } stv_road_system;
 
 /* absorber may be NULL (none). wheelbase <= 0 means a + b. speed must be > 0. */
@@ -77,30 +78,30 @@ int stv_road_frf(const stv_road_system *sys, double omega, double complex H[STV_
 #define STV_ROAD_DEFAULT_POINTS 2001
 
 typedef struct stv_road_case {
-    char road_class;         /* 'A'..'H' */
-    double speed;            /* m/s */
-    double wheelbase;        /* m; <= 0 means a + b */
-    double rider_position;   /* m forward of the CG */
-    double f_min, f_max;     /* Hz, integration band, 0 < f_min < f_max */
-    size_t points;           /* grid points (made odd); 0 = STV_ROAD_DEFAULT_POINTS */
+    char road_class;       /* 'A'..'H' */
+    double speed;          /* m/s */
+    double wheelbase;      /* m; <= 0 means a + b */
+    double rider_position; /* m forward of the CG */
+    double f_min, f_max;   /* Hz, integration band, 0 < f_min < f_max */
+    size_t points;         /* grid points (made odd); 0 = STV_ROAD_DEFAULT_POINTS */
 } stv_road_case;
 
 /* Spectra on the grid, ready to plot. Arrays are owned by the struct. */
 typedef struct stv_road_response {
     size_t points;
-    double *f;                      /* Hz, log-spaced over [f_min, f_max] */
-    double *road_psd;               /* G(f) at the front wheel, m²/Hz */
-    double *amp[STV_ROAD_NOUT];     /* |H| per unit road amplitude */
-    double *psd[STV_ROAD_NOUT];     /* |H|² G: m²/Hz, rad²/Hz, (m/s²)²/Hz, m²/Hz, m²/Hz */
-    double *wk;                     /* |Wk(f)| */
-    double *psd_wk;                 /* |Wk H_acc|² G, (m/s²)²/Hz */
-    double rms[STV_ROAD_NOUT];      /* m, rad, m/s², m, m */
-    double rms_wk;                  /* ISO 2631-1 weighted RMS acceleration a_w, m/s² */
+    double *f;                  /* Hz, log-spaced over [f_min, f_max] */
+    double *road_psd;           /* G(f) at the front wheel, m²/Hz */
+    double *amp[STV_ROAD_NOUT]; /* |H| per unit road amplitude */
+    double *psd[STV_ROAD_NOUT]; /* |H|² G: m²/Hz, rad²/Hz, (m/s²)²/Hz, m²/Hz, m²/Hz */
+    double *wk;                 /* |Wk(f)| */
+    double *psd_wk;             /* |Wk H_acc|² G, (m/s²)²/Hz */
+    double rms[STV_ROAD_NOUT];  /* m, rad, m/s², m, m */
+    double rms_wk;              /* ISO 2631-1 weighted RMS acceleration a_w, m/s² */
 } stv_road_response;
 
 int stv_road_response_compute(const stv_vehicle *v, const stv_absorber *absorber,
                               const stv_road_case *rc, stv_road_response *out, stv_error *err);
-void stv_road_response_free(stv_road_response *r);   /* NULL or zeroed: no-op */
+void stv_road_response_free(stv_road_response *r); /* NULL or zeroed: no-op */
 
 /* RMS only (no arrays kept): rms[STV_ROAD_NOUT] and the Wk-weighted rms_wk
  * (either may be NULL). Allocates nothing. */
@@ -112,9 +113,9 @@ int stv_road_rms(const stv_vehicle *v, const stv_absorber *absorber, const stv_r
  * sqrt(Gd0 / Gd0_A) = 2^k; computed once for class A. Arrays owned. */
 typedef struct stv_road_sweep {
     size_t nspeeds;
-    double *speed;                                      /* m/s, as given */
-    double *rms[STV_ROAD_CLASSES][STV_ROAD_NOUT];       /* [class][output][speed] */
-    double *rms_wk[STV_ROAD_CLASSES];                   /* [class][speed], m/s² */
+    double *speed;                                /* m/s, as given */
+    double *rms[STV_ROAD_CLASSES][STV_ROAD_NOUT]; /* [class][output][speed] */
+    double *rms_wk[STV_ROAD_CLASSES];             /* [class][speed], m/s² */
 } stv_road_sweep;
 
 /* rc->road_class and rc->speed are ignored. */
@@ -129,13 +130,12 @@ void stv_road_sweep_free(stv_road_sweep *s);
  * evaluation of every parameter set. */
 typedef struct stv_road_grid {
     size_t points;
-    double *f;        /* Hz */
-    double *weight;   /* Simpson weight × f × Δ ln f, so Σ weight g = ∫ g df */
-    double *wk2;      /* |Wk(f)|² */
+    double *f;      /* Hz */
+    double *weight; /* Simpson weight × f × Δ ln f, so Σ weight g = ∫ g df */
+    double *wk2;    /* |Wk(f)|² */
 } stv_road_grid;
 
-int stv_road_grid_init(stv_road_grid *g, double f_min, double f_max, size_t points,
-                       stv_error *err);
+int stv_road_grid_init(stv_road_grid *g, double f_min, double f_max, size_t points, stv_error *err);
 void stv_road_grid_free(stv_road_grid *g);
 
 /* Mean-square responses of sys on a road of class gd0 over grid g:

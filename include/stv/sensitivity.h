@@ -11,13 +11,20 @@
 
 /* The physical parameters x_i of STUDY.md §2 (sensitivity). */
 typedef enum stv_param {
-    STV_P_MASS, STV_P_INERTIA, STV_P_A, STV_P_B, STV_P_KF, STV_P_KR, STV_P_CF, STV_P_CR,
+    STV_P_MASS,
+    STV_P_INERTIA,
+    STV_P_A,
+    STV_P_B,
+    STV_P_KF,
+    STV_P_KR,
+    STV_P_CF,
+    STV_P_CR,
     STV_NPARAMS
 } stv_param;
 
-const char *stv_param_key(stv_param p);     /* study-file key, e.g. "front_stiffness" */
-const char *stv_param_symbol(stv_param p);  /* e.g. "k_F" (figure markup) */
-const char *stv_param_unit(stv_param p);    /* e.g. "N/m" */
+const char *stv_param_key(stv_param p);    /* study-file key, e.g. "front_stiffness" */
+const char *stv_param_symbol(stv_param p); /* e.g. "k_F" (figure markup) */
+const char *stv_param_unit(stv_param p);   /* e.g. "N/m" */
 double stv_param_get(const stv_vehicle *v, stv_param p);
 void stv_param_set(stv_vehicle *v, stv_param p, double value);
 
@@ -34,23 +41,23 @@ double complex stv_pole_derivative(const stv_model *m, const stv_model *dm, doub
 enum { STV_RESULT_WN, STV_RESULT_ZETA, STV_RESULT_PEAK };
 
 typedef struct stv_sens_result {
-    char name[48];                  /* e.g. "ω_n mode 1" (figure markup) */
-    char key[32];                   /* e.g. "wn1": JSON/CSV key */
+    char name[48]; /* e.g. "ω_n mode 1" (figure markup) */
+    char key[32];  /* e.g. "wn1": JSON/CSV key */
     char unit[16];
-    int kind;                       /* STV_RESULT_WN, _ZETA or _PEAK */
-    int index;                      /* mode number (0-based) or coordinate */
-    double value;                   /* R at nominal */
-    double theta[STV_NPARAMS];      /* ∂R/∂x_i, analytic */
-    double theta_fd[STV_NPARAMS];   /* central differences */
-    double S[STV_NPARAMS];          /* (x_i / R) θ_i */
-    double u;                       /* ±sqrt(Σ (θ_i u_i)²) */
+    int kind;                     /* STV_RESULT_WN, _ZETA or _PEAK */
+    int index;                    /* mode number (0-based) or coordinate */
+    double value;                 /* R at nominal */
+    double theta[STV_NPARAMS];    /* ∂R/∂x_i, analytic */
+    double theta_fd[STV_NPARAMS]; /* central differences */
+    double S[STV_NPARAMS];        /* (x_i / R) θ_i */
+    double u;                     /* ±sqrt(Σ (θ_i u_i)²) */
 } stv_sens_result;
 
 typedef struct stv_sensitivity {
     int nresults;
     stv_sens_result r[STV_MAX_RESULTS];
-    double x[STV_NPARAMS];          /* nominal parameter values */
-    double ux[STV_NPARAMS];         /* their uncertainties */
+    double x[STV_NPARAMS];  /* nominal parameter values */
+    double ux[STV_NPARAMS]; /* their uncertainties */
 } stv_sensitivity;
 
 /* Results R: ωn and ζ of each mode (over-damped modes are skipped), and the

@@ -26,29 +26,29 @@ typedef enum stv_sweep_kind {
 } stv_sweep_kind;
 
 typedef struct stv_sweep_level {
-    double factor;       /* × nominal; for the absorber mass sweep, μ itself */
-    double value;        /* the swept parameter, SI (kg, N/m, N s/m) */
+    double factor; /* × nominal; for the absorber mass sweep, μ itself */
+    double value;  /* the swept parameter, SI (kg, N/m, N s/m) */
     stv_model model;
     stv_modal modal;
-    stv_frf frf;         /* on a grid carrying this level's own poles */
+    stv_frf frf; /* on a grid carrying this level's own poles */
 } stv_sweep_level;
 
 typedef struct stv_sweep {
     stv_sweep_kind kind;
-    const char *key;     /* "mass", "front_stiffness", ... (file names, JSON) */
-    const char *symbol;  /* "m", "k_F", "k_A", "μ" (figure markup) */
-    const char *unit;    /* "kg", "N/m", "N s/m", "" */
+    const char *key;    /* "mass", "front_stiffness", ... (file names, JSON) */
+    const char *symbol; /* "m", "k_F", "k_A", "μ" (figure markup) */
+    const char *unit;   /* "kg", "N/m", "N s/m", "" */
     int nlevels;
     stv_sweep_level *level;
 } stv_sweep;
 
 typedef struct stv_timeseries {
-    int n;                        /* coordinates */
+    int n; /* coordinates */
     size_t samples;
-    double *t;                    /* s */
-    double *x[STV_MAX_DOF];       /* m, rad, m */
-    stv_time_method method;       /* which solution produced it */
-    double ode_deviation;         /* max |analytic − ODE| / peak, NaN if not compared */
+    double *t;              /* s */
+    double *x[STV_MAX_DOF]; /* m, rad, m */
+    stv_time_method method; /* which solution produced it */
+    double ode_deviation;   /* max |analytic − ODE| / peak, NaN if not compared */
 } stv_timeseries;
 
 /* One parameter swept 0.5–1.5 × nominal with every sensitivity result
@@ -56,63 +56,63 @@ typedef struct stv_timeseries {
 typedef struct stv_param_sweep {
     stv_param param;
     int points;
-    double *x;                              /* parameter values */
-    double *R[STV_MAX_RESULTS];             /* results at each x, same order as sens.r */
+    double *x;                  /* parameter values */
+    double *R[STV_MAX_RESULTS]; /* results at each x, same order as sens.r */
 } stv_param_sweep;
 
 /* Ride on an ISO 8608 road and the damped absorber (beyond the thesis). */
 #define STV_RIDE_SPEEDS 40
 typedef struct stv_ride {
-    int ok;                                /* 0: not analysed, see note */
-    char note[160];                        /* why not (unstable, undamped, ...) */
-    stv_road_case road;                    /* configured class, first speed, band */
-    stv_road_response response;            /* the vehicle alone */
-    stv_road_response response_tmd;        /* with the Den Hartog tuned mass damper */
-    double speeds[STV_RIDE_SPEEDS];        /* 1..40 m/s */
-    stv_road_sweep sweep;                  /* RMS and a_w against speed, classes A..H */
-    stv_absorber_comparison absorber_cmp;  /* force input: none, undamped (thesis), tuned */
+    int ok;                               /* 0: not analysed, see note */
+    char note[160];                       /* why not (unstable, undamped, ...) */
+    stv_road_case road;                   /* configured class, first speed, band */
+    stv_road_response response;           /* the vehicle alone */
+    stv_road_response response_tmd;       /* with the Den Hartog tuned mass damper */
+    double speeds[STV_RIDE_SPEEDS];       /* 1..40 m/s */
+    stv_road_sweep sweep;                 /* RMS and a_w against speed, classes A..H */
+    stv_absorber_comparison absorber_cmp; /* force input: none, undamped (thesis), tuned */
 } stv_ride;
 
 /* A reference vehicle (a study file compiled in, e.g. a present-day motorcycle)
  * summarised beside the study's own vehicle. */
 #define STV_MAX_REFERENCES 4
 typedef struct stv_reference {
-    char file[64];                         /* e.g. "yamaha-mt07.ini" */
+    char file[64]; /* e.g. "yamaha-mt07.ini" */
     stv_config cfg;
     stv_modal modal;
-    double rms_wk;                         /* a_w on the study's road class and first speed */
+    double rms_wk; /* a_w on the study's road class and first speed */
     double rms[STV_ROAD_NOUT];
 } stv_reference;
 
 /* The suspension optimization of the study file's [optimize] (opt-in:
  * in_report, or `stv report --optimize`), on the vehicle alone. */
 typedef struct stv_opt_study {
-    int run;                               /* 1: result, scans and after are filled */
-    char note[600];                        /* why not run (off, ride not analysed, refused) */
+    int run;        /* 1: result, scans and after are filled */
+    char note[600]; /* why not run (off, ride not analysed, refused) */
     stv_opt_problem problem;
     stv_opt_result result;
-    int nscans;                            /* one per freed parameter, in kF, kR, cF, cR order */
-    stv_opt_scan scan[STV_OPT_NPARAM];     /* objective along each through the optimum */
-    stv_road_response after;               /* the optimum on ride.road (before: ride.response) */
+    int nscans;                        /* one per freed parameter, in kF, kR, cF, cR order */
+    stv_opt_scan scan[STV_OPT_NPARAM]; /* objective along each through the optimum */
+    stv_road_response after;           /* the optimum on ride.road (before: ride.response) */
 } stv_opt_study;
 
 typedef struct stv_study {
-    stv_config cfg;               /* as read */
-    double omega;                 /* excitation frequency, resolved, rad/s */
-    int omega_fallback;           /* 1 if `auto` could not use the first undamped ωn */
-    double wmax;                  /* frequency axis max, resolved, rad/s */
-    stv_absorber absorber;        /* resolved (kA tuned when auto) */
+    stv_config cfg;        /* as read */
+    double omega;          /* excitation frequency, resolved, rad/s */
+    int omega_fallback;    /* 1 if `auto` could not use the first undamped ωn */
+    double wmax;           /* frequency axis max, resolved, rad/s */
+    stv_absorber absorber; /* resolved (kA tuned when auto) */
     stv_model model, model_abs;
     stv_modal modal, modal_abs;
     stv_frf frf, frf_abs;
     stv_timeseries time, time_abs;
     stv_sweep sweep[STV_NSWEEPS];
     stv_sensitivity sens;
-    stv_param_sweep psweep[2];    /* [0] kF (fig. 40), [1] m (fig. 41) */
-    stv_ride ride;                /* ISO 8608 road input, ISO 2631-1 comfort */
+    stv_param_sweep psweep[2]; /* [0] kF (fig. 40), [1] m (fig. 41) */
+    stv_ride ride;             /* ISO 8608 road input, ISO 2631-1 comfort */
     int nreferences;
     stv_reference reference[STV_MAX_REFERENCES]; /* other vehicles, for comparison */
-    stv_opt_study opt;            /* [optimize] in_report: the optimization (last stage) */
+    stv_opt_study opt; /* [optimize] in_report: the optimization (last stage) */
 } stv_study;
 
 /* ISO 2631-1:1997 Annex C likely comfort reaction to a_w (m/s²): "not

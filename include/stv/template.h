@@ -32,8 +32,8 @@
 typedef struct stv_tval stv_tval;
 
 typedef enum stv_tval_kind {
-    STV_TVAL_STR = 1,   /* text, rendered as is (escaped unless raw) */
-    STV_TVAL_NUM,       /* a number already formatted to text */
+    STV_TVAL_STR = 1, /* text, rendered as is (escaped unless raw) */
+    STV_TVAL_NUM,     /* a number already formatted to text */
     STV_TVAL_BOOL,
     STV_TVAL_LIST,
     STV_TVAL_OBJECT,
@@ -78,8 +78,7 @@ stv_tval *stv_tval_list_push_object(stv_tval *list);
  * cells is row-major nrows x ncols; fmt is a printf format for one double,
  * or NULL for the shortest round-trip text. Returns the table object or NULL. */
 stv_tval *stv_tval_set_table(stv_tval *obj, const char *key, size_t nrows, size_t ncols,
-                             const char *const *columns, const double *cells,
-                             const char *fmt);
+                             const char *const *columns, const double *cells, const char *fmt);
 
 /* Reading (the renderer uses these; so can tests). */
 stv_tval_kind stv_tval_kind_of(const stv_tval *v);
@@ -87,8 +86,8 @@ stv_tval_kind stv_tval_kind_of(const stv_tval *v);
 const char *stv_tval_text(const stv_tval *v);
 /* Items of a list or members of an object (0 for others). */
 size_t stv_tval_count(const stv_tval *v);
-const stv_tval *stv_tval_at(const stv_tval *v, size_t i);   /* NULL if out of range */
-const char *stv_tval_key_at(const stv_tval *v, size_t i);   /* objects only, else NULL */
+const stv_tval *stv_tval_at(const stv_tval *v, size_t i); /* NULL if out of range */
+const char *stv_tval_key_at(const stv_tval *v, size_t i); /* objects only, else NULL */
 /* Member of an object by name of n bytes (no NUL needed); NULL if absent. */
 const stv_tval *stv_tval_get(const stv_tval *obj, const char *name, size_t n);
 /* Booleans: value of a BOOL; other kinds answer 0. */
@@ -122,11 +121,11 @@ int stv_tval_bool(const stv_tval *v);
  * line, "NAME:LINE: ..." (or "line LINE: ..." without .name). */
 
 typedef struct stv_template_opts {
-    const char *name;     /* template file name for messages; NULL: none */
-    int max_depth;        /* section nesting limit; 0: 64 */
-    size_t max_output;    /* bytes one render may append; 0: 256 MiB */
-    size_t max_steps;     /* tags and texts one render may visit; 0: 64 M */
-    int strict;           /* a missing variable or a list/object variable is an error */
+    const char *name;  /* template file name for messages; NULL: none */
+    int max_depth;     /* section nesting limit; 0: 64 */
+    size_t max_output; /* bytes one render may append; 0: 256 MiB */
+    size_t max_steps;  /* tags and texts one render may visit; 0: 64 M */
+    int strict;        /* a missing variable or a list/object variable is an error */
 } stv_template_opts;
 
 /* Renders tmpl (len bytes, need not be NUL-terminated, may hold NULs in

@@ -7,12 +7,12 @@
 #define STV_MAX_CHECKS 24
 
 typedef struct stv_check_item {
-    char quantity[48];    /* e.g. "K[1][2]", "pole 1", "shape ratio mode 1" */
+    char quantity[48]; /* e.g. "K[1][2]", "pole 1", "shape ratio mode 1" */
     char unit[16];
-    char printed[48];     /* as the thesis prints it */
-    char computed[48];    /* ours, formatted alike with more digits */
-    double deviation;     /* see `measure` */
-    const char *measure;  /* "relative", "|Δs|/|s|", "Δ atan(r), rad" */
+    char printed[48];    /* as the thesis prints it */
+    char computed[48];   /* ours, formatted alike with more digits */
+    double deviation;    /* see `measure` */
+    const char *measure; /* "relative", "|Δs|/|s|", "Δ atan(r), rad" */
     double tolerance;
     int pass;
 } stv_check_item;

@@ -9,13 +9,13 @@
 #include "stv/model.h"
 
 typedef enum stv_time_method {
-    STV_TIME_ANALYTIC = 0,   /* particular + homogeneous, V a = (x0 − p, v0 − ω q) */
-    STV_TIME_ODE = 1,        /* GSL odeiv2, Runge-Kutta-Prince-Dormand 8(9) */
+    STV_TIME_ANALYTIC = 0, /* particular + homogeneous, V a = (x0 − p, v0 − ω q) */
+    STV_TIME_ODE = 1,      /* GSL odeiv2, Runge-Kutta-Prince-Dormand 8(9) */
 } stv_time_method;
 
 /* Initial state and forcing: M x'' + C x' + K x = f sin ωt, x(0) = x0, ẋ(0) = v0. */
 typedef struct stv_time_case {
-    double omega;                 /* rad/s */
+    double omega; /* rad/s */
     double x0[STV_MAX_DOF];
     double v0[STV_MAX_DOF];
 } stv_time_case;

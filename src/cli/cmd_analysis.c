@@ -28,15 +28,18 @@ static int run_study(const stv_cli_opts *o, stv_study *s)
 
 static void print_number(double x, const char *fmt)
 {
-    if (isnan(x)) printf("%10s", "-");
-    else if (isinf(x)) printf("%10s", "inf");
-    else printf(fmt, x);
+    if (isnan(x))
+        printf("%10s", "-");
+    else if (isinf(x))
+        printf("%10s", "inf");
+    else
+        printf(fmt, x);
 }
 
 static void print_modal(const stv_modal *md)
 {
-    printf("  %-25s %9s %10s %10s %10s %10s %12s\n", "pole (rad/s)", "damping", "wn rad/s",
-           "wn Hz", "wd rad/s", "tau s", "r_y/r_th m/rad");
+    printf("  %-25s %9s %10s %10s %10s %10s %12s\n", "pole (rad/s)", "damping", "wn rad/s", "wn Hz",
+           "wd rad/s", "tau s", "r_y/r_th m/rad");
     for (int k = 0; k < md->npoles; k++) {
         const stv_pole *p = &md->pole[k];
         char pole[40];
@@ -48,15 +51,19 @@ static void print_modal(const stv_modal *md)
         print_number(p->wn / (2 * M_PI), " %10.5f");
         print_number(p->wd, " %10.5f");
         print_number(p->tau, " %10.4f");
-        if (isinf(creal(p->shape))) printf(" %12s\n", "inf");
+        if (isinf(creal(p->shape)))
+            printf(" %12s\n", "inf");
         else if (fabs(cimag(p->shape)) > 1e-6 * fabs(creal(p->shape)))
             printf(" %+.4f%+.4fi\n", creal(p->shape), cimag(p->shape));
-        else printf(" %12.4f\n", creal(p->shape));
+        else
+            printf(" %12.4f\n", creal(p->shape));
     }
     printf("  undamped natural frequencies (K r = w^2 M r):");
     for (int i = 0; i < md->n; i++) {
-        if (isnan(md->undamped_wn[i])) printf("  imaginary (w^2 < 0)");
-        else printf("  %.5f rad/s (%.5f Hz)", md->undamped_wn[i], md->undamped_wn[i] / (2 * M_PI));
+        if (isnan(md->undamped_wn[i]))
+            printf("  imaginary (w^2 < 0)");
+        else
+            printf("  %.5f rad/s (%.5f Hz)", md->undamped_wn[i], md->undamped_wn[i] / (2 * M_PI));
     }
     printf("\n");
     static const struct {
@@ -83,9 +90,12 @@ int stv_cmd_modes(int argc, char **argv)
     printf("vehicle (bounce y, pitch theta; ISO 8855, pitch positive nose-down):\n");
     print_modal(&s.modal);
     printf("\nwith absorber (mu = %.3g, kA = %.6g N/m, cA = %.6g N s/m, e = %.6g m):\n",
-           s.cfg.absorber.mass_ratio, s.absorber.stiffness, s.absorber.damping, s.absorber.position);
-    if (s.model_abs.n == 3) print_modal(&s.modal_abs);
-    else printf("  (mass ratio 0: no absorber)\n");
+           s.cfg.absorber.mass_ratio, s.absorber.stiffness, s.absorber.damping,
+           s.absorber.position);
+    if (s.model_abs.n == 3)
+        print_modal(&s.modal_abs);
+    else
+        printf("  (mass ratio 0: no absorber)\n");
     stv_study_free(&s);
     return 0;
 }
@@ -141,7 +151,8 @@ int stv_cmd_results(int argc, char **argv)
     if (!rc) rc = stv_mkdir_p(dir, &err);
     if (!rc) rc = stv_write_file(tmp, json.data, json.len, &err);
     if (!rc && rename(tmp, path) != 0) {
-        rc = stv_error_set(&err, STV_ERR_IO, "%s: cannot rename into place: %s", path, strerror(errno));
+        rc = stv_error_set(&err, STV_ERR_IO, "%s: cannot rename into place: %s", path,
+                           strerror(errno));
         remove(tmp);
     }
     stv_buf_free(&json);

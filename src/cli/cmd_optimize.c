@@ -23,7 +23,8 @@ int stv_cmd_optimize(int argc, char **argv)
     }
     printf("Suspension optimization for %s\n", cfg.vehicle.name);
     printf("  road class %c (ISO 8608, geometric-mean Gd(n0)), speeds:", p.road_class);
-    for (int i = 0; i < p.nspeeds; i++) printf(" %.3g m/s (weight %.3g)", p.speeds[i], p.weights[i]);
+    for (int i = 0; i < p.nspeeds; i++)
+        printf(" %.3g m/s (weight %.3g)", p.speeds[i], p.weights[i]);
     printf("\n  objective: weighted ISO 2631-1 Wk RMS acceleration at %.3g m from the CG\n",
            p.rider_position);
     printf("  constraint: RMS suspension stroke <= %.4g m front and rear\n\n", p.stroke_limit);
@@ -38,7 +39,8 @@ int stv_cmd_optimize(int argc, char **argv)
     printf("  %-28s %12.5g %12.5g  (%.1f %% %s)\n", "objective J [m/s^2]", r.before.objective,
            r.after.objective, fabs(r.improvement_pct), r.improvement_pct >= 0 ? "better" : "worse");
     for (int i = 0; i < p.nspeeds; i++)
-        printf("  a_w at %6.3g m/s [m/s^2]      %12.5g %12.5g\n", p.speeds[i], r.before.aw[i], r.after.aw[i]);
+        printf("  a_w at %6.3g m/s [m/s^2]      %12.5g %12.5g\n", p.speeds[i], r.before.aw[i],
+               r.after.aw[i]);
     static const char *side[2] = {"front", "rear"};
     for (int k = 0; k < 2; k++)
         printf("  RMS %-5s stroke [m]         %12.5g %12.5g  (margin %.3g m)\n", side[k],
@@ -46,7 +48,8 @@ int stv_cmd_optimize(int argc, char **argv)
     printf("\n  %d starts, %d reached the same optimum (within 1e-4 of J), best from start %d;"
            " %ld evaluations\n",
            r.starts, r.same_optimum, r.best_start + 1, r.evaluations);
-    int feasible = r.after.margin[0] >= -1e-9 * p.stroke_limit && r.after.margin[1] >= -1e-9 * p.stroke_limit;
+    int feasible =
+        r.after.margin[0] >= -1e-9 * p.stroke_limit && r.after.margin[1] >= -1e-9 * p.stroke_limit;
     if (!feasible) {
         printf("  no point within the bounds meets the stroke limit\n");
         return 1;

@@ -14,14 +14,14 @@ int stv_cmd_optimize(int argc, char **argv);
 
 /* Options every command shares. */
 typedef struct stv_cli_opts {
-    const char *config;    /* -c */
-    const char *outdir;    /* -o */
-    int jobs;              /* -j, 0 = number of cores */
-    int width, height;     /* --size, 0 = from the config */
-    int embed;             /* --embed */
-    int quiet;             /* -q */
-    const char *baseline;  /* --baseline */
-    int optimize;          /* --optimize: [optimize] in_report = true */
+    const char *config;   /* -c */
+    const char *outdir;   /* -o */
+    int jobs;             /* -j, 0 = number of cores */
+    int width, height;    /* --size, 0 = from the config */
+    int embed;            /* --embed */
+    int quiet;            /* -q */
+    const char *baseline; /* --baseline */
+    int optimize;         /* --optimize: [optimize] in_report = true */
 } stv_cli_opts;
 
 /* Parses the options `allowed` names (a string of letters: c o j s e q b p).

@@ -9,26 +9,27 @@
 
 static void usage(FILE *f)
 {
-    fputs("usage: stv <command> [options]\n"
-          "\n"
-          "Single-track vehicle study: the bounce/pitch model of Berner (2013), its modes,\n"
-          "frequency and time responses, perturbations, absorber and sensitivities.\n"
-          "\n"
-          "commands:\n"
-          "  report   [-c FILE] [-o DIR] [-j N] [--size WxH] [--embed] [-q] [--baseline JSON]\n"
-          "           [--optimize]\n"
-          "           run the whole study: figures, data, results.json, report.html (DIR: out);\n"
-          "           --optimize adds the suspension optimization (as [optimize] in_report)\n"
-          "  modes    [-c FILE]            damp-style table of poles on stdout\n"
-          "  check    [-c FILE]            the thesis's printed values vs computed; exit 1 on drift\n"
-          "  results  [-c FILE] [-o DIR]   write DIR/results.json (DIR: out)\n"
-          "  optimize [-c FILE]            optimize the suspension for the road in [road]\n"
-          "  init                          print the commented study template\n"
-          "\n"
-          "Without -c the thesis case is used (built in).\n"
-          "Exit codes: 0 ok, 1 analysis or check failure, 2 bad usage or bad input.\n"
-          "  --help, --version\n",
-          f);
+    fputs(
+        "usage: stv <command> [options]\n"
+        "\n"
+        "Single-track vehicle study: the bounce/pitch model of Berner (2013), its modes,\n"
+        "frequency and time responses, perturbations, absorber and sensitivities.\n"
+        "\n"
+        "commands:\n"
+        "  report   [-c FILE] [-o DIR] [-j N] [--size WxH] [--embed] [-q] [--baseline JSON]\n"
+        "           [--optimize]\n"
+        "           run the whole study: figures, data, results.json, report.html (DIR: out);\n"
+        "           --optimize adds the suspension optimization (as [optimize] in_report)\n"
+        "  modes    [-c FILE]            damp-style table of poles on stdout\n"
+        "  check    [-c FILE]            the thesis's printed values vs computed; exit 1 on drift\n"
+        "  results  [-c FILE] [-o DIR]   write DIR/results.json (DIR: out)\n"
+        "  optimize [-c FILE]            optimize the suspension for the road in [road]\n"
+        "  init                          print the commented study template\n"
+        "\n"
+        "Without -c the thesis case is used (built in).\n"
+        "Exit codes: 0 ok, 1 analysis or check failure, 2 bad usage or bad input.\n"
+        "  --help, --version\n",
+        f);
 }
 
 int main(int argc, char **argv)
@@ -50,8 +51,8 @@ int main(int argc, char **argv)
         const char *name;
         int (*run)(int, char **);
     } commands[] = {
-        {"report", stv_cmd_report}, {"modes", stv_cmd_modes},       {"check", stv_cmd_check},
-        {"results", stv_cmd_results}, {"init", stv_cmd_init},       {"optimize", stv_cmd_optimize},
+        {"report", stv_cmd_report},   {"modes", stv_cmd_modes}, {"check", stv_cmd_check},
+        {"results", stv_cmd_results}, {"init", stv_cmd_init},   {"optimize", stv_cmd_optimize},
     };
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         if (!strcmp(cmd, commands[i].name)) return commands[i].run(argc - 1, argv + 1);

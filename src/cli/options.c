@@ -25,14 +25,22 @@ int stv_cli_parse(int argc, char **argv, const char *allowed, stv_cli_opts *o)
             opt = 'j';
             val = a + 2;
             attached = 1;
-        } else if (!strcmp(a, "-c") || !strcmp(a, "--config")) opt = 'c';
-        else if (!strcmp(a, "-o") || !strcmp(a, "--output")) opt = 'o';
-        else if (!strcmp(a, "-j") || !strcmp(a, "--jobs")) opt = 'j';
-        else if (!strcmp(a, "--size")) opt = 's';
-        else if (!strcmp(a, "--embed")) opt = 'e';
-        else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) opt = 'q';
-        else if (!strcmp(a, "--baseline")) opt = 'b';
-        else if (!strcmp(a, "--optimize")) opt = 'p';
+        } else if (!strcmp(a, "-c") || !strcmp(a, "--config"))
+            opt = 'c';
+        else if (!strcmp(a, "-o") || !strcmp(a, "--output"))
+            opt = 'o';
+        else if (!strcmp(a, "-j") || !strcmp(a, "--jobs"))
+            opt = 'j';
+        else if (!strcmp(a, "--size"))
+            opt = 's';
+        else if (!strcmp(a, "--embed"))
+            opt = 'e';
+        else if (!strcmp(a, "-q") || !strcmp(a, "--quiet"))
+            opt = 'q';
+        else if (!strcmp(a, "--baseline"))
+            opt = 'b';
+        else if (!strcmp(a, "--optimize"))
+            opt = 'p';
         if (!opt || !strchr(allowed, opt)) {
             fprintf(stderr, "stv %s: unknown option '%s' (try stv --help)\n", argv[0], a);
             return 2;
@@ -45,12 +53,24 @@ int stv_cli_parse(int argc, char **argv, const char *allowed, stv_cli_opts *o)
             i++;
         }
         switch (opt) {
-        case 'c': o->config = val; break;
-        case 'o': o->outdir = val; break;
-        case 'b': o->baseline = val; break;
-        case 'e': o->embed = 1; break;
-        case 'q': o->quiet = 1; break;
-        case 'p': o->optimize = 1; break;
+        case 'c':
+            o->config = val;
+            break;
+        case 'o':
+            o->outdir = val;
+            break;
+        case 'b':
+            o->baseline = val;
+            break;
+        case 'e':
+            o->embed = 1;
+            break;
+        case 'q':
+            o->quiet = 1;
+            break;
+        case 'p':
+            o->optimize = 1;
+            break;
         case 'j':
             if (parse_int(val, 1, 256, &o->jobs)) {
                 fprintf(stderr, "stv %s: -j: expected 1..256, got '%s'\n", argv[0], val);
@@ -63,7 +83,8 @@ int stv_cli_parse(int argc, char **argv, const char *allowed, stv_cli_opts *o)
             if (!x || x - val >= (long)sizeof w || strlen(x + 1) >= sizeof h) goto bad_size;
             memcpy(w, val, (size_t)(x - val));
             strcpy(h, x + 1);
-            if (parse_int(w, 200, 8000, &o->width) || parse_int(h, 200, 8000, &o->height)) goto bad_size;
+            if (parse_int(w, 200, 8000, &o->width) || parse_int(h, 200, 8000, &o->height))
+                goto bad_size;
             break;
         bad_size:
             fprintf(stderr, "stv %s: --size: expected WxH with 200..8000 px each, got '%s'\n",

@@ -1,4 +1,5 @@
-/* absorber.c: tuned mass damper: Den Hartog's optimum, amplitude curves, min-max search, tuning on the vehicle. */
+/* absorber.c: tuned mass damper: Den Hartog's optimum, amplitude curves, min-max search, tuning on
+ * the vehicle. */
 #include "stv/absorber.h"
 
 #include <complex.h>
@@ -30,7 +31,7 @@ double stv_tmd_amplitude_ratio(double mu, double f, double zeta, double g)
     const double g2 = g * g, f2 = f * f;
     if (isinf(zeta)) return 1.0 / fabs(1.0 - (1.0 + mu) * g2);
     if (mu == 0) return 1.0 / fabs(1.0 - g2);
-    const double d = 2.0 * zeta * g;  /* cA ω / (mA ωp²) relative: Den Hartog's 2(c/c_c)g */
+    const double d = 2.0 * zeta * g; /* cA ω / (mA ωp²) relative: Den Hartog's 2(c/c_c)g */
     const double num = d * d + (g2 - f2) * (g2 - f2);
     const double a = g2 - 1.0 + mu * g2;
     const double b = mu * f2 * g2 - (g2 - 1.0) * (g2 - f2);
@@ -60,13 +61,14 @@ static double neg_amp(double x, void *p_)
 
 /* Max of fn over [x0, x1] sampled at n points, each interior local maximum
  * within 50 % of the grid's best refined by Brent to 1e-12 relative. */
-static int refined_max(amp_fn fn, void *p, double x0, double x1, size_t n,
-                       gsl_min_fminimizer *br, double *best, double *x_at)
+static int refined_max(amp_fn fn, void *p, double x0, double x1, size_t n, gsl_min_fminimizer *br,
+                       double *best, double *x_at)
 {
     double prev2 = fn(x0, p), prev = fn(x0 + (x1 - x0) / (double)(n - 1), p);
     double gridmax = fmax(prev2, prev);
     /* First pass: the grid maximum (to judge which local peaks matter). */
-    for (size_t i = 2; i < n; i++) gridmax = fmax(gridmax, fn(x0 + (x1 - x0) * (double)i / (double)(n - 1), p));
+    for (size_t i = 2; i < n; i++)
+        gridmax = fmax(gridmax, fn(x0 + (x1 - x0) * (double)i / (double)(n - 1), p));
     *best = prev2 >= prev ? prev2 : prev;
     *x_at = prev2 >= prev ? x0 : x0 + (x1 - x0) / (double)(n - 1);
     if (!isfinite(gridmax)) {
@@ -114,8 +116,8 @@ static double tmd_amp(double g, void *p_)
     return stv_tmd_amplitude_ratio(p->mu, p->f, p->zeta, g);
 }
 
-int stv_tmd_peak(double mu, double f, double zeta, double g0, double g1, double *peak,
-                 double *g_at, stv_error *err)
+int stv_tmd_peak(double mu, double f, double zeta, double g0, double g1, double *peak, double *g_at,
+                 stv_error *err)
 {
     if (!(g1 > g0) || !(g0 >= 0))
         return stv_error_set(err, STV_ERR_INPUT, "tmd peak: need 0 <= g0 < g1");
@@ -156,7 +158,8 @@ int stv_tmd_minmax_search(double mu, stv_tmd_minmax *out, stv_error *err)
     if (!(mu > 0) || !(mu <= 1))
         return stv_error_set(err, STV_ERR_INPUT, "tmd search: mass ratio %g outside (0, 1]", mu);
     struct minmax_param p = {mu, gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent)};
-    gsl_multimin_fminimizer *nm = gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, 2);
+    gsl_multimin_fminimizer *nm =
+        gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, 2);
     gsl_vector *x = gsl_vector_alloc(2), *step = gsl_vector_alloc(2);
     int st = 0;
     if (!p.br || !nm || !x || !step) {
@@ -187,7 +190,8 @@ int stv_tmd_minmax_search(double mu, stv_tmd_minmax *out, stv_error *err)
                 st = stv_error_set(err, STV_ERR_NUMERIC, "tmd search: %s", gsl_strerror(s));
                 goto done;
             }
-            if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(nm), 1e-12) == GSL_SUCCESS) break;
+            if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(nm), 1e-12) == GSL_SUCCESS)
+                break;
         }
         double v = gsl_multimin_fminimizer_minimum(nm);
         gsl_vector_memcpy(x, gsl_multimin_fminimizer_x(nm));
@@ -220,7 +224,8 @@ int stv_absorber_tune_den_hartog(const stv_vehicle *v, double mass, double posit
                                  stv_absorber_tuning *out, stv_error *err)
 {
     memset(out, 0, sizeof *out);
-    if (!(mass > 0)) return stv_error_set(err, STV_ERR_INPUT, "absorber mass %g: must be > 0", mass);
+    if (!(mass > 0))
+        return stv_error_set(err, STV_ERR_INPUT, "absorber mass %g: must be > 0", mass);
     stv_model m;
     stv_model_vehicle(&m, v, 0.0);
     double K[4] = {m.K[0][0], m.K[0][1], m.K[1][0], m.K[1][1]};
@@ -233,7 +238,8 @@ int stv_absorber_tune_den_hartog(const stv_vehicle *v, double mass, double posit
     if (!w) return stv_error_set(err, STV_ERR_NOMEM, "absorber tuning: out of memory");
     int rc = gsl_eigen_gensymmv(&Kv.matrix, &Mv.matrix, &lv.vector, &Vv.matrix, w);
     gsl_eigen_gensymmv_free(w);
-    if (rc) return stv_error_set(err, STV_ERR_NUMERIC, "absorber tuning: undamped eigenproblem failed");
+    if (rc)
+        return stv_error_set(err, STV_ERR_NUMERIC, "absorber tuning: undamped eigenproblem failed");
     if (gsl_eigen_gensymmv_sort(&lv.vector, &Vv.matrix, GSL_EIGEN_SORT_VAL_ASC))
         return stv_error_set(err, STV_ERR_NUMERIC, "absorber tuning: sort failed");
     if (!(lam[0] > 0))
@@ -257,7 +263,7 @@ int stv_absorber_tune_den_hartog(const stv_vehicle *v, double mass, double posit
     out->omega1 = sqrt(lam[0]);
     out->shape[0] = phy;
     out->shape[1] = pht;
-    out->modal_mass = 1.0 / (u * u);   /* φᵀMφ = 1 */
+    out->modal_mass = 1.0 / (u * u); /* φᵀMφ = 1 */
     out->mu = mass / out->modal_mass;
     stv_den_hartog_optimum(out->mu, &out->f, &out->zeta);
     out->absorber = (stv_absorber){
@@ -292,7 +298,8 @@ int stv_absorber_band(const stv_vehicle *v, const stv_absorber *a, double force,
 {
     memset(out, 0, sizeof *out);
     if (!(w0 >= 0) || !(w1 > w0) || !isfinite(w1))
-        return stv_error_set(err, STV_ERR_INPUT, "absorber band [%g, %g] rad/s: need 0 <= w0 < w1", w0, w1);
+        return stv_error_set(err, STV_ERR_INPUT, "absorber band [%g, %g] rad/s: need 0 <= w0 < w1",
+                             w0, w1);
     if (points < 3) points = 3;
     points |= 1u;
     stv_model m;
@@ -310,15 +317,17 @@ int stv_absorber_band(const stv_vehicle *v, const stv_absorber *a, double force,
         if (amp) amp[i] = y;
     }
     if (p.failed)
-        return stv_error_set(err, STV_ERR_NUMERIC,
-                             "absorber band: singular dynamic stiffness (undamped resonance) in the band");
+        return stv_error_set(
+            err, STV_ERR_NUMERIC,
+            "absorber band: singular dynamic stiffness (undamped resonance) in the band");
     out->rms = sqrt(sum * h / 3.0 / (w1 - w0));
     gsl_min_fminimizer *br = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
     if (!br) return stv_error_set(err, STV_ERR_NOMEM, "absorber band: out of memory");
     refined_max(bounce_amp, &p, w0, w1, points, br, &out->peak, &out->peak_omega);
     gsl_min_fminimizer_free(br);
     if (p.failed)
-        return stv_error_set(err, STV_ERR_NUMERIC, "absorber band: singular dynamic stiffness at the peak");
+        return stv_error_set(err, STV_ERR_NUMERIC,
+                             "absorber band: singular dynamic stiffness at the peak");
     return 0;
 }
 
@@ -360,8 +369,8 @@ int stv_absorber_compare(const stv_vehicle *v, double force, double mass, double
                                 out->amp_none, err)) ||
         (st = stv_absorber_band(v, &out->undamped, force, w0, w1, points, &out->undamped_stats,
                                 NULL, out->amp_undamped, err)) ||
-        (st = stv_absorber_band(v, &out->tuned.absorber, force, w0, w1, points,
-                                &out->tuned_stats, NULL, out->amp_tuned, err))) {
+        (st = stv_absorber_band(v, &out->tuned.absorber, force, w0, w1, points, &out->tuned_stats,
+                                NULL, out->amp_tuned, err))) {
         stv_absorber_comparison_free(out);
         return st;
     }

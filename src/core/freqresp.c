@@ -57,9 +57,9 @@ int stv_frf_solve_block(const stv_model *m, double omega, const double *h, const
         for (int j = 0; j < n; j++) {
             double kd = m->K[i][j] - omega * omega * m->M[i][j];
             double wc = omega * m->C[i][j];
-            B[i * nn + j] = kd;             /* [K−ω²M   ωC   ] */
+            B[i * nn + j] = kd; /* [K−ω²M   ωC   ] */
             B[i * nn + n + j] = wc;
-            B[(n + i) * nn + j] = -wc;      /* [−ωC     K−ω²M] */
+            B[(n + i) * nn + j] = -wc; /* [−ωC     K−ω²M] */
             B[(n + i) * nn + n + j] = kd;
             scale = fmax(scale, fabs(kd) + fabs(wc));
         }
@@ -168,8 +168,14 @@ static void unwrap_degrees(double *ph, size_t n)
         if (!isfinite(ph[i])) continue;
         if (isfinite(prev)) {
             double d = ph[i] + offset - prev;
-            while (d > 180) { offset -= 360; d -= 360; }
-            while (d <= -180) { offset += 360; d += 360; }
+            while (d > 180) {
+                offset -= 360;
+                d -= 360;
+            }
+            while (d <= -180) {
+                offset += 360;
+                d += 360;
+            }
         }
         ph[i] += offset;
         prev = ph[i];
@@ -191,7 +197,10 @@ static void find_peaks(const stv_model *m, stv_frf *f, int j)
         double wp, ap;
         stv_frf_refine_peak(m, j, w[i - 1], w[i], w[i + 1], &wp);
         ap = stv_frf_amplitude(m, j, wp);
-        if (!(ap >= a[i])) { wp = w[i]; ap = a[i]; }
+        if (!(ap >= a[i])) {
+            wp = w[i];
+            ap = a[i];
+        }
         f->peaks[j][f->npeaks[j]++] = (stv_peak){wp, ap};
     }
 }

@@ -50,10 +50,14 @@ static int undamped_frequencies(const stv_model *m, double *wn, stv_error *err)
     if (!w) return stv_error_set(err, STV_ERR_NOMEM, "out of memory in undamped modes");
     int rc = gsl_eigen_gensymm(&Kv.matrix, &Mv.matrix, &lv.vector, w);
     gsl_eigen_gensymm_free(w);
-    if (rc) return stv_error_set(err, STV_ERR_NUMERIC, "undamped eigenproblem failed (M not positive definite?)");
+    if (rc)
+        return stv_error_set(err, STV_ERR_NUMERIC,
+                             "undamped eigenproblem failed (M not positive definite?)");
     for (size_t i = 0; i < n; i++) /* insertion sort, n <= 3 */
         for (size_t j = i; j > 0 && lam[j] < lam[j - 1]; j--) {
-            double t = lam[j]; lam[j] = lam[j - 1]; lam[j - 1] = t;
+            double t = lam[j];
+            lam[j] = lam[j - 1];
+            lam[j - 1] = t;
         }
     for (size_t i = 0; i < n; i++) wn[i] = lam[i] >= 0 ? sqrt(lam[i]) : NAN;
     return 0;
@@ -74,7 +78,8 @@ int stv_modal_analyze(const stv_model *m, stv_modal *out, stv_error *err)
     gsl_matrix_view Mv = gsl_matrix_view_array(Mc, (size_t)n, (size_t)n);
     gsl_permutation perm = {(size_t)n, pd};
     int signum;
-    if (gsl_linalg_LU_decomp(&Mv.matrix, &perm, &signum) || gsl_linalg_LU_det(&Mv.matrix, signum) == 0)
+    if (gsl_linalg_LU_decomp(&Mv.matrix, &perm, &signum) ||
+        gsl_linalg_LU_det(&Mv.matrix, signum) == 0)
         return stv_error_set(err, STV_ERR_NUMERIC, "mass matrix is singular");
 
     double A[STV_MAX_STATE * STV_MAX_STATE] = {0};
@@ -82,7 +87,8 @@ int stv_modal_analyze(const stv_model *m, stv_modal *out, stv_error *err)
     for (int which = 0; which < 2; which++) {
         for (int j = 0; j < n; j++) {
             for (int i = 0; i < n; i++) col[i] = which ? m->C[i][j] : m->K[i][j];
-            gsl_vector_view b = gsl_vector_view_array(col, (size_t)n), x = gsl_vector_view_array(sol, (size_t)n);
+            gsl_vector_view b = gsl_vector_view_array(col, (size_t)n),
+                            x = gsl_vector_view_array(sol, (size_t)n);
             if (gsl_linalg_LU_solve(&Mv.matrix, &perm, &b.vector, &x.vector))
                 return stv_error_set(err, STV_ERR_NUMERIC, "mass matrix solve failed");
             for (int i = 0; i < n; i++) A[(n + i) * nn + (which ? n + j : j)] = -sol[i];
@@ -106,7 +112,9 @@ int stv_modal_analyze(const stv_model *m, stv_modal *out, stv_error *err)
             double complex a = eval[2 * order[j]] + I * eval[2 * order[j] + 1];
             double complex b = eval[2 * order[j - 1]] + I * eval[2 * order[j - 1] + 1];
             if (!pole_before(a, b)) break;
-            int t = order[j]; order[j] = order[j - 1]; order[j - 1] = t;
+            int t = order[j];
+            order[j] = order[j - 1];
+            order[j - 1] = t;
         }
 
     double smax = 0;
@@ -136,8 +144,10 @@ int stv_modal_analyze(const stv_model *m, stv_modal *out, stv_error *err)
         double complex ry = out->v[k][STV_DOF_BOUNCE], rt = out->v[k][STV_DOF_PITCH];
         p->shape = cabs(rt) > 1e-14 * cabs(ry) ? ry / rt : INFINITY;
         if (re > 0) out->flags |= STV_MODAL_UNSTABLE;
-        if (p->wn == 0) out->flags |= STV_MODAL_RIGID;
-        else if (im == 0) out->flags |= STV_MODAL_OVERDAMPED;
+        if (p->wn == 0)
+            out->flags |= STV_MODAL_RIGID;
+        else if (im == 0)
+            out->flags |= STV_MODAL_OVERDAMPED;
         if (re == 0 && im != 0) out->flags |= STV_MODAL_UNDAMPED;
         if (im > 0) out->mode_pole[out->nmodes++] = k;
     }

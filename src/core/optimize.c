@@ -1,4 +1,5 @@
-/* optimize.c: multistart Nelder-Mead tuning of kF, kR, cF, cR for Wk-weighted comfort under a stroke limit. */
+/* optimize.c: multistart Nelder-Mead tuning of kF, kR, cF, cR for Wk-weighted comfort under a
+ * stroke limit. */
 #include "stv/optimize.h"
 
 #include <gsl/gsl_errno.h>
@@ -8,27 +9,39 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define AL_RHO0 1000.0         /* augmented-Lagrangian penalty weight to start with */
-#define AL_FEAS_TOL 1e-8       /* relative stroke excess accepted as "holds" */
+#define AL_RHO0          1000.0 /* augmented-Lagrangian penalty weight to start with */
+#define AL_FEAS_TOL      1e-8   /* relative stroke excess accepted as "holds" */
 #define SAME_OPTIMUM_REL 1e-4
 
 double stv_opt_param_get(const stv_vehicle *v, int i)
 {
     switch (i) {
-    case 0: return v->front_stiffness;
-    case 1: return v->rear_stiffness;
-    case 2: return v->front_damping;
-    default: return v->rear_damping;
+    case 0:
+        return v->front_stiffness;
+    case 1:
+        return v->rear_stiffness;
+    case 2:
+        return v->front_damping;
+    default:
+        return v->rear_damping;
     }
 }
 
 void stv_opt_param_set(stv_vehicle *v, int i, double value)
 {
     switch (i) {
-    case 0: v->front_stiffness = value; break;
-    case 1: v->rear_stiffness = value; break;
-    case 2: v->front_damping = value; break;
-    default: v->rear_damping = value; break;
+    case 0:
+        v->front_stiffness = value;
+        break;
+    case 1:
+        v->rear_stiffness = value;
+        break;
+    case 2:
+        v->front_damping = value;
+        break;
+    default:
+        v->rear_damping = value;
+        break;
     }
 }
 
@@ -71,9 +84,11 @@ static int check_problem(const stv_opt_problem *p, stv_error *err)
     double wsum = 0;
     for (int j = 0; j < p->nspeeds; j++) {
         if (!(p->speeds[j] > 0) || !isfinite(p->speeds[j]))
-            return stv_error_set(err, STV_ERR_INPUT, "optimize: speed %g m/s must be > 0", p->speeds[j]);
+            return stv_error_set(err, STV_ERR_INPUT, "optimize: speed %g m/s must be > 0",
+                                 p->speeds[j]);
         if (!(p->weights[j] >= 0) || !isfinite(p->weights[j]))
-            return stv_error_set(err, STV_ERR_INPUT, "optimize: speed weight %g must be >= 0", p->weights[j]);
+            return stv_error_set(err, STV_ERR_INPUT, "optimize: speed weight %g must be >= 0",
+                                 p->weights[j]);
         wsum += p->weights[j];
     }
     if (!(wsum > 0)) return stv_error_set(err, STV_ERR_INPUT, "optimize: speed weights sum to 0");
@@ -90,7 +105,8 @@ static int evaluate(const stv_opt_problem *p, const stv_road_grid *g, double gd0
     for (int j = 0; j < p->nspeeds; j++) {
         stv_road_system sys;
         double ms[STV_ROAD_NOUT], ms_wk;
-        int st = stv_road_system_init(&sys, v, abs_, p->wheelbase, p->rider_position, p->speeds[j], err);
+        int st =
+            stv_road_system_init(&sys, v, abs_, p->wheelbase, p->rider_position, p->speeds[j], err);
         if (!st) st = stv_road_mean_square(&sys, g, gd0, ms, &ms_wk, err);
         if (st) return st;
         out->aw[j] = sqrt(ms_wk);
@@ -133,12 +149,12 @@ struct search {
     const stv_road_grid *g;
     double gd0;
     int nfree;
-    int idx[STV_OPT_NPARAM];      /* which parameter each z component drives */
-    double lnlo, lnhi;            /* ln bound_lo, ln bound_hi */
-    double j_nom;                 /* objective scale */
-    double lambda[2], rho;        /* multipliers (front, rear stroke) and penalty weight */
+    int idx[STV_OPT_NPARAM]; /* which parameter each z component drives */
+    double lnlo, lnhi;       /* ln bound_lo, ln bound_hi */
+    double j_nom;            /* objective scale */
+    double lambda[2], rho;   /* multipliers (front, rear stroke) and penalty weight */
     long evals;
-    int failed;                   /* an evaluation failed (singular): value = huge */
+    int failed; /* an evaluation failed (singular): value = huge */
 };
 
 /* z_k is the position between the bounds in log space (0 = lo, 1 = hi); the
@@ -214,12 +230,15 @@ static int run_start(struct search *s, gsl_multimin_fminimizer *nm, gsl_vector *
     for (int r = 0; r < 12; r++) {
         gsl_vector_set_all(step, r == 0 ? first_step : 0.02);
         int st = gsl_multimin_fminimizer_set(nm, &F, z, step);
-        if (st) return stv_error_set(err, STV_ERR_NUMERIC, "optimize: simplex setup: %s", gsl_strerror(st));
+        if (st)
+            return stv_error_set(err, STV_ERR_NUMERIC, "optimize: simplex setup: %s",
+                                 gsl_strerror(st));
         for (int it = 0; it < 3000; it++) {
             st = gsl_multimin_fminimizer_iterate(nm);
             if (st == GSL_ENOPROG) break;
             if (st) return stv_error_set(err, STV_ERR_NUMERIC, "optimize: %s", gsl_strerror(st));
-            if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(nm), 1e-9) == GSL_SUCCESS) break;
+            if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(nm), 1e-9) == GSL_SUCCESS)
+                break;
         }
         double v = gsl_multimin_fminimizer_minimum(nm);
         if (v < best) gsl_vector_memcpy(z, gsl_multimin_fminimizer_x(nm));
@@ -240,17 +259,22 @@ int stv_optimize(const stv_opt_problem *p, stv_opt_result *out, stv_error *err)
     for (int i = 0; i < STV_OPT_NPARAM; i++)
         if (p->free_mask & (1u << i)) {
             if (!(stv_opt_param_get(&p->nominal, i) > 0))
-                return stv_error_set(err, STV_ERR_INPUT,
-                                     "optimize: %s is %g; a freed parameter needs a positive nominal "
-                                     "(bounds are × nominal)",
-                                     stv_opt_param_name(i), stv_opt_param_get(&p->nominal, i));
+                return stv_error_set(
+                    err, STV_ERR_INPUT,
+                    "optimize: %s is %g; a freed parameter needs a positive nominal "
+                    "(bounds are × nominal)",
+                    stv_opt_param_name(i), stv_opt_param_get(&p->nominal, i));
             s.idx[s.nfree++] = i;
         }
-    if (s.nfree == 0) return stv_error_set(err, STV_ERR_INPUT, "optimize: no parameter freed (free_mask 0)");
-    if (p->free_mask & ~15u) return stv_error_set(err, STV_ERR_INPUT, "optimize: free_mask %u has unknown bits", p->free_mask);
+    if (s.nfree == 0)
+        return stv_error_set(err, STV_ERR_INPUT, "optimize: no parameter freed (free_mask 0)");
+    if (p->free_mask & ~15u)
+        return stv_error_set(err, STV_ERR_INPUT, "optimize: free_mask %u has unknown bits",
+                             p->free_mask);
     if (!(p->bound_lo > 0) || !(p->bound_hi > p->bound_lo) || !isfinite(p->bound_hi))
-        return stv_error_set(err, STV_ERR_INPUT, "optimize: bounds %g..%g × nominal: need 0 < lo < hi",
-                             p->bound_lo, p->bound_hi);
+        return stv_error_set(err, STV_ERR_INPUT,
+                             "optimize: bounds %g..%g × nominal: need 0 < lo < hi", p->bound_lo,
+                             p->bound_hi);
     if (p->starts < 1 || p->starts > STV_OPT_MAX_STARTS)
         return stv_error_set(err, STV_ERR_INPUT, "optimize: %d starts (need 1..%d)", p->starts,
                              STV_OPT_MAX_STARTS);
@@ -261,8 +285,8 @@ int stv_optimize(const stv_opt_problem *p, stv_opt_result *out, stv_error *err)
     if ((st = stv_road_grid_init(&g, p->f_min, p->f_max, problem_points(p), err))) return st;
     s.g = &g;
 
-    gsl_multimin_fminimizer *nm = gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2,
-                                                                (size_t)s.nfree);
+    gsl_multimin_fminimizer *nm =
+        gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, (size_t)s.nfree);
     gsl_vector *z = gsl_vector_alloc((size_t)s.nfree), *step = gsl_vector_alloc((size_t)s.nfree);
     gsl_vector *zbest = gsl_vector_alloc((size_t)s.nfree);
     gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
@@ -280,8 +304,8 @@ int stv_optimize(const stv_opt_problem *p, stv_opt_result *out, stv_error *err)
     for (int k = 0; k < p->starts; k++) {
         for (int q = 0; q < s.nfree; q++) {
             /* t in [0, 1]: position between the bounds in log space. */
-            double t = k == 0 ? fmin(1.0, fmax(0.0, -s.lnlo / (s.lnhi - s.lnlo)))
-                              : gsl_rng_uniform(rng);
+            double t =
+                k == 0 ? fmin(1.0, fmax(0.0, -s.lnlo / (s.lnhi - s.lnlo))) : gsl_rng_uniform(rng);
             gsl_vector_set(z, (size_t)q, t);
         }
         double phi = INFINITY;
@@ -302,7 +326,8 @@ int stv_optimize(const stv_opt_problem *p, stv_opt_result *out, stv_error *err)
                 dl = fmax(dl, fabs(lnew - s.lambda[q]));
                 s.lambda[q] = lnew;
             }
-            if (viol <= AL_FEAS_TOL && dl <= 1e-6 * fmax(1.0, fmax(s.lambda[0], s.lambda[1]))) break;
+            if (viol <= AL_FEAS_TOL && dl <= 1e-6 * fmax(1.0, fmax(s.lambda[0], s.lambda[1])))
+                break;
             /* Not converging fast enough: stiffen the penalty. */
             if (viol > 0.25 * viol_prev && s.rho < 1e7) s.rho *= 10.0;
             viol_prev = viol;
@@ -314,8 +339,8 @@ int stv_optimize(const stv_opt_problem *p, stv_opt_result *out, stv_error *err)
         out->start_objective[k] = e.objective;
         for (int i = 0; i < STV_OPT_NPARAM; i++) out->start_params[k][i] = stv_opt_param_get(&v, i);
         /* Feasible up to rounding of the penalty's kink. */
-        out->start_feasible[k] = !limited(p) || (excess(p, &e, 0) <= AL_FEAS_TOL &&
-                                                 excess(p, &e, 1) <= AL_FEAS_TOL);
+        out->start_feasible[k] =
+            !limited(p) || (excess(p, &e, 0) <= AL_FEAS_TOL && excess(p, &e, 1) <= AL_FEAS_TOL);
         if (phi < phi_best) {
             phi_best = phi;
             out->best_start = k;
@@ -324,7 +349,8 @@ int stv_optimize(const stv_opt_problem *p, stv_opt_result *out, stv_error *err)
         out->starts = k + 1;
     }
     if (s.failed) {
-        st = stv_error_set(err, STV_ERR_NUMERIC, "optimize: a candidate had a singular dynamic stiffness");
+        st = stv_error_set(err, STV_ERR_NUMERIC,
+                           "optimize: a candidate had a singular dynamic stiffness");
         goto done;
     }
     z_to_vehicle(&s, zbest, &out->best);
@@ -332,8 +358,8 @@ int stv_optimize(const stv_opt_problem *p, stv_opt_result *out, stv_error *err)
     for (int i = 0; i < STV_OPT_NPARAM; i++) out->params[i] = stv_opt_param_get(&out->best, i);
     out->improvement_pct = 100.0 * (1.0 - out->after.objective / out->before.objective);
     for (int k = 0; k < out->starts; k++)
-        if (out->start_feasible[k] &&
-            fabs(out->start_objective[k] - out->after.objective) <= SAME_OPTIMUM_REL * out->after.objective)
+        if (out->start_feasible[k] && fabs(out->start_objective[k] - out->after.objective) <=
+                                          SAME_OPTIMUM_REL * out->after.objective)
             out->same_optimum++;
     out->evaluations = s.evals;
 done:
@@ -384,8 +410,8 @@ int stv_opt_scan_param(const stv_opt_problem *p, const stv_vehicle *at, int para
     size_t m = 0;
     int inserted = 0;
     for (size_t i = 0; i < points; i++) {
-        double x = nom * exp(log(p->bound_lo) + (log(p->bound_hi) - log(p->bound_lo)) *
-                                                    (double)i / (double)(points - 1));
+        double x = nom * exp(log(p->bound_lo) + (log(p->bound_hi) - log(p->bound_lo)) * (double)i /
+                                                    (double)(points - 1));
         if (!inserted && own <= x) {
             out->at_index = m;
             out->value[m++] = own;

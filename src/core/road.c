@@ -39,7 +39,8 @@ int stv_road_system_init(stv_road_system *sys, const stv_vehicle *v, const stv_a
     if (!(speed > 0) || !isfinite(speed))
         return stv_error_set(err, STV_ERR_INPUT, "road speed %g m/s: must be > 0", speed);
     if (!isfinite(wheelbase) || !isfinite(rider_position))
-        return stv_error_set(err, STV_ERR_INPUT, "road geometry: wheelbase and rider position must be finite");
+        return stv_error_set(err, STV_ERR_INPUT,
+                             "road geometry: wheelbase and rider position must be finite");
     memset(sys, 0, sizeof *sys);
     sys->vehicle = *v;
     if (absorber)
@@ -53,7 +54,10 @@ int stv_road_system_init(stv_road_system *sys, const stv_vehicle *v, const stv_a
 }
 
 /* |z|² without the overflow care of hypot (values here are far from it). */
-static inline double norm2(double complex z) { return creal(z) * creal(z) + cimag(z) * cimag(z); }
+static inline double norm2(double complex z)
+{
+    return creal(z) * creal(z) + cimag(z) * cimag(z);
+}
 
 int stv_road_frf(const stv_road_system *sys, double omega, double complex H[STV_ROAD_NOUT])
 {
@@ -105,8 +109,7 @@ static size_t grid_points(size_t points)
     return points | 1u; /* Simpson needs an even number of intervals */
 }
 
-int stv_road_grid_init(stv_road_grid *g, double f_min, double f_max, size_t points,
-                       stv_error *err)
+int stv_road_grid_init(stv_road_grid *g, double f_min, double f_max, size_t points, stv_error *err)
 {
     memset(g, 0, sizeof *g);
     if (!(f_min > 0) || !(f_max > f_min) || !isfinite(f_max))
@@ -173,8 +176,9 @@ int stv_road_rms(const stv_vehicle *v, const stv_absorber *absorber, const stv_r
     stv_road_grid g;
     double gd0 = 0, ms[STV_ROAD_NOUT], ms_wk;
     int rc_ = stv_iso8608_gd0(rc->road_class, &gd0, err);
-    if (!rc_) rc_ = stv_road_system_init(&sys, v, absorber, rc->wheelbase, rc->rider_position,
-                                         rc->speed, err);
+    if (!rc_)
+        rc_ = stv_road_system_init(&sys, v, absorber, rc->wheelbase, rc->rider_position, rc->speed,
+                                   err);
     if (rc_) return rc_;
     if ((rc_ = stv_road_grid_init(&g, rc->f_min, rc->f_max, rc->points, err))) return rc_;
     rc_ = stv_road_mean_square(&sys, &g, gd0, ms, &ms_wk, err);
@@ -208,8 +212,9 @@ int stv_road_response_compute(const stv_vehicle *v, const stv_absorber *absorber
     double gd0 = 0;
     memset(out, 0, sizeof *out);
     int st = stv_iso8608_gd0(rc->road_class, &gd0, err);
-    if (!st) st = stv_road_system_init(&sys, v, absorber, rc->wheelbase, rc->rider_position,
-                                       rc->speed, err);
+    if (!st)
+        st = stv_road_system_init(&sys, v, absorber, rc->wheelbase, rc->rider_position, rc->speed,
+                                  err);
     if (st) return st;
     if ((st = stv_road_grid_init(&g, rc->f_min, rc->f_max, rc->points, err))) return st;
     const size_t n = g.points;

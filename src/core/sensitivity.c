@@ -20,21 +20,38 @@ static const struct {
     [STV_P_CR] = {"rear_damping", "c_R", "N s/m"},
 };
 
-const char *stv_param_key(stv_param p) { return params[p].key; }
-const char *stv_param_symbol(stv_param p) { return params[p].symbol; }
-const char *stv_param_unit(stv_param p) { return params[p].unit; }
+const char *stv_param_key(stv_param p)
+{
+    return params[p].key;
+}
+const char *stv_param_symbol(stv_param p)
+{
+    return params[p].symbol;
+}
+const char *stv_param_unit(stv_param p)
+{
+    return params[p].unit;
+}
 
 static double *param_field(stv_vehicle *v, stv_param p)
 {
     switch (p) {
-    case STV_P_MASS: return &v->mass;
-    case STV_P_INERTIA: return &v->pitch_inertia;
-    case STV_P_A: return &v->cg_to_front;
-    case STV_P_B: return &v->cg_to_rear;
-    case STV_P_KF: return &v->front_stiffness;
-    case STV_P_KR: return &v->rear_stiffness;
-    case STV_P_CF: return &v->front_damping;
-    default: return &v->rear_damping;
+    case STV_P_MASS:
+        return &v->mass;
+    case STV_P_INERTIA:
+        return &v->pitch_inertia;
+    case STV_P_A:
+        return &v->cg_to_front;
+    case STV_P_B:
+        return &v->cg_to_rear;
+    case STV_P_KF:
+        return &v->front_stiffness;
+    case STV_P_KR:
+        return &v->rear_stiffness;
+    case STV_P_CF:
+        return &v->front_damping;
+    default:
+        return &v->rear_damping;
     }
 }
 
@@ -54,13 +71,32 @@ void stv_model_derivative(const stv_vehicle *v, stv_param p, stv_model *d)
     d->n = 2;
     const double a = v->cg_to_front, b = v->cg_to_rear;
     switch (p) {
-    case STV_P_MASS: d->M[0][0] = 1; break;
-    case STV_P_INERTIA: d->M[1][1] = 1; break;
+    case STV_P_MASS:
+        d->M[0][0] = 1;
+        break;
+    case STV_P_INERTIA:
+        d->M[1][1] = 1;
+        break;
     case STV_P_KF: /* ∂/∂kF of [[kF+kR, −a kF + b kR], [., a² kF + b² kR]] */
-        d->K[0][0] = 1; d->K[0][1] = d->K[1][0] = -a; d->K[1][1] = a * a; break;
-    case STV_P_KR: d->K[0][0] = 1; d->K[0][1] = d->K[1][0] = b; d->K[1][1] = b * b; break;
-    case STV_P_CF: d->C[0][0] = 1; d->C[0][1] = d->C[1][0] = -a; d->C[1][1] = a * a; break;
-    case STV_P_CR: d->C[0][0] = 1; d->C[0][1] = d->C[1][0] = b; d->C[1][1] = b * b; break;
+        d->K[0][0] = 1;
+        d->K[0][1] = d->K[1][0] = -a;
+        d->K[1][1] = a * a;
+        break;
+    case STV_P_KR:
+        d->K[0][0] = 1;
+        d->K[0][1] = d->K[1][0] = b;
+        d->K[1][1] = b * b;
+        break;
+    case STV_P_CF:
+        d->C[0][0] = 1;
+        d->C[0][1] = d->C[1][0] = -a;
+        d->C[1][1] = a * a;
+        break;
+    case STV_P_CR:
+        d->C[0][0] = 1;
+        d->C[0][1] = d->C[1][0] = b;
+        d->C[1][1] = b * b;
+        break;
     case STV_P_A:
         d->K[0][1] = d->K[1][0] = -v->front_stiffness;
         d->K[1][1] = 2 * a * v->front_stiffness;
@@ -73,7 +109,8 @@ void stv_model_derivative(const stv_vehicle *v, stv_param p, stv_model *d)
         d->C[0][1] = d->C[1][0] = v->rear_damping;
         d->C[1][1] = 2 * b * v->rear_damping;
         break;
-    default: break;
+    default:
+        break;
     }
 }
 
@@ -131,10 +168,10 @@ static double peak_derivative(const stv_model *m, const stv_model *dm, int j, do
     return creal(conj(X[j]) * dX[j]) / cabs(X[j]);
 }
 
-
 typedef struct result_def {
-    int kind, index;   /* index: mode number (STV_RESULT_WN, STV_RESULT_ZETA) or coordinate (STV_RESULT_PEAK) */
-    double w_peak;     /* where the nominal peak sits (STV_RESULT_PEAK) */
+    int kind, index; /* index: mode number (STV_RESULT_WN, STV_RESULT_ZETA) or coordinate
+                        (STV_RESULT_PEAK) */
+    double w_peak;   /* where the nominal peak sits (STV_RESULT_PEAK) */
 } result_def;
 
 static int define_results(const stv_vehicle *v, double force, const double *grid, size_t npts,
@@ -173,8 +210,12 @@ static int evaluate(const stv_vehicle *v, double force, const result_def *defs, 
         const stv_pole *p = stv_modal_mode(&md, defs[i].index);
         double w, a;
         switch (defs[i].kind) {
-        case STV_RESULT_WN: values[i] = p ? p->wn : NAN; break;
-        case STV_RESULT_ZETA: values[i] = p ? p->zeta : NAN; break;
+        case STV_RESULT_WN:
+            values[i] = p ? p->wn : NAN;
+            break;
+        case STV_RESULT_ZETA:
+            values[i] = p ? p->zeta : NAN;
+            break;
         default:
             values[i] = peak_near(&m, defs[i].index, defs[i].w_peak, &w, &a) ? NAN : a;
         }
@@ -194,10 +235,15 @@ void stv_sensitivity_evaluate(const stv_sensitivity *nominal, const stv_vehicle 
         const stv_pole *p = modal_ok ? stv_modal_mode(&md, r->index) : NULL;
         double w, a;
         switch (r->kind) {
-        case STV_RESULT_WN: values[i] = p ? p->wn : NAN; break;
-        case STV_RESULT_ZETA: values[i] = p ? p->zeta : NAN; break;
+        case STV_RESULT_WN:
+            values[i] = p ? p->wn : NAN;
+            break;
+        case STV_RESULT_ZETA:
+            values[i] = p ? p->zeta : NAN;
+            break;
         default:
-            values[i] = highest_peak(&m, grid, npts, r->index, &w, &a) == 0 && isfinite(a) ? a : NAN;
+            values[i] =
+                highest_peak(&m, grid, npts, r->index, &w, &a) == 0 && isfinite(a) ? a : NAN;
         }
     }
 }
@@ -258,7 +304,8 @@ int stv_sensitivity_compute(const stv_vehicle *v, double force, const double *gr
             double complex s = md.pole[pk].s, ds = stv_pole_derivative(&m, &dm, s, md.v[pk]);
             double wn = cabs(s), dwn = creal(conj(s) * ds) / wn;
             /* ζ = −Re s / |s|  =>  dζ = −Re ds / |s| + Re s · d|s| / |s|². */
-            r->theta[p] = defs[i].kind == STV_RESULT_WN ? dwn : -creal(ds) / wn + creal(s) * dwn / (wn * wn);
+            r->theta[p] =
+                defs[i].kind == STV_RESULT_WN ? dwn : -creal(ds) / wn + creal(s) * dwn / (wn * wn);
         }
         /* Central differences with a relative step: truncation ~h², rounding ~ε/h. */
         double h = 1e-5 * (fabs(x) > 0 ? fabs(x) : 1.0);

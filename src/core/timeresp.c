@@ -14,7 +14,8 @@ int stv_time_analytic(const stv_model *m, const stv_modal *md, const stv_time_ca
     const int n = m->n, nn = 2 * n;
     double zero[STV_MAX_DOF] = {0}, p[STV_MAX_DOF], q[STV_MAX_DOF];
     if (stv_frf_solve_block(m, c->omega, zero, m->f, p, q))
-        return stv_error_set(err, STV_ERR_NUMERIC, "no steady state: forcing at an undamped resonance");
+        return stv_error_set(err, STV_ERR_NUMERIC,
+                             "no steady state: forcing at an undamped resonance");
 
     /* V a = (x0 − p, v0 − ω q), V's columns the eigenvectors (r_j, s_j r_j). */
     double V[2 * STV_MAX_STATE * STV_MAX_STATE], b[2 * STV_MAX_STATE], a[2 * STV_MAX_STATE];
@@ -47,7 +48,8 @@ int stv_time_analytic(const stv_model *m, const stv_modal *md, const stv_time_ca
         umin = fmin(umin, hypot(GSL_REAL(u), GSL_IMAG(u)));
     }
     if (!(umin > 1e-8 * vmax))
-        return stv_error_set(err, STV_ERR_NUMERIC, "eigenvector matrix is singular (repeated poles)");
+        return stv_error_set(err, STV_ERR_NUMERIC,
+                             "eigenvector matrix is singular (repeated poles)");
     if (gsl_linalg_complex_LU_solve(&Vv.matrix, &perm, &bv.vector, &av.vector))
         return stv_error_set(err, STV_ERR_NUMERIC, "eigenvector matrix solve failed");
 
@@ -93,11 +95,13 @@ int stv_time_integrate(const stv_model *m, const stv_time_case *c, const double 
     for (int i = 0; i < n; i++) {
         for (int j = 0; j < n; j++)
             if (i != j && m->M[i][j] != 0)
-                return stv_error_set(err, STV_ERR_NUMERIC, "integrator expects a diagonal mass matrix");
+                return stv_error_set(err, STV_ERR_NUMERIC,
+                                     "integrator expects a diagonal mass matrix");
         P.minv[i] = 1.0 / m->M[i][i];
     }
     gsl_odeiv2_system sys = {rhs, NULL, (size_t)(2 * n), &P};
-    gsl_odeiv2_driver *d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-3, 1e-12, 1e-12);
+    gsl_odeiv2_driver *d =
+        gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-3, 1e-12, 1e-12);
     if (!d) return stv_error_set(err, STV_ERR_NOMEM, "out of memory for the ODE driver");
     double y[STV_MAX_STATE], tc = ns ? t[0] : 0;
     for (int i = 0; i < n; i++) {
@@ -110,7 +114,8 @@ int stv_time_integrate(const stv_model *m, const stv_time_case *c, const double 
         for (int i = 0; i < n; i++) x[i][k] = y[i];
     }
     gsl_odeiv2_driver_free(d);
-    if (rc) return stv_error_set(err, STV_ERR_NUMERIC, "ODE integration failed: %s", gsl_strerror(rc));
+    if (rc)
+        return stv_error_set(err, STV_ERR_NUMERIC, "ODE integration failed: %s", gsl_strerror(rc));
     return 0;
 }
 

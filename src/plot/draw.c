@@ -15,7 +15,7 @@ stv__rgba8 stv__rgba(stv_color c, float alpha)
 {
     stv__rgba8 r;
     float a = c.a * alpha;
-    float v[4] = { c.r, c.g, c.b, a };
+    float v[4] = {c.r, c.g, c.b, a};
     for (int i = 0; i < 4; i++) {
         float x = v[i] < 0 ? 0 : v[i] > 1 ? 1 : v[i];
         r.c[i] = (uint8_t)lroundf(x * 255.0f);
@@ -36,7 +36,10 @@ static stv__vtx *reserve(stv__geom *g, size_t n)
         size_t cap = g->cap ? g->cap : 4096;
         while (cap < g->n + n) cap *= 2;
         stv__vtx *p = realloc(g->v, cap * sizeof *p);
-        if (!p) { g->failed = 1; return NULL; }
+        if (!p) {
+            g->failed = 1;
+            return NULL;
+        }
         g->v = p;
         g->cap = cap;
     }
@@ -55,7 +58,8 @@ static void put(stv__vtx *v, const stv__geom *g, float x, float y, stv__rgba8 c)
     memcpy(v->c, c.c, 4);
 }
 
-void stv__tri(stv__geom *g, float x0, float y0, float x1, float y1, float x2, float y2, stv__rgba8 c)
+void stv__tri(stv__geom *g, float x0, float y0, float x1, float y1, float x2, float y2,
+              stv__rgba8 c)
 {
     stv__vtx *v = reserve(g, 3);
     if (!v) return;
@@ -80,16 +84,17 @@ static void quad4(stv__geom *g, const float *a, const float *b, const float *c, 
 
 void stv__rect(stv__geom *g, float x, float y, float w, float h, stv__rgba8 c)
 {
-    float a[2] = { x, y }, b[2] = { x + w, y }, cc[2] = { x + w, y + h }, d[2] = { x, y + h };
+    float a[2] = {x, y}, b[2] = {x + w, y}, cc[2] = {x + w, y + h}, d[2] = {x, y + h};
     quad4(g, a, b, cc, d, c, c, c, c);
 }
 
-void stv__quad_uv(stv__geom *g, const float p[8], float u0, float v0, float u1, float v1, stv__rgba8 c)
+void stv__quad_uv(stv__geom *g, const float p[8], float u0, float v0, float u1, float v1,
+                  stv__rgba8 c)
 {
     stv__vtx *v = reserve(g, 6);
     if (!v) return;
-    float uv[4][2] = { { u0, v0 }, { u1, v0 }, { u1, v1 }, { u0, v1 } };
-    int idx[6] = { 0, 1, 2, 0, 2, 3 };
+    float uv[4][2] = {{u0, v0}, {u1, v0}, {u1, v1}, {u0, v1}};
+    int idx[6] = {0, 1, 2, 0, 2, 3};
     for (int i = 0; i < 6; i++) {
         v[i].x = p[idx[i] * 2];
         v[i].y = p[idx[i] * 2 + 1];
@@ -111,7 +116,10 @@ void stv__fill_convex(stv__geom *g, const float *xy, size_t n, stv__rgba8 c)
     if (fabsf(area) < 1e-6f) return;
     float sgn = area > 0 ? 1.0f : -1.0f;
     float *in = malloc(n * 4 * sizeof *in);
-    if (!in) { g->failed = 1; return; }
+    if (!in) {
+        g->failed = 1;
+        return;
+    }
     float *out = in + 2 * n;
     for (size_t i = 0; i < n; i++) {
         size_t p = (i + n - 1) % n, q = (i + 1) % n;
@@ -121,7 +129,8 @@ void stv__fill_convex(stv__geom *g, const float *xy, size_t n, stv__rgba8 c)
         if (l0 < 1e-6f) l0 = 1e-6f;
         if (l1 < 1e-6f) l1 = 1e-6f;
         /* outward normal of each edge (y down, so for area > 0 it is (dy, -dx)) */
-        float n0x = sgn * dy0 / l0, n0y = -sgn * dx0 / l0, n1x = sgn * dy1 / l1, n1y = -sgn * dx1 / l1;
+        float n0x = sgn * dy0 / l0, n0y = -sgn * dx0 / l0, n1x = sgn * dy1 / l1,
+              n1y = -sgn * dx1 / l1;
         float mx = n0x + n1x, my = n0y + n1y, ml = mx * n0x + my * n0y;
         if (ml < 0.2f) ml = 0.2f; /* cap the miter at very sharp corners */
         mx /= ml;
@@ -155,16 +164,20 @@ static void disc(stv__geom *g, float cx, float cy, float r, stv__rgba8 c)
 }
 
 /* Solid stroke of one polyline run. */
-static void stroke_solid(stv__geom *g, const float *p, size_t n, float width, stv__rgba8 c, int closed)
+static void stroke_solid(stv__geom *g, const float *p, size_t n, float width, stv__rgba8 c,
+                         int closed)
 {
     if (n < 2) return;
     float alpha = 1;
-    if (width < 1) { alpha = width; width = 1; } /* thin lines: fade, not thin */
+    if (width < 1) {
+        alpha = width;
+        width = 1;
+    } /* thin lines: fade, not thin */
     stv__rgba8 ci = with_alpha(c, alpha), c0 = with_alpha(c, 0);
     float hw_in = width * 0.5f - 0.5f, hw_out = width * 0.5f + 0.5f;
     size_t m = closed ? n + 1 : n;
     /* previous vertex rails: outer-left, inner-left, inner-right, outer-right */
-    float prev[4][2] = { { 0 } };
+    float prev[4][2] = {{0}};
     int have_prev = 0;
     for (size_t k = 0; k < m; k++) {
         size_t i = k % n;
@@ -178,14 +191,22 @@ static void stroke_solid(stv__geom *g, const float *p, size_t n, float width, st
             dinx = cur[0] - p[2 * j];
             diny = cur[1] - p[2 * j + 1];
             float l = hypotf(dinx, diny);
-            if (l > 0) { dinx /= l; diny /= l; } else has_in = 0;
+            if (l > 0) {
+                dinx /= l;
+                diny /= l;
+            } else
+                has_in = 0;
         }
         if (has_out) {
             size_t j = (i + 1) % n;
             doutx = p[2 * j] - cur[0];
             douty = p[2 * j + 1] - cur[1];
             float l = hypotf(doutx, douty);
-            if (l > 0) { doutx /= l; douty /= l; } else has_out = 0;
+            if (l > 0) {
+                doutx /= l;
+                douty /= l;
+            } else
+                has_out = 0;
         }
         if (!has_in && !has_out) continue;
         float nx, ny, scale = 1;
@@ -211,10 +232,10 @@ static void stroke_solid(stv__geom *g, const float *p, size_t n, float width, st
             ny = doutx;
         }
         float rails[4][2] = {
-            { cur[0] + nx * hw_out * scale, cur[1] + ny * hw_out * scale },
-            { cur[0] + nx * hw_in * scale, cur[1] + ny * hw_in * scale },
-            { cur[0] - nx * hw_in * scale, cur[1] - ny * hw_in * scale },
-            { cur[0] - nx * hw_out * scale, cur[1] - ny * hw_out * scale },
+            {cur[0] + nx * hw_out * scale, cur[1] + ny * hw_out * scale},
+            {cur[0] + nx * hw_in * scale, cur[1] + ny * hw_in * scale},
+            {cur[0] - nx * hw_in * scale, cur[1] - ny * hw_in * scale},
+            {cur[0] - nx * hw_out * scale, cur[1] - ny * hw_out * scale},
         };
         if (have_prev) {
             quad4(g, prev[0], rails[0], rails[1], prev[1], c0, c0, ci, ci);
@@ -226,10 +247,10 @@ static void stroke_solid(stv__geom *g, const float *p, size_t n, float width, st
             disc(g, cur[0], cur[1], width * 0.5f, ci);
             float n1x = -douty, n1y = doutx;
             float r2[4][2] = {
-                { cur[0] + n1x * hw_out, cur[1] + n1y * hw_out },
-                { cur[0] + n1x * hw_in, cur[1] + n1y * hw_in },
-                { cur[0] - n1x * hw_in, cur[1] - n1y * hw_in },
-                { cur[0] - n1x * hw_out, cur[1] - n1y * hw_out },
+                {cur[0] + n1x * hw_out, cur[1] + n1y * hw_out},
+                {cur[0] + n1x * hw_in, cur[1] + n1y * hw_in},
+                {cur[0] - n1x * hw_in, cur[1] - n1y * hw_in},
+                {cur[0] - n1x * hw_out, cur[1] - n1y * hw_out},
             };
             memcpy(prev, r2, sizeof prev);
         } else {
@@ -244,11 +265,22 @@ int stv__dash_pattern(stv_dash d, float w, float out[4])
     /* matplotlib's patterns, scaled with the line width (min 1 px) */
     if (w < 1) w = 1;
     switch (d) {
-    case STV_DASH_DASHED: out[0] = 3.7f * w; out[1] = 1.6f * w; return 2;
-    case STV_DASH_DOTTED: out[0] = 1.0f * w; out[1] = 1.65f * w; return 2;
+    case STV_DASH_DASHED:
+        out[0] = 3.7f * w;
+        out[1] = 1.6f * w;
+        return 2;
+    case STV_DASH_DOTTED:
+        out[0] = 1.0f * w;
+        out[1] = 1.65f * w;
+        return 2;
     case STV_DASH_DASHDOT:
-        out[0] = 6.4f * w; out[1] = 1.6f * w; out[2] = 1.0f * w; out[3] = 1.6f * w; return 4;
-    default: return 0;
+        out[0] = 6.4f * w;
+        out[1] = 1.6f * w;
+        out[2] = 1.0f * w;
+        out[3] = 1.6f * w;
+        return 4;
+    default:
+        return 0;
     }
 }
 
@@ -256,11 +288,17 @@ void stv__stroke(stv__geom *g, const float *xy, size_t n, float width, stv__rgba
                  const float *dash, int nd, int closed)
 {
     if (n < 2 || width <= 0) return;
-    if (!dash || nd <= 0) { stroke_solid(g, xy, n, width, c, closed); return; }
+    if (!dash || nd <= 0) {
+        stroke_solid(g, xy, n, width, c, closed);
+        return;
+    }
     /* Walk the arc length, emitting "on" pieces as separate solid runs. */
     size_t m = closed ? n + 1 : n;
     float *run = malloc((m * 2 + 4) * 2 * sizeof *run);
-    if (!run) { g->failed = 1; return; }
+    if (!run) {
+        g->failed = 1;
+        return;
+    }
     size_t rn = 0;
     int di = 0;
     float left = dash[0];
@@ -325,31 +363,34 @@ void stv__marker(stv__geom *g, stv_marker m, float x, float y, float size, stv__
     case STV_MARKER_SQUARE:
         r *= 0.886f; /* same area as the circle */
         n = 4;
-        memcpy(xy, (float[]){ x - r, y - r, x + r, y - r, x + r, y + r, x - r, y + r }, sizeof(float) * 8);
+        memcpy(xy, (float[]){x - r, y - r, x + r, y - r, x + r, y + r, x - r, y + r},
+               sizeof(float) * 8);
         break;
     case STV_MARKER_DIAMOND:
         n = 4;
-        memcpy(xy, (float[]){ x, y - r * 1.1f, x + r * 0.8f, y, x, y + r * 1.1f, x - r * 0.8f, y },
+        memcpy(xy, (float[]){x, y - r * 1.1f, x + r * 0.8f, y, x, y + r * 1.1f, x - r * 0.8f, y},
                sizeof(float) * 8);
         break;
     case STV_MARKER_TRIANGLE:
         n = 3;
-        memcpy(xy, (float[]){ x, y - r * 1.15f, x + r, y + r * 0.6f, x - r, y + r * 0.6f }, sizeof(float) * 6);
+        memcpy(xy, (float[]){x, y - r * 1.15f, x + r, y + r * 0.6f, x - r, y + r * 0.6f},
+               sizeof(float) * 6);
         break;
     case STV_MARKER_CROSS:
     case STV_MARKER_PLUS: {
         float w = ew > 0 ? ew : 1.5f, d = m == STV_MARKER_CROSS ? r * 0.7071f : r;
         stv__rgba8 c = edge.c[3] ? edge : fill;
         if (m == STV_MARKER_CROSS) {
-            stroke_solid(g, (float[]){ x - d, y - d, x + d, y + d }, 2, w, c, 0);
-            stroke_solid(g, (float[]){ x - d, y + d, x + d, y - d }, 2, w, c, 0);
+            stroke_solid(g, (float[]){x - d, y - d, x + d, y + d}, 2, w, c, 0);
+            stroke_solid(g, (float[]){x - d, y + d, x + d, y - d}, 2, w, c, 0);
         } else {
-            stroke_solid(g, (float[]){ x - d, y, x + d, y }, 2, w, c, 0);
-            stroke_solid(g, (float[]){ x, y - d, x, y + d }, 2, w, c, 0);
+            stroke_solid(g, (float[]){x - d, y, x + d, y}, 2, w, c, 0);
+            stroke_solid(g, (float[]){x, y - d, x, y + d}, 2, w, c, 0);
         }
         return;
     }
-    default: return;
+    default:
+        return;
     }
     if (fill.c[3]) stv__fill_convex(g, xy, n, fill);
     if (ew > 0 && edge.c[3]) stroke_solid(g, xy, n, ew, edge, 1);

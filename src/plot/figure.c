@@ -24,7 +24,10 @@ static char *dup_str(stv_figure *f, const char *s)
     if (!s) return NULL;
     size_t n = strlen(s) + 1;
     char *p = malloc(n);
-    if (!p) { stv__fig_fail(f, STV_ERR_NOMEM, "figure: out of memory"); return NULL; }
+    if (!p) {
+        stv__fig_fail(f, STV_ERR_NOMEM, "figure: out of memory");
+        return NULL;
+    }
     memcpy(p, s, n);
     return p;
 }
@@ -32,9 +35,15 @@ static char *dup_str(stv_figure *f, const char *s)
 static double *dup_doubles(stv_figure *f, const double *v, size_t n)
 {
     if (!v || !n) return NULL;
-    if (n > ((size_t)-1) / sizeof *v) { stv__fig_fail(f, STV_ERR_NOMEM, "figure: too many points"); return NULL; }
+    if (n > ((size_t)-1) / sizeof *v) {
+        stv__fig_fail(f, STV_ERR_NOMEM, "figure: too many points");
+        return NULL;
+    }
     double *p = malloc(n * sizeof *v);
-    if (!p) { stv__fig_fail(f, STV_ERR_NOMEM, "figure: out of memory for %zu points", n); return NULL; }
+    if (!p) {
+        stv__fig_fail(f, STV_ERR_NOMEM, "figure: out of memory for %zu points", n);
+        return NULL;
+    }
     memcpy(p, v, n * sizeof *v);
     return p;
 }
@@ -46,7 +55,10 @@ static int grow(stv_figure *f, void **arr, size_t *cap, size_t need, size_t sz)
     size_t c = *cap ? *cap * 2 : 8;
     while (c < need) c *= 2;
     void *p = realloc(*arr, c * sz);
-    if (!p) { stv__fig_fail(f, STV_ERR_NOMEM, "figure: out of memory"); return 0; }
+    if (!p) {
+        stv__fig_fail(f, STV_ERR_NOMEM, "figure: out of memory");
+        return 0;
+    }
     *arr = p;
     *cap = c;
     return 1;
@@ -59,8 +71,8 @@ static int color_is_default(stv_color c)
 
 stv_color stv_color_cycle(int i)
 {
-    static const unsigned hex[10] = { 0x1f77b4, 0xff7f0e, 0x2ca02c, 0xd62728, 0x9467bd,
-                                      0x8c564b, 0xe377c2, 0x7f7f7f, 0xbcbd22, 0x17becf };
+    static const unsigned hex[10] = {0x1f77b4, 0xff7f0e, 0x2ca02c, 0xd62728, 0x9467bd,
+                                     0x8c564b, 0xe377c2, 0x7f7f7f, 0xbcbd22, 0x17becf};
     i %= 10;
     if (i < 0) i += 10;
     return STV_RGB(hex[i]);
@@ -68,18 +80,18 @@ stv_color stv_color_cycle(int i)
 
 stv_color stv_color_mix(stv_color a, stv_color b, float t)
 {
-    return (stv_color){ a.r + (b.r - a.r) * t, a.g + (b.g - a.g) * t, a.b + (b.b - a.b) * t,
-                        a.a + (b.a - a.a) * t };
+    return (stv_color){a.r + (b.r - a.r) * t, a.g + (b.g - a.g) * t, a.b + (b.b - a.b) * t,
+                       a.a + (b.a - a.a) * t};
 }
 
 /* viridis sampled at 17 points (from matplotlib's table). */
 static const float viridis[17][3] = {
-    { 0.2670f, 0.0049f, 0.3294f }, { 0.2823f, 0.0950f, 0.4173f }, { 0.2788f, 0.1755f, 0.4834f },
-    { 0.2590f, 0.2515f, 0.5247f }, { 0.2297f, 0.3224f, 0.5457f }, { 0.1994f, 0.3876f, 0.5546f },
-    { 0.1727f, 0.4488f, 0.5579f }, { 0.1490f, 0.5081f, 0.5573f }, { 0.1276f, 0.5669f, 0.5506f },
-    { 0.1206f, 0.6258f, 0.5335f }, { 0.1579f, 0.6838f, 0.5017f }, { 0.2461f, 0.7389f, 0.4520f },
-    { 0.3692f, 0.7889f, 0.3829f }, { 0.5160f, 0.8312f, 0.2943f }, { 0.6785f, 0.8637f, 0.1895f },
-    { 0.8456f, 0.8873f, 0.0997f }, { 0.9932f, 0.9062f, 0.1439f },
+    {0.2670f, 0.0049f, 0.3294f}, {0.2823f, 0.0950f, 0.4173f}, {0.2788f, 0.1755f, 0.4834f},
+    {0.2590f, 0.2515f, 0.5247f}, {0.2297f, 0.3224f, 0.5457f}, {0.1994f, 0.3876f, 0.5546f},
+    {0.1727f, 0.4488f, 0.5579f}, {0.1490f, 0.5081f, 0.5573f}, {0.1276f, 0.5669f, 0.5506f},
+    {0.1206f, 0.6258f, 0.5335f}, {0.1579f, 0.6838f, 0.5017f}, {0.2461f, 0.7389f, 0.4520f},
+    {0.3692f, 0.7889f, 0.3829f}, {0.5160f, 0.8312f, 0.2943f}, {0.6785f, 0.8637f, 0.1895f},
+    {0.8456f, 0.8873f, 0.0997f}, {0.9932f, 0.9062f, 0.1439f},
 };
 
 static stv_color viridis_at(float t)
@@ -89,9 +101,9 @@ static stv_color viridis_at(float t)
     if (i >= 16) i = 15;
     if (i < 0) i = 0;
     float u = s - (float)i;
-    return (stv_color){ viridis[i][0] + (viridis[i + 1][0] - viridis[i][0]) * u,
-                        viridis[i][1] + (viridis[i + 1][1] - viridis[i][1]) * u,
-                        viridis[i][2] + (viridis[i + 1][2] - viridis[i][2]) * u, 1.0f };
+    return (stv_color){viridis[i][0] + (viridis[i + 1][0] - viridis[i][0]) * u,
+                       viridis[i][1] + (viridis[i + 1][1] - viridis[i][1]) * u,
+                       viridis[i][2] + (viridis[i + 1][2] - viridis[i][2]) * u, 1.0f};
 }
 
 stv_color stv_palette_color(stv_palette p, int i, int n)
@@ -113,14 +125,15 @@ stv_color stv_palette_color(stv_palette p, int i, int n)
 int stv_figure_create(stv_figure **out, const stv_figure_desc *d, stv_error *err)
 {
     *out = NULL;
-    stv_figure_desc z = { 0 };
+    stv_figure_desc z = {0};
     if (!d) d = &z;
     int w = d->width ? d->width : 1600, h = d->height ? d->height : 1000;
     if (w < 16 || h < 16 || w > 8192 || h > 8192)
         return stv_error_set(err, STV_ERR_INPUT, "figure: size %dx%d out of range 16..8192", w, h);
     int rows = d->rows ? d->rows : 1, cols = d->cols ? d->cols : 1;
     if (rows < 1 || cols < 1 || rows > 8 || cols > 8)
-        return stv_error_set(err, STV_ERR_INPUT, "figure: grid %dx%d out of range 1..8", rows, cols);
+        return stv_error_set(err, STV_ERR_INPUT, "figure: grid %dx%d out of range 1..8", rows,
+                             cols);
     if (!(d->dpi >= 0) || d->dpi > 2000 || !(d->font_size >= 0) || d->font_size > 200)
         return stv_error_set(err, STV_ERR_INPUT, "figure: dpi or font size out of range");
     stv_figure *f = calloc(1, sizeof *f);
@@ -201,11 +214,26 @@ int stv_figure_status(const stv_figure *f, stv_error *err)
     return 0;
 }
 
-int stv_figure_width(const stv_figure *f) { return f ? f->width : 0; }
-int stv_figure_height(const stv_figure *f) { return f ? f->height : 0; }
-float stv_figure_dpi(const stv_figure *f) { return f ? f->dpi : 0; }
-const char *stv_figure_title(const stv_figure *f) { return f ? f->title : NULL; }
-const char *stv_figure_source(const stv_figure *f) { return f ? f->source : NULL; }
+int stv_figure_width(const stv_figure *f)
+{
+    return f ? f->width : 0;
+}
+int stv_figure_height(const stv_figure *f)
+{
+    return f ? f->height : 0;
+}
+float stv_figure_dpi(const stv_figure *f)
+{
+    return f ? f->dpi : 0;
+}
+const char *stv_figure_title(const stv_figure *f)
+{
+    return f ? f->title : NULL;
+}
+const char *stv_figure_source(const stv_figure *f)
+{
+    return f ? f->source : NULL;
+}
 
 /* ------------------------------------------------------------------ axes */
 
@@ -228,7 +256,10 @@ static void copy_axis(stv_figure *f, stv__axis *a, const stv_axis_desc *d)
     a->enabled = d->enabled || d->label;
     if (d->tick_labels && d->n_tick_labels) {
         a->tick_labels = calloc(d->n_tick_labels, sizeof *a->tick_labels);
-        if (!a->tick_labels) { stv__fig_fail(f, STV_ERR_NOMEM, "axes: out of memory"); return; }
+        if (!a->tick_labels) {
+            stv__fig_fail(f, STV_ERR_NOMEM, "axes: out of memory");
+            return;
+        }
         a->n_tick_labels = d->n_tick_labels;
         for (size_t i = 0; i < d->n_tick_labels; i++)
             a->tick_labels[i] = dup_str(f, d->tick_labels[i] ? d->tick_labels[i] : "");
@@ -245,11 +276,14 @@ stv_axes *stv_fig_axes(stv_figure *f, int row, int col, const stv_axes_desc *d)
     }
     for (size_t i = 0; i < f->n_axes; i++)
         if (f->axes[i]->row == row && f->axes[i]->col == col) return f->axes[i];
-    stv_axes_desc z = { 0 };
+    stv_axes_desc z = {0};
     if (!d) d = &z;
     if (!grow(f, (void **)&f->axes, &f->cap_axes, f->n_axes + 1, sizeof *f->axes)) return NULL;
     stv_axes *a = calloc(1, sizeof *a);
-    if (!a) { stv__fig_fail(f, STV_ERR_NOMEM, "axes: out of memory"); return NULL; }
+    if (!a) {
+        stv__fig_fail(f, STV_ERR_NOMEM, "axes: out of memory");
+        return NULL;
+    }
     a->fig = f;
     a->index = (int)f->n_axes;
     a->row = row;
@@ -274,7 +308,8 @@ stv_axes *stv_fig_axes(stv_figure *f, int row, int col, const stv_axes_desc *d)
 static int set_lim(stv_axes *ax, stv__axis *a, double lo, double hi)
 {
     if (!ax) return STV_ERR_INPUT;
-    if (isinf(lo) || isinf(hi)) return stv__fig_fail(ax->fig, STV_ERR_INPUT, "axes: infinite limit");
+    if (isinf(lo) || isinf(hi))
+        return stv__fig_fail(ax->fig, STV_ERR_INPUT, "axes: infinite limit");
     if (a->scale == STV_SCALE_LOG && ((!isnan(lo) && lo <= 0) || (!isnan(hi) && hi <= 0)))
         return stv__fig_fail(ax->fig, STV_ERR_INPUT, "axes: log limits must be > 0");
     a->fixed_lo = !isnan(lo);
@@ -284,8 +319,14 @@ static int set_lim(stv_axes *ax, stv__axis *a, double lo, double hi)
     return 0;
 }
 
-int stv_axes_xlim(stv_axes *ax, double lo, double hi) { return ax ? set_lim(ax, &ax->x, lo, hi) : STV_ERR_INPUT; }
-int stv_axes_ylim(stv_axes *ax, double lo, double hi) { return ax ? set_lim(ax, &ax->y, lo, hi) : STV_ERR_INPUT; }
+int stv_axes_xlim(stv_axes *ax, double lo, double hi)
+{
+    return ax ? set_lim(ax, &ax->x, lo, hi) : STV_ERR_INPUT;
+}
+int stv_axes_ylim(stv_axes *ax, double lo, double hi)
+{
+    return ax ? set_lim(ax, &ax->y, lo, hi) : STV_ERR_INPUT;
+}
 int stv_axes_y2lim(stv_axes *ax, double lo, double hi)
 {
     if (!ax) return STV_ERR_INPUT;
@@ -305,7 +346,8 @@ static stv__series *new_series(stv_axes *ax, int kind, const char *label, stv_co
     s->kind = kind;
     s->label = dup_str(f, label);
     if (label && !s->label) return NULL;
-    if (color_is_default(color) && kind != STV__HLINE && kind != STV__VLINE) color = stv_color_cycle(ax->cycle++);
+    if (color_is_default(color) && kind != STV__HLINE && kind != STV__VLINE)
+        color = stv_color_cycle(ax->cycle++);
     s->color = color;
     s->y2 = y2;
     if (y2) ax->y2.enabled = 1;
@@ -316,7 +358,8 @@ static stv__series *new_series(stv_axes *ax, int kind, const char *label, stv_co
 static int check_points(stv_axes *ax, const double *x, const double *y, size_t n)
 {
     if (!ax) return STV_ERR_INPUT;
-    if (n && (!x || !y)) return stv__fig_fail(ax->fig, STV_ERR_INPUT, "series: NULL data with n = %zu", n);
+    if (n && (!x || !y))
+        return stv__fig_fail(ax->fig, STV_ERR_INPUT, "series: NULL data with n = %zu", n);
     return 0;
 }
 
@@ -324,7 +367,7 @@ int stv_fig_line(stv_axes *ax, const double *x, const double *y, size_t n, const
 {
     int rc = check_points(ax, x, y, n);
     if (rc) return rc;
-    stv_line_desc z = { 0 };
+    stv_line_desc z = {0};
     if (!d) d = &z;
     stv__series *s = new_series(ax, STV__LINE, d->label, d->color, d->y2);
     if (!s) return ax->fig->err_code;
@@ -346,14 +389,16 @@ int stv_fig_scatter(stv_axes *ax, const double *x, const double *y, size_t n,
 {
     int rc = check_points(ax, x, y, n);
     if (rc) return rc;
-    stv_scatter_desc z = { 0 };
+    stv_scatter_desc z = {0};
     if (!d) d = &z;
     stv__series *s = new_series(ax, STV__SCATTER, d->label, d->color, d->y2);
     if (!s) return ax->fig->err_code;
     s->marker = d->marker ? d->marker : STV_MARKER_CIRCLE;
     s->marker_size = d->size > 0 ? d->size : 7.0f;
     s->edge_width = d->edge_width > 0 ? d->edge_width
-                    : (s->marker == STV_MARKER_CROSS || s->marker == STV_MARKER_PLUS || d->hollow) ? 1.5f : 0;
+                    : (s->marker == STV_MARKER_CROSS || s->marker == STV_MARKER_PLUS || d->hollow)
+                        ? 1.5f
+                        : 0;
     s->hollow = d->hollow;
     s->dash = STV_DASH_NONE;
     s->mark_every = 1;
@@ -368,7 +413,7 @@ int stv_fig_stem(stv_axes *ax, const double *x, const double *y, size_t n, const
 {
     int rc = check_points(ax, x, y, n);
     if (rc) return rc;
-    stv_stem_desc z = { 0 };
+    stv_stem_desc z = {0};
     if (!d) d = &z;
     stv__series *s = new_series(ax, STV__STEM, d->label, d->color, d->y2);
     if (!s) return ax->fig->err_code;
@@ -388,7 +433,7 @@ int stv_fig_bars(stv_axes *ax, const double *y, size_t n, const stv_bar_desc *d)
 {
     if (!ax) return STV_ERR_INPUT;
     if (n && !y) return stv__fig_fail(ax->fig, STV_ERR_INPUT, "bars: NULL data");
-    stv_bar_desc z = { 0 };
+    stv_bar_desc z = {0};
     if (!d) d = &z;
     stv__series *s = new_series(ax, STV__BARS, d->label, d->color, d->y2);
     if (!s) return ax->fig->err_code;
@@ -408,7 +453,7 @@ int stv_fig_fill(stv_axes *ax, const double *x, const double *y1, const double *
 {
     int rc = check_points(ax, x, y1, n);
     if (rc) return rc;
-    stv_fill_desc z = { 0 };
+    stv_fill_desc z = {0};
     if (!d) d = &z;
     stv__series *s = new_series(ax, STV__FILL, d->label, d->color, d->y2);
     if (!s) return ax->fig->err_code;
@@ -424,7 +469,7 @@ int stv_fig_fill(stv_axes *ax, const double *x, const double *y1, const double *
 static int ref_line(stv_axes *ax, int kind, double v, const stv_line_desc *d)
 {
     if (!ax) return STV_ERR_INPUT;
-    stv_line_desc z = { 0 };
+    stv_line_desc z = {0};
     if (!d) d = &z;
     stv__series *s = new_series(ax, kind, d->label, d->color, d->y2);
     if (!s) return ax->fig->err_code;
@@ -438,8 +483,14 @@ static int ref_line(stv_axes *ax, int kind, double v, const stv_line_desc *d)
     return ax->fig->err_code;
 }
 
-int stv_fig_hline(stv_axes *ax, double y, const stv_line_desc *d) { return ref_line(ax, STV__HLINE, y, d); }
-int stv_fig_vline(stv_axes *ax, double x, const stv_line_desc *d) { return ref_line(ax, STV__VLINE, x, d); }
+int stv_fig_hline(stv_axes *ax, double y, const stv_line_desc *d)
+{
+    return ref_line(ax, STV__HLINE, y, d);
+}
+int stv_fig_vline(stv_axes *ax, double x, const stv_line_desc *d)
+{
+    return ref_line(ax, STV__VLINE, x, d);
+}
 
 /* ------------------------------------------------ annotations and shapes */
 
@@ -456,7 +507,7 @@ static stv__shape *new_shape(stv_axes *ax, int kind, const stv_shape_desc *d)
 {
     stv__shape *s = new_shape_in(ax->fig, &ax->shapes, &ax->n_shapes, &ax->cap_shapes, kind);
     if (!s) return NULL;
-    stv_shape_desc z = { 0 };
+    stv_shape_desc z = {0};
     s->d = d ? *d : z;
     if (color_is_default(s->d.color)) s->d.color = STV__INK;
     if (s->d.width == 0) s->d.width = 1.25f;
@@ -471,7 +522,8 @@ static stv__shape *new_shape(stv_axes *ax, int kind, const stv_shape_desc *d)
 static int check_finite(stv_axes *ax, const double *v, int n)
 {
     for (int i = 0; i < n; i++)
-        if (!isfinite(v[i])) return stv__fig_fail(ax->fig, STV_ERR_INPUT, "shape: non-finite coordinate");
+        if (!isfinite(v[i]))
+            return stv__fig_fail(ax->fig, STV_ERR_INPUT, "shape: non-finite coordinate");
     return 0;
 }
 
@@ -488,7 +540,7 @@ static int shape_pts(stv_axes *ax, int kind, const stv_shape_desc *d, const doub
 
 static void text_defaults(stv_text_desc *t, const stv_text_desc *d)
 {
-    stv_text_desc z = { 0 };
+    stv_text_desc z = {0};
     *t = d ? *d : z;
     if (color_is_default(t->color)) t->color = STV__INK;
 }
@@ -497,7 +549,7 @@ int stv_fig_text(stv_axes *ax, double x, double y, const char *text, const stv_t
 {
     if (!ax) return STV_ERR_INPUT;
     if (!text) return stv__fig_fail(ax->fig, STV_ERR_INPUT, "text: NULL string");
-    double p[2] = { x, y };
+    double p[2] = {x, y};
     int rc = check_finite(ax, p, 2);
     if (rc) return rc;
     stv__shape *s = new_shape(ax, STV__TEXT, NULL);
@@ -515,7 +567,8 @@ int stv_fig_text(stv_axes *ax, double x, double y, const char *text, const stv_t
 int stv_fig_figtext(stv_figure *f, double x, double y, const char *text, const stv_text_desc *d)
 {
     if (!f) return STV_ERR_INPUT;
-    if (!text || !isfinite(x) || !isfinite(y)) return stv__fig_fail(f, STV_ERR_INPUT, "figtext: bad argument");
+    if (!text || !isfinite(x) || !isfinite(y))
+        return stv__fig_fail(f, STV_ERR_INPUT, "figtext: bad argument");
     stv__shape *s = new_shape_in(f, &f->texts, &f->n_texts, &f->cap_texts, STV__TEXT);
     if (!s) return f->err_code;
     text_defaults(&s->t, d);
@@ -526,48 +579,52 @@ int stv_fig_figtext(stv_figure *f, double x, double y, const char *text, const s
     return f->err_code;
 }
 
-int stv_fig_segment(stv_axes *ax, double x0, double y0, double x1, double y1, const stv_shape_desc *d)
+int stv_fig_segment(stv_axes *ax, double x0, double y0, double x1, double y1,
+                    const stv_shape_desc *d)
 {
-    return shape_pts(ax, STV__SEGMENT, d, (double[]){ x0, y0, x1, y1 }, 4);
+    return shape_pts(ax, STV__SEGMENT, d, (double[]){x0, y0, x1, y1}, 4);
 }
 
 int stv_fig_arrow(stv_axes *ax, double x0, double y0, double x1, double y1, const stv_shape_desc *d)
 {
-    return shape_pts(ax, STV__ARROW, d, (double[]){ x0, y0, x1, y1 }, 4);
+    return shape_pts(ax, STV__ARROW, d, (double[]){x0, y0, x1, y1}, 4);
 }
 
 int stv_fig_arc_arrow(stv_axes *ax, double cx, double cy, double r, double a0, double a1,
                       const stv_shape_desc *d)
 {
-    return shape_pts(ax, STV__ARC, d, (double[]){ cx, cy, r, a0, a1 }, 5);
+    return shape_pts(ax, STV__ARC, d, (double[]){cx, cy, r, a0, a1}, 5);
 }
 
 int stv_fig_rect(stv_axes *ax, double x, double y, double w, double h, const stv_shape_desc *d)
 {
-    return shape_pts(ax, STV__RECT, d, (double[]){ x, y, w, h }, 4);
+    return shape_pts(ax, STV__RECT, d, (double[]){x, y, w, h}, 4);
 }
 
 int stv_fig_circle(stv_axes *ax, double cx, double cy, double r, const stv_shape_desc *d)
 {
-    return shape_pts(ax, STV__CIRCLE, d, (double[]){ cx, cy, r }, 3);
+    return shape_pts(ax, STV__CIRCLE, d, (double[]){cx, cy, r}, 3);
 }
 
-int stv_fig_spring(stv_axes *ax, double x0, double y0, double x1, double y1, const stv_shape_desc *d)
+int stv_fig_spring(stv_axes *ax, double x0, double y0, double x1, double y1,
+                   const stv_shape_desc *d)
 {
-    return shape_pts(ax, STV__SPRING, d, (double[]){ x0, y0, x1, y1 }, 4);
+    return shape_pts(ax, STV__SPRING, d, (double[]){x0, y0, x1, y1}, 4);
 }
 
-int stv_fig_damper(stv_axes *ax, double x0, double y0, double x1, double y1, const stv_shape_desc *d)
+int stv_fig_damper(stv_axes *ax, double x0, double y0, double x1, double y1,
+                   const stv_shape_desc *d)
 {
-    return shape_pts(ax, STV__DAMPER, d, (double[]){ x0, y0, x1, y1 }, 4);
+    return shape_pts(ax, STV__DAMPER, d, (double[]){x0, y0, x1, y1}, 4);
 }
 
 int stv_fig_ground(stv_axes *ax, double x0, double x1, double y, const stv_shape_desc *d)
 {
-    return shape_pts(ax, STV__GROUND, d, (double[]){ x0, x1, y }, 3);
+    return shape_pts(ax, STV__GROUND, d, (double[]){x0, x1, y}, 3);
 }
 
-int stv_fig_polygon(stv_axes *ax, const double *x, const double *y, size_t n, const stv_shape_desc *d)
+int stv_fig_polygon(stv_axes *ax, const double *x, const double *y, size_t n,
+                    const stv_shape_desc *d)
 {
     int rc = check_points(ax, x, y, n);
     if (rc) return rc;

@@ -25,8 +25,17 @@ static int egl_create(void **out, stv_error *err)
         free(e);
         return stv_error_set(err, STV_ERR_GL, "gl: no surfaceless EGL display");
     }
-    const EGLint cfg_attr[] = { EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
-                                EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_NONE };
+    const EGLint cfg_attr[] = {EGL_SURFACE_TYPE,
+                               EGL_PBUFFER_BIT,
+                               EGL_RENDERABLE_TYPE,
+                               EGL_OPENGL_BIT,
+                               EGL_RED_SIZE,
+                               8,
+                               EGL_GREEN_SIZE,
+                               8,
+                               EGL_BLUE_SIZE,
+                               8,
+                               EGL_NONE};
     EGLConfig cfg;
     EGLint n = 0;
     if (!eglChooseConfig(e->dpy, cfg_attr, &cfg, 1, &n) || n < 1 || !eglBindAPI(EGL_OPENGL_API)) {
@@ -38,7 +47,8 @@ static int egl_create(void **out, stv_error *err)
     if (e->ctx == EGL_NO_CONTEXT) {
         eglTerminate(e->dpy);
         free(e);
-        return stv_error_set(err, STV_ERR_GL, "gl: eglCreateContext failed (0x%x)", (unsigned)eglGetError());
+        return stv_error_set(err, STV_ERR_GL, "gl: eglCreateContext failed (0x%x)",
+                             (unsigned)eglGetError());
     }
     *out = e;
     return 0;
@@ -47,8 +57,10 @@ static int egl_create(void **out, stv_error *err)
 static int egl_make_current(void *p, stv_error *err)
 {
     egl *e = p;
-    if (!eglBindAPI(EGL_OPENGL_API) || !eglMakeCurrent(e->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, e->ctx))
-        return stv_error_set(err, STV_ERR_GL, "gl: eglMakeCurrent failed (0x%x)", (unsigned)eglGetError());
+    if (!eglBindAPI(EGL_OPENGL_API) ||
+        !eglMakeCurrent(e->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, e->ctx))
+        return stv_error_set(err, STV_ERR_GL, "gl: eglMakeCurrent failed (0x%x)",
+                             (unsigned)eglGetError());
     return 0;
 }
 
@@ -61,7 +73,8 @@ static void egl_destroy(void *p)
 {
     egl *e = p;
     if (!e) return;
-    if (eglGetCurrentContext() == e->ctx) eglMakeCurrent(e->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    if (eglGetCurrentContext() == e->ctx)
+        eglMakeCurrent(e->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     eglDestroyContext(e->dpy, e->ctx);
     /* eglTerminate is per display and the display is shared by every
      * renderer of the process: terminating would kill the other threads'
@@ -70,5 +83,5 @@ static void egl_destroy(void *p)
     free(e);
 }
 
-const stv__gl_backend stv__gl_backend_default = { "EGL", egl_create, egl_make_current, egl_get_proc,
-                                                 egl_destroy };
+const stv__gl_backend stv__gl_backend_default = {"EGL", egl_create, egl_make_current, egl_get_proc,
+                                                 egl_destroy};

@@ -17,12 +17,20 @@ static int osm_create(void **out, stv_error *err)
     *out = NULL;
     osm *o = calloc(1, sizeof *o);
     if (!o) return stv_error_set(err, STV_ERR_NOMEM, "gl: out of memory");
-    const int attribs[] = { OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
-                            OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, 0 };
+    const int attribs[] = {OSMESA_FORMAT,
+                           OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS,
+                           0,
+                           OSMESA_STENCIL_BITS,
+                           0,
+                           OSMESA_PROFILE,
+                           OSMESA_COMPAT_PROFILE,
+                           0};
     o->ctx = OSMesaCreateContextAttribs(attribs, NULL);
     if (!o->ctx) {
         free(o);
-        return stv_error_set(err, STV_ERR_GL, "gl: OSMesaCreateContextAttribs failed (no off-screen GL)");
+        return stv_error_set(err, STV_ERR_GL,
+                             "gl: OSMesaCreateContextAttribs failed (no off-screen GL)");
     }
     *out = o;
     return 0;
@@ -50,8 +58,8 @@ static void osm_destroy(void *p)
     free(o);
 }
 
-const stv__gl_backend stv__gl_backend_default = { "OSMesa", osm_create, osm_make_current, osm_get_proc,
-                                                 osm_destroy };
+const stv__gl_backend stv__gl_backend_default = {"OSMesa", osm_create, osm_make_current,
+                                                 osm_get_proc, osm_destroy};
 
 /* LeakSanitizer: libOSMesa keeps a per-process framebuffer list and
  * per-thread state it never frees (Mesa's, not ours; same with any OSMesa

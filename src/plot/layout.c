@@ -13,11 +13,14 @@
 typedef struct ctx {
     const stv_figure *f;
     stv__font *font;
-    float ppt;             /* px per point */
-    float fs;              /* base font px */
+    float ppt; /* px per point */
+    float fs;  /* base font px */
 } ctx;
 
-static stv_rect rect(float x, float y, float w, float h) { return (stv_rect){ x, y, w, h }; }
+static stv_rect rect(float x, float y, float w, float h)
+{
+    return (stv_rect){x, y, w, h};
+}
 
 /* --------------------------------------------------------- data limits */
 
@@ -28,7 +31,10 @@ static void acc(double *lo, double *hi, double v, int log_scale)
     if (v > *hi) *hi = v;
 }
 
-static int is_y2(const stv__series *s) { return s->y2; }
+static int is_y2(const stv__series *s)
+{
+    return s->y2;
+}
 
 /* Data range of one axis ('x', 'y' or '2') over series and data shapes. */
 static void data_range(const stv_axes *ax, char which, double *plo, double *phi, int *only_lines,
@@ -42,13 +48,23 @@ static void data_range(const stv_axes *ax, char which, double *plo, double *phi,
     for (size_t i = 0; i < ax->n_series; i++) {
         const stv__series *s = &ax->series[i];
         if (which != 'x' && (which == '2') != is_y2(s)) continue;
-        if (s->kind != STV__LINE && s->kind != STV__FILL && s->kind != STV__HLINE && s->kind != STV__VLINE)
+        if (s->kind != STV__LINE && s->kind != STV__FILL && s->kind != STV__HLINE &&
+            s->kind != STV__VLINE)
             *only_lines = 0;
         if (s->kind == STV__BARS) *has_bars = 1;
-        if (s->kind == STV__HLINE) { if (which != 'x') acc(&lo, &hi, s->y[0], lg); continue; }
-        if (s->kind == STV__VLINE) { if (which == 'x') acc(&lo, &hi, s->x[0], lg); continue; }
+        if (s->kind == STV__HLINE) {
+            if (which != 'x') acc(&lo, &hi, s->y[0], lg);
+            continue;
+        }
+        if (s->kind == STV__VLINE) {
+            if (which == 'x') acc(&lo, &hi, s->x[0], lg);
+            continue;
+        }
         if (s->kind == STV__BARS && which == 'x') {
-            if (s->n) { acc(&lo, &hi, -0.5, lg); acc(&lo, &hi, (double)s->n - 0.5, lg); }
+            if (s->n) {
+                acc(&lo, &hi, -0.5, lg);
+                acc(&lo, &hi, (double)s->n - 0.5, lg);
+            }
             continue;
         }
         const double *v = which == 'x' ? s->x : s->y;
@@ -73,7 +89,10 @@ static void data_range(const stv_axes *ax, char which, double *plo, double *phi,
         case STV__TEXT:
             if (!s->t.clip) acc(&lo, &hi, s->p[xi], lg);
             break;
-        case STV__SEGMENT: case STV__ARROW: case STV__SPRING: case STV__DAMPER:
+        case STV__SEGMENT:
+        case STV__ARROW:
+        case STV__SPRING:
+        case STV__DAMPER:
             acc(&lo, &hi, s->p[xi], lg);
             acc(&lo, &hi, s->p[xi + 2], lg);
             break;
@@ -81,13 +100,17 @@ static void data_range(const stv_axes *ax, char which, double *plo, double *phi,
             acc(&lo, &hi, s->p[xi], lg);
             acc(&lo, &hi, s->p[xi] + s->p[xi + 2], lg);
             break;
-        case STV__CIRCLE: case STV__ARC:
+        case STV__CIRCLE:
+        case STV__ARC:
             acc(&lo, &hi, s->p[xi] - s->p[2], lg);
             acc(&lo, &hi, s->p[xi] + s->p[2], lg);
             break;
         case STV__GROUND:
-            if (xi == 0) { acc(&lo, &hi, s->p[0], lg); acc(&lo, &hi, s->p[1], lg); }
-            else acc(&lo, &hi, s->p[2], lg);
+            if (xi == 0) {
+                acc(&lo, &hi, s->p[0], lg);
+                acc(&lo, &hi, s->p[1], lg);
+            } else
+                acc(&lo, &hi, s->p[2], lg);
             break;
         case STV__POLYGON:
             for (size_t k = 0; k < s->n; k++) acc(&lo, &hi, xi ? s->y[k] : s->x[k], lg);
@@ -113,10 +136,15 @@ static void axis_limits(const stv_axes *ax, char which, double *plo, double *phi
     int only_lines, has_bars;
     data_range(ax, which, &lo, &hi, &only_lines, &has_bars);
     if (which == '2' && !(lo <= hi)) data_range(ax, 'y', &lo, &hi, &only_lines, &has_bars);
-    if (a->include_zero && !lg) { acc(&lo, &hi, 0, 0); }
+    if (a->include_zero && !lg) {
+        acc(&lo, &hi, 0, 0);
+    }
     if (a->fixed_lo) lo = a->lo;
     if (a->fixed_hi) hi = a->hi;
-    if (!(lo <= hi)) { lo = lg ? 1 : 0; hi = lg ? 10 : 1; }
+    if (!(lo <= hi)) {
+        lo = lg ? 1 : 0;
+        hi = lg ? 10 : 1;
+    }
     double margin = a->margin;
     if (margin < -1) /* default */
         margin = ax->frameless ? 0.05 : which == 'x' ? ((only_lines || has_bars) ? 0 : 0.05) : 0.05;
@@ -143,11 +171,11 @@ static stv__text_ext measure(const ctx *c, const char *s, float px, int raw)
 
 typedef struct axis_work {
     const stv__axis *spec;
-    char which;            /* 'x', 'y', '2' */
+    char which; /* 'x', 'y', '2' */
     stv_axis_layout *out;
-    float label_h;         /* axis label height (px), 0 = none */
-    float tick_w, tick_h;  /* largest tick label box */
-    float exp_w, exp_h;    /* exponent note */
+    float label_h;        /* axis label height (px), 0 = none */
+    float tick_w, tick_h; /* largest tick label box */
+    float exp_w, exp_h;   /* exponent note */
 } axis_work;
 
 static void fill_ticks(const ctx *c, axis_work *w, float length, float tick_px)
@@ -176,8 +204,10 @@ static void fill_ticks(const ctx *c, axis_work *w, float length, float tick_px)
         if (max > 10) max = 10;
         if (max < 2) max = 2;
         for (; max >= 2; max--) {
-            if (o->log) stv_ticks_log(lo, hi, max, &t);
-            else stv_ticks_linear(lo, hi, max, &t);
+            if (o->log)
+                stv_ticks_log(lo, hi, max, &t);
+            else
+                stv_ticks_linear(lo, hi, max, &t);
             float prev_end = -INFINITY;
             int ok = 1, rev = o->lo > o->hi;
             for (size_t j = 0; j < t.n; j++) {
@@ -185,8 +215,9 @@ static void fill_ticks(const ctx *c, axis_work *w, float length, float tick_px)
                 char lab[48];
                 stv_tick_label(&t, o->log, t.v[i], lab, sizeof lab);
                 stv__text_ext e = measure(c, lab, tick_px, 0);
-                float pos = (float)(stv_axis_to_px(&(stv_axes_layout){ .plot = { 0, 0, length, length },
-                                                      .x = *o, .y = *o }, horizontal ? 'x' : 'y', t.v[i]));
+                float pos = (float)(stv_axis_to_px(
+                    &(stv_axes_layout){.plot = {0, 0, length, length}, .x = *o, .y = *o},
+                    horizontal ? 'x' : 'y', t.v[i]));
                 float half = horizontal ? e.w * 0.5f : (e.ascent + e.descent) * 0.5f;
                 float a0 = horizontal ? pos - half : length - pos - half; /* ascending */
                 if (a0 < prev_end + tick_px * (horizontal ? 0.6f : 0.25f)) ok = 0;
@@ -238,7 +269,7 @@ int stv__legend_measure(stv__font *font, const stv_axes *ax, float ppt, float fo
     if (!n || ax->legend == STV_LEGEND_NONE) return 0;
     float fs = font_pt * ppt * 0.9f;
     m->font_px = fs;
-    m->row_h = fs * 1.5f;      /* text + matplotlib's labelspacing 0.5 em */
+    m->row_h = fs * 1.5f; /* text + matplotlib's labelspacing 0.5 em */
     m->handle_w = fs * 2.0f;
     m->handle_pad = fs * 0.8f;
     m->pad = fs * 0.5f;
@@ -275,12 +306,20 @@ int stv__legend_measure(stv__font *font, const stv_axes *ax, float ppt, float fo
 static double seg_in_box(double x0, double y0, double x1, double y1, stv_rect b)
 {
     double t0 = 0, t1 = 1, dx = x1 - x0, dy = y1 - y0;
-    double p[4] = { -dx, dx, -dy, dy }, q[4] = { x0 - b.x, b.x + b.w - x0, y0 - b.y, b.y + b.h - y0 };
+    double p[4] = {-dx, dx, -dy, dy}, q[4] = {x0 - b.x, b.x + b.w - x0, y0 - b.y, b.y + b.h - y0};
     for (int i = 0; i < 4; i++) {
-        if (p[i] == 0) { if (q[i] < 0) return 0; continue; }
+        if (p[i] == 0) {
+            if (q[i] < 0) return 0;
+            continue;
+        }
         double r = q[i] / p[i];
-        if (p[i] < 0) { if (r > t1) return 0; if (r > t0) t0 = r; }
-        else { if (r < t0) return 0; if (r < t1) t1 = r; }
+        if (p[i] < 0) {
+            if (r > t1) return 0;
+            if (r > t0) t0 = r;
+        } else {
+            if (r < t0) return 0;
+            if (r < t1) t1 = r;
+        }
     }
     return (t1 - t0) * hypot(dx, dy);
 }
@@ -288,7 +327,7 @@ static double seg_in_box(double x0, double y0, double x1, double y1, stv_rect b)
 /* Pixel coordinates of every series point of an axes, computed once per
  * legend placement (10 candidate boxes are scored against them). */
 typedef struct px_cache {
-    double *x, *y, *ylo;   /* per point, all series concatenated */
+    double *x, *y, *ylo; /* per point, all series concatenated */
     size_t n;
 } px_cache;
 
@@ -309,14 +348,16 @@ static int cache_px(const stv_axes *ax, const stv_axes_layout *al, px_cache *pc)
         for (size_t j = 0; j < s->n; j++, k++) {
             pc->x[k] = stv_axis_to_px(al, 'x', s->kind == STV__BARS ? (double)j : s->x[j]);
             pc->y[k] = stv_axis_to_px(al, yw, s->y[j]);
-            pc->ylo[k] = s->kind == STV__FILL && s->y_lo ? stv_axis_to_px(al, yw, s->y_lo[j]) : base;
+            pc->ylo[k] =
+                s->kind == STV__FILL && s->y_lo ? stv_axis_to_px(al, yw, s->y_lo[j]) : base;
         }
     }
     return 1;
 }
 
 /* How much data the box would hide: curve length inside, markers, bars. */
-static double badness(const stv_axes *ax, const stv_axes_layout *al, const px_cache *pc, stv_rect b, float fs)
+static double badness(const stv_axes *ax, const stv_axes_layout *al, const px_cache *pc, stv_rect b,
+                      float fs)
 {
     double bad = 0;
     size_t k0 = 0;
@@ -326,7 +367,10 @@ static double badness(const stv_axes *ax, const stv_axes_layout *al, const px_ca
         double px0 = NAN, py0 = NAN;
         for (size_t k = 0; k < s->n; k++) {
             double px = pc->x[k0 + k], py = pc->y[k0 + k];
-            if (!isfinite(px) || !isfinite(py)) { px0 = NAN; continue; }
+            if (!isfinite(px) || !isfinite(py)) {
+                px0 = NAN;
+                continue;
+            }
             if (s->kind == STV__LINE && s->dash != STV_DASH_NONE && isfinite(px0))
                 bad += seg_in_box(px0, py0, px, py, b);
             if (s->kind == STV__FILL && isfinite(px0))
@@ -351,13 +395,15 @@ static double badness(const stv_axes *ax, const stv_axes_layout *al, const px_ca
             px = al->plot.x + px * al->plot.w;
             py = al->plot.y + (1 - py) * al->plot.h;
         }
-        if (px >= b.x - fs && px <= b.x + b.w + fs && py >= b.y - fs && py <= b.y + b.h + fs) bad += 10 * fs;
+        if (px >= b.x - fs && px <= b.x + b.w + fs && py >= b.y - fs && py <= b.y + b.h + fs)
+            bad += 10 * fs;
     }
     return bad;
 }
 
 /* The least-bad of the 10 candidate spots (k), and its badness. */
-static double best_spot(const stv_axes *ax, const stv_axes_layout *al, float w, float h, float fs, int *bk);
+static double best_spot(const stv_axes *ax, const stv_axes_layout *al, float w, float h, float fs,
+                        int *bk);
 
 static stv_rect legend_at(stv_legend_pos pos, int cand, stv_rect p, float w, float h, float gap)
 {
@@ -365,27 +411,42 @@ static stv_rect legend_at(stv_legend_pos pos, int cand, stv_rect p, float w, flo
     float l = p.x + gap, r = p.x + p.w - gap - w, t = p.y + gap, bt = p.y + p.h - gap - h;
     float cx = p.x + (p.w - w) / 2, cy = p.y + (p.h - h) / 2;
     switch (pos) {
-    case STV_LEGEND_UPPER_RIGHT: cand = 0; break;
-    case STV_LEGEND_UPPER_LEFT: cand = 1; break;
-    case STV_LEGEND_LOWER_LEFT: cand = 2; break;
-    case STV_LEGEND_LOWER_RIGHT: cand = 3; break;
-    default: break;
+    case STV_LEGEND_UPPER_RIGHT:
+        cand = 0;
+        break;
+    case STV_LEGEND_UPPER_LEFT:
+        cand = 1;
+        break;
+    case STV_LEGEND_LOWER_LEFT:
+        cand = 2;
+        break;
+    case STV_LEGEND_LOWER_RIGHT:
+        cand = 3;
+        break;
+    default:
+        break;
     }
-    static const int xs[10] = { 2, 0, 0, 2, 2, 0, 2, 1, 1, 1 }, ys[10] = { 0, 0, 2, 2, 1, 1, 1, 2, 0, 1 };
+    static const int xs[10] = {2, 0, 0, 2, 2, 0, 2, 1, 1, 1},
+                     ys[10] = {0, 0, 2, 2, 1, 1, 1, 2, 0, 1};
     float X = xs[cand] == 0 ? l : xs[cand] == 1 ? cx : r;
     float Y = ys[cand] == 0 ? t : ys[cand] == 1 ? cy : bt;
     return rect(X, Y, w, h);
 }
 
-static double best_spot(const stv_axes *ax, const stv_axes_layout *al, float w, float h, float fs, int *bk)
+static double best_spot(const stv_axes *ax, const stv_axes_layout *al, float w, float h, float fs,
+                        int *bk)
 {
-    px_cache pc = { 0 };
+    px_cache pc = {0};
     double best = INFINITY;
     *bk = 0;
     if (!cache_px(ax, al, &pc)) return 0; /* out of memory: upper right */
     for (int k = 0; k < 10; k++) {
-        double bad = badness(ax, al, &pc, legend_at(STV_LEGEND_BEST, k, al->plot, w, h, fs * 0.5f), fs);
-        if (bad < best - 1e-9) { best = bad; *bk = k; }
+        double bad =
+            badness(ax, al, &pc, legend_at(STV_LEGEND_BEST, k, al->plot, w, h, fs * 0.5f), fs);
+        if (bad < best - 1e-9) {
+            best = bad;
+            *bk = k;
+        }
     }
     free(pc.x);
     return best;
@@ -397,16 +458,17 @@ typedef struct panel_work {
     const stv_axes *ax;
     stv_axes_layout *al;
     axis_work x, y, y2;
-    float dl, dr, dt, db;    /* decorations around the plot area, px */
+    float dl, dr, dt, db; /* decorations around the plot area, px */
     stv__legend_metrics lm;
     int n_legend;
-    stv_legend_pos legend;   /* resolved position (best may become outside) */
+    stv_legend_pos legend; /* resolved position (best may become outside) */
     float title_h;
 } panel_work;
 
 static void decorations(const ctx *c, panel_work *p)
 {
-    float tick = STV__TICK_LEN_PT * c->ppt, pad = STV__TICK_PAD_PT * c->ppt, lpad = STV__LABEL_PAD_PT * c->ppt;
+    float tick = STV__TICK_LEN_PT * c->ppt, pad = STV__TICK_PAD_PT * c->ppt,
+          lpad = STV__LABEL_PAD_PT * c->ppt;
     float fs = c->fs;
     const stv_axes *ax = p->ax;
     if (ax->frameless) {
@@ -417,13 +479,15 @@ static void decorations(const ctx *c, panel_work *p)
     /* left: y tick labels, y label; right: y2 the same, or half the last x
      * label that overhangs; top: title or half a y label; bottom: x ticks. */
     p->dl = tick + pad + p->y.tick_w + (p->y.label_h ? lpad + p->y.label_h : 0);
-    p->db = tick + pad + p->x.tick_h + (p->x.label_h || p->x.exp_h ? lpad + fmaxf(p->x.label_h, p->x.exp_h) : 0);
+    p->db = tick + pad + p->x.tick_h +
+            (p->x.label_h || p->x.exp_h ? lpad + fmaxf(p->x.label_h, p->x.exp_h) : 0);
     if (p->al->y2.present)
         p->dr = tick + pad + p->y2.tick_w + (p->y2.label_h ? lpad + p->y2.label_h : 0);
     else
         p->dr = fs * 0.2f;
     float over = 0;
-    if (p->al->x.n_ticks) over = p->al->x.ticks[p->al->x.n_ticks - 1].label_box.w * 0.5f + fs * 0.1f;
+    if (p->al->x.n_ticks)
+        over = p->al->x.ticks[p->al->x.n_ticks - 1].label_box.w * 0.5f + fs * 0.1f;
     if (over > p->dr) p->dr = over;
     float over_l = 0;
     if (p->al->x.n_ticks) over_l = p->al->x.ticks[0].label_box.w * 0.5f;
@@ -439,7 +503,8 @@ static void decorations(const ctx *c, panel_work *p)
 
 static void set_axis_px(const stv_axes_layout *al, stv_axis_layout *o, char which)
 {
-    for (size_t i = 0; i < o->n_ticks; i++) o->ticks[i].pos = (float)stv_axis_to_px(al, which, o->ticks[i].value);
+    for (size_t i = 0; i < o->n_ticks; i++)
+        o->ticks[i].pos = (float)stv_axis_to_px(al, which, o->ticks[i].value);
 }
 
 /* Places tick labels, axis label and exponent of one axis around plot. */
@@ -448,7 +513,8 @@ static void place_axis(const ctx *c, panel_work *p, axis_work *w, float tick_px)
     stv_axis_layout *o = w->out;
     const stv_axes_layout *al = p->al;
     stv_rect pl = al->plot;
-    float tick = STV__TICK_LEN_PT * c->ppt, pad = STV__TICK_PAD_PT * c->ppt, lpad = STV__LABEL_PAD_PT * c->ppt;
+    float tick = STV__TICK_LEN_PT * c->ppt, pad = STV__TICK_PAD_PT * c->ppt,
+          lpad = STV__LABEL_PAD_PT * c->ppt;
     set_axis_px(al, o, w->which);
     if (w->which == 'x') {
         float y0 = pl.y + pl.h + tick + pad;
@@ -479,7 +545,8 @@ static void place_axis(const ctx *c, panel_work *p, axis_work *w, float tick_px)
         o->label_box = rect(x, pl.y + (pl.h - e.w) * 0.5f, h, e.w);
     }
     if (w->exp_w)
-        o->exponent_box = rect(right ? pl.x + pl.w - w->exp_w : pl.x, pl.y - c->fs * 0.3f - w->exp_h, w->exp_w, w->exp_h);
+        o->exponent_box = rect(right ? pl.x + pl.w - w->exp_w : pl.x,
+                               pl.y - c->fs * 0.3f - w->exp_h, w->exp_w, w->exp_h);
     (void)tick_px;
 }
 
@@ -497,7 +564,7 @@ int stv__layout(const stv_figure *f, stv__font *font, stv_figure_layout **out, s
         free(pw);
         return stv_error_set(err, STV_ERR_NOMEM, "layout: out of memory");
     }
-    ctx c = { f, font, f->dpi / 72.0f, 0 };
+    ctx c = {f, font, f->dpi / 72.0f, 0};
     c.fs = f->font_size * c.ppt;
     L->width = f->width;
     L->height = f->height;
@@ -534,9 +601,9 @@ int stv__layout(const stv_figure *f, stv__font *font, stv_figure_layout **out, s
         al->cell = rect(pad + (float)ax->col * (cw + gap), top + (float)ax->row * (ch + gap),
                         cw * (float)ax->colspan + gap * (float)(ax->colspan - 1),
                         ch * (float)ax->rowspan + gap * (float)(ax->rowspan - 1));
-        p->x = (axis_work){ &ax->x, 'x', &al->x, 0, 0, 0, 0, 0 };
-        p->y = (axis_work){ &ax->y, 'y', &al->y, 0, 0, 0, 0, 0 };
-        p->y2 = (axis_work){ &ax->y2, '2', &al->y2, 0, 0, 0, 0, 0 };
+        p->x = (axis_work){&ax->x, 'x', &al->x, 0, 0, 0, 0, 0};
+        p->y = (axis_work){&ax->y, 'y', &al->y, 0, 0, 0, 0, 0};
+        p->y2 = (axis_work){&ax->y2, '2', &al->y2, 0, 0, 0, 0, 0};
         al->x.present = al->y.present = !ax->frameless;
         al->y2.present = !ax->frameless && ax->y2.enabled;
         axis_limits(ax, 'x', &al->x.lo, &al->x.hi);
@@ -546,13 +613,26 @@ int stv__layout(const stv_figure *f, stv__font *font, stv_figure_layout **out, s
         al->y.log = ax->y.scale == STV_SCALE_LOG;
         al->y2.log = ax->y2.scale == STV_SCALE_LOG;
         if (!ax->frameless) {
-            if (ax->x.label) { stv__text_ext e = measure(&c, ax->x.label, fs, 0); p->x.label_h = e.ascent + e.descent; }
-            if (ax->y.label) { stv__text_ext e = measure(&c, ax->y.label, fs, 0); p->y.label_h = e.ascent + e.descent; }
-            if (ax->y2.label) { stv__text_ext e = measure(&c, ax->y2.label, fs, 0); p->y2.label_h = e.ascent + e.descent; }
+            if (ax->x.label) {
+                stv__text_ext e = measure(&c, ax->x.label, fs, 0);
+                p->x.label_h = e.ascent + e.descent;
+            }
+            if (ax->y.label) {
+                stv__text_ext e = measure(&c, ax->y.label, fs, 0);
+                p->y.label_h = e.ascent + e.descent;
+            }
+            if (ax->y2.label) {
+                stv__text_ext e = measure(&c, ax->y2.label, fs, 0);
+                p->y2.label_h = e.ascent + e.descent;
+            }
         }
-        if (ax->title) { stv__text_ext e = measure(&c, ax->title, fs * 1.2f, 0); p->title_h = e.ascent + e.descent; }
+        if (ax->title) {
+            stv__text_ext e = measure(&c, ax->title, fs * 1.2f, 0);
+            p->title_h = e.ascent + e.descent;
+        }
         p->legend = ax->legend;
-        p->n_legend = stv__legend_measure(font, ax, c.ppt, f->font_size, ax->legend_columns, &p->lm);
+        p->n_legend =
+            stv__legend_measure(font, ax, c.ppt, f->font_size, ax->legend_columns, &p->lm);
     }
     /* Iterate: ticks depend on the plot size, decorations on the ticks. */
     int pass_limit = 4;
@@ -561,7 +641,8 @@ int stv__layout(const stv_figure *f, stv__font *font, stv_figure_layout **out, s
             panel_work *p = &pw[i];
             stv_axes_layout *al = p->al;
             if (pass == 0) {
-                al->plot = rect(al->cell.x + fs * 4, al->cell.y + fs, al->cell.w - fs * 5, al->cell.h - fs * 4);
+                al->plot = rect(al->cell.x + fs * 4, al->cell.y + fs, al->cell.w - fs * 5,
+                                al->cell.h - fs * 4);
             }
             if (p->ax->frameless) {
                 p->x.tick_w = p->x.tick_h = p->y.tick_w = p->y.tick_h = 0;
@@ -571,7 +652,8 @@ int stv__layout(const stv_figure *f, stv__font *font, stv_figure_layout **out, s
                 fill_ticks(&c, &p->y, al->plot.h, tick_px);
                 if (al->y2.present) fill_ticks(&c, &p->y2, al->plot.h, tick_px);
             }
-            if (p->legend == STV_LEGEND_OUTSIDE_BOTTOM && p->n_legend && p->ax->legend_columns < 1) {
+            if (p->legend == STV_LEGEND_OUTSIDE_BOTTOM && p->n_legend &&
+                p->ax->legend_columns < 1) {
                 /* as many columns as fit the cell */
                 int cols = p->n_legend;
                 for (; cols > 1; cols--) {
@@ -583,7 +665,7 @@ int stv__layout(const stv_figure *f, stv__font *font, stv_figure_layout **out, s
             decorations(&c, p);
         }
         /* align plot edges across each grid column and row */
-        float colL[8] = { 0 }, colR[8] = { 0 }, rowT[8] = { 0 }, rowB[8] = { 0 };
+        float colL[8] = {0}, colR[8] = {0}, rowT[8] = {0}, rowB[8] = {0};
         for (size_t i = 0; i < f->n_axes; i++) {
             const stv_axes *ax = pw[i].ax;
             int cr = ax->col + ax->colspan - 1, rb = ax->row + ax->rowspan - 1;
@@ -598,20 +680,28 @@ int stv__layout(const stv_figure *f, stv__font *font, stv_figure_layout **out, s
             stv_axes_layout *al = p->al;
             float l = colL[ax->col], r = colR[ax->col + ax->colspan - 1];
             float t = rowT[ax->row], b = rowB[ax->row + ax->rowspan - 1];
-            if (ax->frameless) { l = p->dl; r = p->dr; t = p->dt; b = p->db; }
+            if (ax->frameless) {
+                l = p->dl;
+                r = p->dr;
+                t = p->dt;
+                b = p->db;
+            }
             al->plot = rect(al->cell.x + l, al->cell.y + t, al->cell.w - l - r, al->cell.h - t - b);
             if (al->plot.w < 4) al->plot.w = 4;
             if (al->plot.h < 4) al->plot.h = 4;
             if (ax->equal_aspect && !al->x.log && !al->y.log) {
                 axis_limits(ax, 'x', &al->x.lo, &al->x.hi);
                 axis_limits(ax, 'y', &al->y.lo, &al->y.hi);
-                double sx = al->plot.w / fabs(al->x.hi - al->x.lo), sy = al->plot.h / fabs(al->y.hi - al->y.lo);
+                double sx = al->plot.w / fabs(al->x.hi - al->x.lo),
+                       sy = al->plot.h / fabs(al->y.hi - al->y.lo);
                 if (sx > sy) {
-                    double mid = (al->x.lo + al->x.hi) / 2, half = (al->x.hi - al->x.lo) / 2 * sx / sy;
+                    double mid = (al->x.lo + al->x.hi) / 2,
+                           half = (al->x.hi - al->x.lo) / 2 * sx / sy;
                     al->x.lo = mid - half;
                     al->x.hi = mid + half;
                 } else {
-                    double mid = (al->y.lo + al->y.hi) / 2, half = (al->y.hi - al->y.lo) / 2 * sy / sx;
+                    double mid = (al->y.lo + al->y.hi) / 2,
+                           half = (al->y.hi - al->y.lo) / 2 * sy / sx;
                     al->y.lo = mid - half;
                     al->y.hi = mid + half;
                 }
@@ -622,15 +712,18 @@ int stv__layout(const stv_figure *f, stv__font *font, stv_figure_layout **out, s
             int again = 0;
             for (size_t i = 0; i < f->n_axes; i++) {
                 panel_work *p = &pw[i];
-                if (!p->n_legend || p->ax->legend != STV_LEGEND_BEST || p->legend != STV_LEGEND_BEST) continue;
+                if (!p->n_legend || p->ax->legend != STV_LEGEND_BEST ||
+                    p->legend != STV_LEGEND_BEST)
+                    continue;
                 stv_axes_layout *al = p->al;
                 set_axis_px(al, &al->x, 'x');
                 int bk;
                 double best = best_spot(p->ax, al, p->lm.w, p->lm.h, fs, &bk);
                 /* every spot hides a curve: move it out of the way */
-                if (best > 0.5 * (p->lm.w + p->lm.h) ||
-                    p->lm.w > al->plot.w * 0.6f || p->lm.h > al->plot.h * 0.7f) {
-                    p->legend = (al->cell.w > 3.5f * p->lm.w) ? STV_LEGEND_OUTSIDE_RIGHT : STV_LEGEND_OUTSIDE_BOTTOM;
+                if (best > 0.5 * (p->lm.w + p->lm.h) || p->lm.w > al->plot.w * 0.6f ||
+                    p->lm.h > al->plot.h * 0.7f) {
+                    p->legend = (al->cell.w > 3.5f * p->lm.w) ? STV_LEGEND_OUTSIDE_RIGHT
+                                                              : STV_LEGEND_OUTSIDE_BOTTOM;
                     again = 1;
                 }
             }
@@ -657,7 +750,8 @@ int stv__layout(const stv_figure *f, stv__font *font, stv_figure_layout **out, s
         if (ax->title) {
             stv__text_ext e = measure(&c, ax->title, fs * 1.2f, 0);
             float expo = fmaxf(p->y.exp_h, p->y2.exp_h);
-            float y = al->plot.y - STV__TITLE_PAD_PT * c.ppt - (expo ? expo + fs * 0.3f : 0) - p->title_h;
+            float y =
+                al->plot.y - STV__TITLE_PAD_PT * c.ppt - (expo ? expo + fs * 0.3f : 0) - p->title_h;
             /* panels of one row share the top decoration: titles line up */
             if (!ax->frameless && y > al->cell.y) y = al->cell.y;
             al->title_box = rect(al->plot.x + (al->plot.w - e.w) * 0.5f, y, e.w, p->title_h);
@@ -668,7 +762,8 @@ int stv__layout(const stv_figure *f, stv__font *font, stv_figure_layout **out, s
                 float x = al->plot.x + al->plot.w + p->dr - w - fs * 0.2f;
                 al->legend_box = rect(x, al->plot.y, w, h);
             } else if (p->legend == STV_LEGEND_OUTSIDE_BOTTOM) {
-                al->legend_box = rect(al->plot.x + (al->plot.w - w) * 0.5f, al->plot.y + al->plot.h + p->db - h, w, h);
+                al->legend_box = rect(al->plot.x + (al->plot.w - w) * 0.5f,
+                                      al->plot.y + al->plot.h + p->db - h, w, h);
             } else if (p->legend == STV_LEGEND_BEST) {
                 int bk;
                 best_spot(ax, al, w, h, fs, &bk);
@@ -690,7 +785,8 @@ void stv_figure_layout_free(stv_figure_layout *l)
     free(l);
 }
 
-int stv_figure_layout_compute(const stv_figure *f, const char *font, stv_figure_layout **out, stv_error *err)
+int stv_figure_layout_compute(const stv_figure *f, const char *font, stv_figure_layout **out,
+                              stv_error *err)
 {
     *out = NULL;
     stv__font *fo;
@@ -742,7 +838,7 @@ int stv_figure_layout_has_overlap(const stv_figure_layout *l)
     for (size_t i = 0; i < l->n_axes; i++) {
         const stv_axes_layout *a = &l->axes[i];
         r[n++] = a->title_box;
-        const stv_axis_layout *ax[3] = { &a->x, &a->y, &a->y2 };
+        const stv_axis_layout *ax[3] = {&a->x, &a->y, &a->y2};
         for (int k = 0; k < 3; k++) {
             if (!ax[k]->present) continue;
             for (size_t t = 0; t < ax[k]->n_ticks; t++) r[n++] = ax[k]->ticks[t].label_box;

@@ -27,11 +27,15 @@ double stv__now_ms(void)
     return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
 }
 
-static void clip_full(pctx *c) { c->p->clip(c->p->ctx, 0, 0, c->W, c->H); }
+static void clip_full(pctx *c)
+{
+    c->p->clip(c->p->ctx, 0, 0, c->W, c->H);
+}
 
 static void clip_plot(pctx *c, stv_rect r)
 {
-    int x0 = (int)floorf(r.x), y0 = (int)floorf(r.y), x1 = (int)ceilf(r.x + r.w), y1 = (int)ceilf(r.y + r.h);
+    int x0 = (int)floorf(r.x), y0 = (int)floorf(r.y), x1 = (int)ceilf(r.x + r.w),
+        y1 = (int)ceilf(r.y + r.h);
     c->p->clip(c->p->ctx, x0, y0, x1 - x0, y1 - y0);
 }
 
@@ -39,8 +43,8 @@ static void clip_plot(pctx *c, stv_rect r)
 
 typedef struct glyph_sink {
     pctx *c;
-    float ox, oy;          /* origin (baseline start), integer pixels */
-    float cs, sn;          /* rotation */
+    float ox, oy; /* origin (baseline start), integer pixels */
+    float cs, sn; /* rotation */
     stv__rgba8 col;
 } glyph_sink;
 
@@ -50,7 +54,7 @@ static void put_glyph(void *p, const stv__glyph *gl, float pen_x, float pen_y)
     stv__atlas *a = stv__font_atlas(s->c->p->font);
     float x0 = pen_x + (float)gl->left, y0 = pen_y - (float)gl->top;
     float x1 = x0 + (float)gl->w, y1 = y0 + (float)gl->h;
-    float loc[8] = { x0, y0, x1, y0, x1, y1, x0, y1 }, q[8];
+    float loc[8] = {x0, y0, x1, y0, x1, y1, x0, y1}, q[8];
     for (int i = 0; i < 4; i++) {
         float lx = loc[2 * i], ly = loc[2 * i + 1];
         /* rotation counter-clockwise on screen (y down) */
@@ -71,7 +75,7 @@ static void text_at_box(pctx *c, const char *s, float px, int raw, float x, floa
     double t0 = stv__now_ms();
     stv__text_ext e;
     stv__text_measure(c->p->font, s, px, raw, &e);
-    glyph_sink gs = { c, 0, 0, 1, 0, stv__rgba(col, 1) };
+    glyph_sink gs = {c, 0, 0, 1, 0, stv__rgba(col, 1)};
     if (rot_deg == 90) {
         gs.cs = 0;
         gs.sn = 1;
@@ -93,11 +97,15 @@ static void text_anchor(pctx *c, const char *s, float px, int raw, float x, floa
     stv__text_ext e;
     stv__text_measure(c->p->font, s, px, raw, &e);
     float dx = ha == STV_ALIGN_CENTER ? -e.w * 0.5f : ha == STV_ALIGN_RIGHT ? -e.w : 0;
-    float dy = va == STV_ALIGN_TOP ? e.ascent : va == STV_ALIGN_BOTTOM ? -e.descent
-                                                                       : (e.ascent - e.descent) * 0.5f;
+    float dy = va == STV_ALIGN_TOP      ? e.ascent
+               : va == STV_ALIGN_BOTTOM ? -e.descent
+                                        : (e.ascent - e.descent) * 0.5f;
     float a = rot_deg * (float)(PI / 180.0);
     float cs = cosf(a), sn = sinf(a);
-    if (rot_deg == 90) { cs = 0; sn = 1; }
+    if (rot_deg == 90) {
+        cs = 0;
+        sn = 1;
+    }
     if (rot_deg == 0) {
         /* keep unrotated annotations inside the figure */
         float pad = px * 0.35f;
@@ -108,8 +116,10 @@ static void text_anchor(pctx *c, const char *s, float px, int raw, float x, floa
     }
     if (box) {
         float pad = px * 0.3f;
-        float bx[4][2] = { { dx - pad, dy - e.ascent - pad }, { dx + e.w + pad, dy - e.ascent - pad },
-                           { dx + e.w + pad, dy + e.descent + pad }, { dx - pad, dy + e.descent + pad } };
+        float bx[4][2] = {{dx - pad, dy - e.ascent - pad},
+                          {dx + e.w + pad, dy - e.ascent - pad},
+                          {dx + e.w + pad, dy + e.descent + pad},
+                          {dx - pad, dy + e.descent + pad}};
         float q[8];
         for (int i = 0; i < 4; i++) {
             q[2 * i] = x + bx[i][0] * cs + bx[i][1] * sn;
@@ -119,18 +129,21 @@ static void text_anchor(pctx *c, const char *s, float px, int raw, float x, floa
         stv__stroke(c->g, q, 4, c->ppt * 0.8f, stv__rgba(STV_RGB(0xbbbbbb), 1), NULL, 0, 1);
     }
     double t0 = stv__now_ms();
-    glyph_sink gs = { c, roundf(x + dx * cs + dy * sn), roundf(y - dx * sn + dy * cs), cs, sn,
-                      stv__rgba(col, 1) };
+    glyph_sink gs = {
+        c, roundf(x + dx * cs + dy * sn), roundf(y - dx * sn + dy * cs), cs, sn, stv__rgba(col, 1)};
     stv__text_glyphs(c->p->font, s, px, raw, put_glyph, &gs);
     c->p->text_ms += stv__now_ms() - t0;
 }
 
 /* --------------------------------------------------------- coordinates */
 
-static int to_px(const stv_axes_layout *al, stv_coord coord, int y2, double x, double y, double *px, double *py)
+static int to_px(const stv_axes_layout *al, stv_coord coord, int y2, double x, double y, double *px,
+                 double *py)
 {
-    if (coord == STV_COORD_PIXEL) { *px = x; *py = y; }
-    else if (coord == STV_COORD_AXES) {
+    if (coord == STV_COORD_PIXEL) {
+        *px = x;
+        *py = y;
+    } else if (coord == STV_COORD_AXES) {
         *px = al->plot.x + x * al->plot.w;
         *py = al->plot.y + (1 - y) * al->plot.h;
     } else {
@@ -154,9 +167,9 @@ typedef struct path {
     float *xy;
     size_t n, cap;
     int failed;
-    int pending;           /* a candidate point (bx, by) is held back */
+    int pending; /* a candidate point (bx, by) is held back */
     double bx, by;
-    double ux, uy;         /* direction of the run from the last kept point */
+    double ux, uy; /* direction of the run from the last kept point */
 } path;
 
 static void path_emit(path *p, double x, double y)
@@ -165,7 +178,10 @@ static void path_emit(path *p, double x, double y)
     if (p->n + 1 > p->cap) {
         size_t cap = p->cap ? p->cap * 2 : 256;
         float *q = realloc(p->xy, cap * 2 * sizeof *q);
-        if (!q) { p->failed = 1; return; }
+        if (!q) {
+            p->failed = 1;
+            return;
+        }
         p->xy = q;
         p->cap = cap;
     }
@@ -179,13 +195,20 @@ static void path_emit(path *p, double x, double y)
  * 2000 points over 1400 px become a few hundred, the drawing is the same. */
 static void path_push(path *p, double x, double y)
 {
-    if (p->n == 0) { path_emit(p, x, y); p->pending = 0; return; }
+    if (p->n == 0) {
+        path_emit(p, x, y);
+        p->pending = 0;
+        return;
+    }
     double ax = p->xy[2 * p->n - 2], ay = p->xy[2 * p->n - 1];
     if (!p->pending) {
         double l = hypot(x - ax, y - ay);
         if (l < 0.05) return;
-        p->bx = x; p->by = y; p->pending = 1;
-        p->ux = (x - ax) / l; p->uy = (y - ay) / l;
+        p->bx = x;
+        p->by = y;
+        p->pending = 1;
+        p->ux = (x - ax) / l;
+        p->uy = (y - ay) / l;
         return;
     }
     /* every dropped point must lie within 0.1 px of the run's first
@@ -193,12 +216,21 @@ static void path_push(path *p, double x, double y)
     double ex = x - ax, ey = y - ay;
     double cross = p->ux * ey - p->uy * ex, along = p->ux * ex + p->uy * ey;
     double blong = p->ux * (p->bx - ax) + p->uy * (p->by - ay);
-    if (fabs(cross) <= 0.1 && along >= blong) { p->bx = x; p->by = y; return; }
+    if (fabs(cross) <= 0.1 && along >= blong) {
+        p->bx = x;
+        p->by = y;
+        return;
+    }
     path_emit(p, p->bx, p->by);
     double l = hypot(x - p->bx, y - p->by);
-    if (l < 1e-9) { p->pending = 0; return; }
-    p->ux = (x - p->bx) / l; p->uy = (y - p->by) / l;
-    p->bx = x; p->by = y;
+    if (l < 1e-9) {
+        p->pending = 0;
+        return;
+    }
+    p->ux = (x - p->bx) / l;
+    p->uy = (y - p->by) / l;
+    p->bx = x;
+    p->by = y;
 }
 
 /* Ends the run: the held-back point is emitted. */
@@ -215,37 +247,60 @@ static void path_finish(path *p)
 static int clip_seg(double *x0, double *y0, double *x1, double *y1, const double r[4])
 {
     double t0 = 0, t1 = 1, dx = *x1 - *x0, dy = *y1 - *y0;
-    double p[4] = { -dx, dx, -dy, dy }, q[4] = { *x0 - r[0], r[2] - *x0, *y0 - r[1], r[3] - *y0 };
+    double p[4] = {-dx, dx, -dy, dy}, q[4] = {*x0 - r[0], r[2] - *x0, *y0 - r[1], r[3] - *y0};
     int e0 = -1, e1 = -1;
     for (int i = 0; i < 4; i++) {
-        if (p[i] == 0) { if (q[i] < 0) return 0; continue; }
+        if (p[i] == 0) {
+            if (q[i] < 0) return 0;
+            continue;
+        }
         double t = q[i] / p[i];
-        if (p[i] < 0) { if (t > t1) return 0; if (t > t0) { t0 = t; e0 = i; } }
-        else { if (t < t0) return 0; if (t < t1) { t1 = t; e1 = i; } }
+        if (p[i] < 0) {
+            if (t > t1) return 0;
+            if (t > t0) {
+                t0 = t;
+                e0 = i;
+            }
+        } else {
+            if (t < t0) return 0;
+            if (t < t1) {
+                t1 = t;
+                e1 = i;
+            }
+        }
     }
-    double ox = *x0, oy = *y0, pt[2][2] = { { ox, oy }, { *x1, *y1 } };
-    int edge[2] = { e0, e1 };
+    double ox = *x0, oy = *y0, pt[2][2] = {{ox, oy}, {*x1, *y1}};
+    int edge[2] = {e0, e1};
     for (int k = 0; k < 2; k++) {
         int e = edge[k];
         if (e < 0) continue;
         double b = e == 0 ? r[0] : e == 1 ? r[2] : e == 2 ? r[1] : r[3];
-        if (e < 2) { pt[k][0] = b; pt[k][1] = oy + (b - ox) * (dy / dx); }
-        else { pt[k][1] = b; pt[k][0] = ox + (b - oy) * (dx / dy); }
+        if (e < 2) {
+            pt[k][0] = b;
+            pt[k][1] = oy + (b - ox) * (dy / dx);
+        } else {
+            pt[k][1] = b;
+            pt[k][0] = ox + (b - oy) * (dx / dy);
+        }
     }
-    *x0 = pt[0][0]; *y0 = pt[0][1]; *x1 = pt[1][0]; *y1 = pt[1][1];
+    *x0 = pt[0][0];
+    *y0 = pt[0][1];
+    *x1 = pt[1][0];
+    *y1 = pt[1][1];
     return 1;
 }
 
 /* Strokes a data polyline: gaps at non-finite points, clipped (in doubles,
  * so 1e300 does not wrap) to the plot area grown by the line width. */
-static void stroke_data(pctx *c, const stv_axes_layout *al, const double *x, const double *y, size_t n, char yw,
-                        float width, stv__rgba8 col, stv_dash dash)
+static void stroke_data(pctx *c, const stv_axes_layout *al, const double *x, const double *y,
+                        size_t n, char yw, float width, stv__rgba8 col, stv_dash dash)
 {
     float pat[4];
     int nd = stv__dash_pattern(dash, width, pat);
     double m = width + 2;
-    double r[4] = { al->plot.x - m, al->plot.y - m, al->plot.x + al->plot.w + m, al->plot.y + al->plot.h + m };
-    path p = { 0 };
+    double r[4] = {al->plot.x - m, al->plot.y - m, al->plot.x + al->plot.w + m,
+                   al->plot.y + al->plot.h + m};
+    path p = {0};
     double px0 = NAN, py0 = NAN;
     for (size_t i = 0; i <= n; i++) {
         double px = NAN, py = NAN;
@@ -264,20 +319,20 @@ static void stroke_data(pctx *c, const stv_axes_layout *al, const double *x, con
             double ax = px0, ay = py0, bx = px, by = py;
             if (!clip_seg(&ax, &ay, &bx, &by, r)) {
                 path_finish(&p);
-            if (p.n >= 2) stv__stroke(c->g, p.xy, p.n, width, col, nd ? pat : NULL, nd, 0);
+                if (p.n >= 2) stv__stroke(c->g, p.xy, p.n, width, col, nd ? pat : NULL, nd, 0);
                 p.n = 0;
             } else {
                 int entered = ax != px0 || ay != py0;
                 if (entered || p.n == 0) {
                     path_finish(&p);
-            if (p.n >= 2) stv__stroke(c->g, p.xy, p.n, width, col, nd ? pat : NULL, nd, 0);
+                    if (p.n >= 2) stv__stroke(c->g, p.xy, p.n, width, col, nd ? pat : NULL, nd, 0);
                     p.n = 0;
                     path_push(&p, ax, ay);
                 }
                 path_push(&p, bx, by);
                 if (bx != px || by != py) { /* left the area */
                     path_finish(&p);
-            if (p.n >= 2) stv__stroke(c->g, p.xy, p.n, width, col, nd ? pat : NULL, nd, 0);
+                    if (p.n >= 2) stv__stroke(c->g, p.xy, p.n, width, col, nd ? pat : NULL, nd, 0);
                     p.n = 0;
                 }
             }
@@ -304,13 +359,25 @@ static size_t clip_poly(const double *in, size_t n, const double r[4], double *o
         size_t m = 0;
         for (size_t i = 0; i < cnt; i++) {
             const double *a = &src[2 * i], *b = &src[2 * ((i + 1) % cnt)];
-            int ax = e == 0 ? a[0] >= r[0] : e == 1 ? a[0] <= r[2] : e == 2 ? a[1] >= r[1] : a[1] <= r[3];
-            int bx = e == 0 ? b[0] >= r[0] : e == 1 ? b[0] <= r[2] : e == 2 ? b[1] >= r[1] : b[1] <= r[3];
-            if (ax) { dst[2 * m] = a[0]; dst[2 * m + 1] = a[1]; m++; }
+            int ax = e == 0   ? a[0] >= r[0]
+                     : e == 1 ? a[0] <= r[2]
+                     : e == 2 ? a[1] >= r[1]
+                              : a[1] <= r[3];
+            int bx = e == 0   ? b[0] >= r[0]
+                     : e == 1 ? b[0] <= r[2]
+                     : e == 2 ? b[1] >= r[1]
+                              : b[1] <= r[3];
+            if (ax) {
+                dst[2 * m] = a[0];
+                dst[2 * m + 1] = a[1];
+                m++;
+            }
             if (ax != bx) {
                 double t;
-                if (e < 2) t = ((e == 0 ? r[0] : r[2]) - a[0]) / (b[0] - a[0]);
-                else t = ((e == 2 ? r[1] : r[3]) - a[1]) / (b[1] - a[1]);
+                if (e < 2)
+                    t = ((e == 0 ? r[0] : r[2]) - a[0]) / (b[0] - a[0]);
+                else
+                    t = ((e == 2 ? r[1] : r[3]) - a[1]) / (b[1] - a[1]);
                 dst[2 * m] = a[0] + t * (b[0] - a[0]);
                 dst[2 * m + 1] = a[1] + t * (b[1] - a[1]);
                 m++;
@@ -325,16 +392,19 @@ static size_t clip_poly(const double *in, size_t n, const double r[4], double *o
 }
 
 /* Fills a convex polygon given in (possibly huge) pixel doubles. */
-static void fill_clipped(pctx *c, const double *xy, size_t n, const stv_rect pl, stv__rgba8 col, int aa)
+static void fill_clipped(pctx *c, const double *xy, size_t n, const stv_rect pl, stv__rgba8 col,
+                         int aa)
 {
-    double r[4] = { pl.x - 2, pl.y - 2, pl.x + pl.w + 2, pl.y + pl.h + 2 }, out[32];
+    double r[4] = {pl.x - 2, pl.y - 2, pl.x + pl.w + 2, pl.y + pl.h + 2}, out[32];
     size_t m = clip_poly(xy, n, r, out);
     if (m < 3) return;
     float f[32];
     for (size_t i = 0; i < 2 * m; i++) f[i] = (float)out[i];
-    if (aa) stv__fill_convex(c->g, f, m, col);
+    if (aa)
+        stv__fill_convex(c->g, f, m, col);
     else
-        for (size_t i = 1; i + 1 < m; i++) stv__tri(c->g, f[0], f[1], f[2 * i], f[2 * i + 1], f[2 * i + 2], f[2 * i + 3], col);
+        for (size_t i = 1; i + 1 < m; i++)
+            stv__tri(c->g, f[0], f[1], f[2 * i], f[2 * i + 1], f[2 * i + 2], f[2 * i + 3], col);
 }
 
 /* ---------------------------------------------------------------- series */
@@ -348,17 +418,18 @@ static void paint_fill(pctx *c, const stv_axes_layout *al, const stv__series *s)
         double a0 = stv_axis_to_px(al, yw, s->y[i]), a1 = stv_axis_to_px(al, yw, s->y[i + 1]);
         double b0 = stv_axis_to_px(al, yw, s->y_lo ? s->y_lo[i] : 0);
         double b1 = stv_axis_to_px(al, yw, s->y_lo ? s->y_lo[i + 1] : 0);
-        if (!isfinite(x0) || !isfinite(x1) || !isfinite(a0) || !isfinite(a1) || !isfinite(b0) || !isfinite(b1))
+        if (!isfinite(x0) || !isfinite(x1) || !isfinite(a0) || !isfinite(a1) || !isfinite(b0) ||
+            !isfinite(b1))
             continue;
         double d0 = a0 - b0, d1 = a1 - b1;
         if ((d0 > 0 && d1 < 0) || (d0 < 0 && d1 > 0)) {
             /* the curves cross: two triangles meeting at the crossing */
             double t = d0 / (d0 - d1), xm = x0 + t * (x1 - x0), ym = a0 + t * (a1 - a0);
-            double t1[6] = { x0, a0, xm, ym, x0, b0 }, t2[6] = { xm, ym, x1, a1, x1, b1 };
+            double t1[6] = {x0, a0, xm, ym, x0, b0}, t2[6] = {xm, ym, x1, a1, x1, b1};
             fill_clipped(c, t1, 3, al->plot, col, 0);
             fill_clipped(c, t2, 3, al->plot, col, 0);
         } else {
-            double q[8] = { x0, a0, x1, a1, x1, b1, x0, b0 };
+            double q[8] = {x0, a0, x1, a1, x1, b1, x0, b0};
             fill_clipped(c, q, 4, al->plot, col, 0);
         }
     }
@@ -367,25 +438,30 @@ static void paint_fill(pctx *c, const stv_axes_layout *al, const stv__series *s)
 static void paint_markers(pctx *c, const stv_axes_layout *al, const stv__series *s, char yw)
 {
     float size = s->marker_size * c->ppt;
-    stv__rgba8 col = stv__rgba(s->color, 1), none = { { 0, 0, 0, 0 } };
+    stv__rgba8 col = stv__rgba(s->color, 1), none = {{0, 0, 0, 0}};
     float ew = s->edge_width * c->ppt;
     double lastx = NAN, lasty = NAN;
     for (size_t i = 0; i < s->n; i += (size_t)s->mark_every) {
         double px = stv_axis_to_px(al, 'x', s->x[i]), py = stv_axis_to_px(al, yw, s->y[i]);
         if (!isfinite(px) || !isfinite(py)) continue;
-        if (px < al->plot.x - size || px > al->plot.x + al->plot.w + size || py < al->plot.y - size ||
-            py > al->plot.y + al->plot.h + size)
+        if (px < al->plot.x - size || px > al->plot.x + al->plot.w + size ||
+            py < al->plot.y - size || py > al->plot.y + al->plot.h + size)
             continue;
         /* on lines, keep markers at least one size apart */
-        if (s->kind == STV__LINE && isfinite(lastx) && hypot(px - lastx, py - lasty) < size * 1.2) continue;
+        if (s->kind == STV__LINE && isfinite(lastx) && hypot(px - lastx, py - lasty) < size * 1.2)
+            continue;
         lastx = px;
         lasty = py;
-        if (s->hollow) stv__marker(c->g, s->marker, (float)px, (float)py, size, none, col, ew > 0 ? ew : c->ppt);
-        else stv__marker(c->g, s->marker, (float)px, (float)py, size, col, col, ew);
+        if (s->hollow)
+            stv__marker(c->g, s->marker, (float)px, (float)py, size, none, col,
+                        ew > 0 ? ew : c->ppt);
+        else
+            stv__marker(c->g, s->marker, (float)px, (float)py, size, col, col, ew);
     }
 }
 
-static void paint_series(pctx *c, const stv_axes *ax, const stv_axes_layout *al, const stv__series *s)
+static void paint_series(pctx *c, const stv_axes *ax, const stv_axes_layout *al,
+                         const stv__series *s)
 {
     char yw = s->y2 ? '2' : 'y';
     stv__rgba8 col = stv__rgba(s->color, 1);
@@ -400,7 +476,7 @@ static void paint_series(pctx *c, const stv_axes *ax, const stv_axes_layout *al,
         break;
     case STV__STEM:
         for (size_t i = 0; i < s->n; i++) {
-            double xs[2] = { s->x[i], s->x[i] }, ys[2] = { s->baseline, s->y[i] };
+            double xs[2] = {s->x[i], s->x[i]}, ys[2] = {s->baseline, s->y[i]};
             stroke_data(c, al, xs, ys, 2, yw, w, col, STV_DASH_SOLID);
         }
         paint_markers(c, al, s, yw);
@@ -410,15 +486,17 @@ static void paint_series(pctx *c, const stv_axes *ax, const stv_axes_layout *al,
         double gw = s->group_width, bw = gw / nb;
         for (size_t i = 0; i < s->n; i++) {
             double xc = (double)i - gw / 2 + bw * (s->bar_index + 0.5);
-            double x0 = stv_axis_to_px(al, 'x', xc - bw / 2), x1 = stv_axis_to_px(al, 'x', xc + bw / 2);
+            double x0 = stv_axis_to_px(al, 'x', xc - bw / 2),
+                   x1 = stv_axis_to_px(al, 'x', xc + bw / 2);
             double y0 = stv_axis_to_px(al, yw, 0), y1 = stv_axis_to_px(al, yw, s->y[i]);
             if (!isfinite(x0) || !isfinite(x1) || !isfinite(y0) || !isfinite(y1)) continue;
-            double q[8] = { x0, y0, x1, y0, x1, y1, x0, y1 };
+            double q[8] = {x0, y0, x1, y0, x1, y1, x0, y1};
             fill_clipped(c, q, 4, al->plot, col, 1);
         }
         break;
     }
-    case STV__HLINE: case STV__VLINE: {
+    case STV__HLINE:
+    case STV__VLINE: {
         double xs[2], ys[2];
         if (s->kind == STV__HLINE) {
             xs[0] = stv_axis_from_px(al, 'x', al->plot.x);
@@ -447,8 +525,12 @@ static void arrow_head(pctx *c, float tx, float ty, float dx, float dy, float le
     dx /= l;
     dy /= l;
     float hw = len * 0.38f;
-    float tri[6] = { tx, ty, tx - dx * len - dy * hw, ty - dy * len + dx * hw, tx - dx * len + dy * hw,
-                     ty - dy * len - dx * hw };
+    float tri[6] = {tx,
+                    ty,
+                    tx - dx * len - dy * hw,
+                    ty - dy * len + dx * hw,
+                    tx - dx * len + dy * hw,
+                    ty - dy * len - dx * hw};
     stv__fill_convex(c->g, tri, 3, col);
 }
 
@@ -461,8 +543,10 @@ static void paint_shape(pctx *c, const stv_axes_layout *al, const stv__shape *s)
     int nd = stv__dash_pattern(d->dash, w, pat);
     const float *dp = nd ? pat : NULL;
     double x0, y0, x1, y1;
-    if (d->clip) clip_plot(c, al->plot);
-    else clip_full(c);
+    if (d->clip)
+        clip_plot(c, al->plot);
+    else
+        clip_full(c);
     switch (s->kind) {
     case STV__TEXT: {
         double px, py;
@@ -470,10 +554,12 @@ static void paint_shape(pctx *c, const stv_axes_layout *al, const stv__shape *s)
         float size = (s->t.size > 0 ? s->t.size : c->f->font_size) * c->ppt;
         stv_align ha = s->t.halign == STV_ALIGN_DEFAULT ? STV_ALIGN_LEFT : s->t.halign;
         stv_align va = s->t.valign == STV_ALIGN_DEFAULT ? STV_ALIGN_MIDDLE : s->t.valign;
-        text_anchor(c, s->text, size, s->t.raw, (float)px, (float)py, ha, va, s->t.rotation, s->t.color, s->t.box);
+        text_anchor(c, s->text, size, s->t.raw, (float)px, (float)py, ha, va, s->t.rotation,
+                    s->t.color, s->t.box);
         break;
     }
-    case STV__SEGMENT: case STV__ARROW: {
+    case STV__SEGMENT:
+    case STV__ARROW: {
         if (!to_px(al, d->coord, d->y2, s->p[0], s->p[1], &x0, &y0) ||
             !to_px(al, d->coord, d->y2, s->p[2], s->p[3], &x1, &y1))
             break;
@@ -481,16 +567,20 @@ static void paint_shape(pctx *c, const stv_axes_layout *al, const stv__shape *s)
         if (s->kind == STV__ARROW) {
             float head = d->head * c->ppt, dx = ax1 - ax0, dy = ay1 - ay0, l = hypotf(dx, dy);
             if (l <= 0) break;
-            if (head > l * 0.45f * (d->heads == 2 ? 1 : 2)) head = l * 0.45f * (d->heads == 2 ? 1 : 2);
+            if (head > l * 0.45f * (d->heads == 2 ? 1 : 2))
+                head = l * 0.45f * (d->heads == 2 ? 1 : 2);
             arrow_head(c, ax1, ay1, dx, dy, head, col);
             if (d->heads == 2) arrow_head(c, ax0, ay0, -dx, -dy, head, col);
             /* the shaft stops inside the head so its butt end is hidden */
             float k = (head * 0.7f) / l;
             ax1 -= dx * k;
             ay1 -= dy * k;
-            if (d->heads == 2) { ax0 += dx * k; ay0 += dy * k; }
+            if (d->heads == 2) {
+                ax0 += dx * k;
+                ay0 += dy * k;
+            }
         }
-        if (w > 0) stv__stroke(c->g, (float[]){ ax0, ay0, ax1, ay1 }, 2, w, col, dp, nd, 0);
+        if (w > 0) stv__stroke(c->g, (float[]){ax0, ay0, ax1, ay1}, 2, w, col, dp, nd, 0);
         break;
     }
     case STV__ARC: {
@@ -519,14 +609,18 @@ static void paint_shape(pctx *c, const stv_axes_layout *al, const stv__shape *s)
         arrow_head(c, tx, ty, tx - bx, ty - by, head, col);
         break;
     }
-    case STV__RECT: case STV__CIRCLE: case STV__POLYGON: {
+    case STV__RECT:
+    case STV__CIRCLE:
+    case STV__POLYGON: {
         float buf[2 * 96];
         size_t n = 0;
         float *xy = buf;
         float *heap = NULL;
         if (s->kind == STV__RECT) {
-            double pts[4][2] = { { s->p[0], s->p[1] }, { s->p[0] + s->p[2], s->p[1] },
-                                 { s->p[0] + s->p[2], s->p[1] + s->p[3] }, { s->p[0], s->p[1] + s->p[3] } };
+            double pts[4][2] = {{s->p[0], s->p[1]},
+                                {s->p[0] + s->p[2], s->p[1]},
+                                {s->p[0] + s->p[2], s->p[1] + s->p[3]},
+                                {s->p[0], s->p[1] + s->p[3]}};
             for (int i = 0; i < 4; i++) {
                 double px, py;
                 if (!to_px(al, d->coord, d->y2, pts[i][0], pts[i][1], &px, &py)) return;
@@ -547,11 +641,17 @@ static void paint_shape(pctx *c, const stv_axes_layout *al, const stv__shape *s)
             }
         } else {
             heap = malloc(s->n * 2 * sizeof *heap);
-            if (!heap) { c->g->failed = 1; return; }
+            if (!heap) {
+                c->g->failed = 1;
+                return;
+            }
             xy = heap;
             for (size_t i = 0; i < s->n; i++) {
                 double px, py;
-                if (!to_px(al, d->coord, d->y2, s->x[i], s->y[i], &px, &py)) { free(heap); return; }
+                if (!to_px(al, d->coord, d->y2, s->x[i], s->y[i], &px, &py)) {
+                    free(heap);
+                    return;
+                }
                 xy[2 * n] = (float)px;
                 xy[2 * n + 1] = (float)py;
                 n++;
@@ -562,7 +662,8 @@ static void paint_shape(pctx *c, const stv_axes_layout *al, const stv__shape *s)
         free(heap);
         break;
     }
-    case STV__SPRING: case STV__DAMPER: {
+    case STV__SPRING:
+    case STV__DAMPER: {
         if (!to_px(al, d->coord, d->y2, s->p[0], s->p[1], &x0, &y0) ||
             !to_px(al, d->coord, d->y2, s->p[2], s->p[3], &x1, &y1))
             break;
@@ -577,26 +678,27 @@ static void paint_shape(pctx *c, const stv_axes_layout *al, const stv__shape *s)
             float xy[2 * 64];
             size_t n = 0;
             if (N > 58) N = 58;
-            float p0[2] = { PT(0, 0) }, p1[2] = { PT(lead, 0) };
+            float p0[2] = {PT(0, 0)}, p1[2] = {PT(lead, 0)};
             memcpy(&xy[2 * n++], p0, sizeof p0);
             memcpy(&xy[2 * n++], p1, sizeof p1);
             for (int k = 0; k < N; k++) {
-                float q[2] = { PT(lead + coil * (k + 0.5) / N, (k % 2 ? -half : half)) };
+                float q[2] = {PT(lead + coil * (k + 0.5) / N, (k % 2 ? -half : half))};
                 memcpy(&xy[2 * n++], q, sizeof q);
             }
-            float p2[2] = { PT(L - lead, 0) }, p3[2] = { PT(L, 0) };
+            float p2[2] = {PT(L - lead, 0)}, p3[2] = {PT(L, 0)};
             memcpy(&xy[2 * n++], p2, sizeof p2);
             memcpy(&xy[2 * n++], p3, sizeof p3);
             stv__stroke(c->g, xy, n, w, col, NULL, 0, 0);
         } else {
             /* cylinder (a U open towards the end) on the start, piston on the end */
             double base = L * 0.3, top = L * 0.75, piston = L * 0.55;
-            stv__stroke(c->g, (float[]){ PT(0, 0), PT(base, 0) }, 2, w, col, NULL, 0, 0);
-            stv__stroke(c->g, (float[]){ PT(top, half), PT(base, half), PT(base, -half), PT(top, -half) }, 4, w,
-                        col, NULL, 0, 0);
-            stv__stroke(c->g, (float[]){ PT(piston, half * 0.7), PT(piston, -half * 0.7) }, 2, w * 1.6f, col,
-                        NULL, 0, 0);
-            stv__stroke(c->g, (float[]){ PT(piston, 0), PT(L, 0) }, 2, w, col, NULL, 0, 0);
+            stv__stroke(c->g, (float[]){PT(0, 0), PT(base, 0)}, 2, w, col, NULL, 0, 0);
+            stv__stroke(c->g,
+                        (float[]){PT(top, half), PT(base, half), PT(base, -half), PT(top, -half)},
+                        4, w, col, NULL, 0, 0);
+            stv__stroke(c->g, (float[]){PT(piston, half * 0.7), PT(piston, -half * 0.7)}, 2,
+                        w * 1.6f, col, NULL, 0, 0);
+            stv__stroke(c->g, (float[]){PT(piston, 0), PT(L, 0)}, 2, w, col, NULL, 0, 0);
         }
 #undef PT
         break;
@@ -606,11 +708,14 @@ static void paint_shape(pctx *c, const stv_axes_layout *al, const stv__shape *s)
             !to_px(al, d->coord, d->y2, s->p[1], s->p[2], &x1, &y1))
             break;
         if (w <= 0) w = c->ppt;
-        stv__stroke(c->g, (float[]){ (float)x0, (float)y0, (float)x1, (float)y1 }, 2, w, col, NULL, 0, 0);
+        stv__stroke(c->g, (float[]){(float)x0, (float)y0, (float)x1, (float)y1}, 2, w, col, NULL, 0,
+                    0);
         double step = d->size * c->ppt * 0.45, len = d->size * c->ppt * 0.5;
         double lo = fmin(x0, x1), hi = fmax(x0, x1);
         for (double x = lo + step * 0.5; x + len * 0.5 <= hi + 1e-9 && x < lo + 1e5; x += step)
-            stv__stroke(c->g, (float[]){ (float)(x + len * 0.5), (float)y0, (float)(x - len * 0.5), (float)(y0 + len) },
+            stv__stroke(c->g,
+                        (float[]){(float)(x + len * 0.5), (float)y0, (float)(x - len * 0.5),
+                                  (float)(y0 + len)},
                         2, w * 0.7f, col, NULL, 0, 0);
         break;
     }
@@ -626,7 +731,10 @@ static void hard_rect(pctx *c, float x, float y, float w, float h, stv_color col
 
 /* Line width in whole pixels, so frames and grids are crisp as Agg's
  * snapped lines. */
-static float snap_w(float w) { return fmaxf(1.0f, roundf(w)); }
+static float snap_w(float w)
+{
+    return fmaxf(1.0f, roundf(w));
+}
 
 static void paint_grid(pctx *c, const stv_axes *ax, const stv_axes_layout *al)
 {
@@ -667,12 +775,15 @@ static void paint_frame(pctx *c, const stv_axes_layout *al)
     /* log axes: short minor ticks, as matplotlib */
     float ml = roundf(tl * 0.57f);
     for (size_t i = 0; i < al->x.n_minor; i++)
-        hard_rect(c, roundf(al->x.minor_pos[i] - sw / 4), y1 + sw, fmaxf(1, roundf(sw / 2)), ml, ink);
+        hard_rect(c, roundf(al->x.minor_pos[i] - sw / 4), y1 + sw, fmaxf(1, roundf(sw / 2)), ml,
+                  ink);
     for (size_t i = 0; i < al->y.n_minor; i++)
-        hard_rect(c, x0 - ml, roundf(al->y.minor_pos[i] - sw / 4), ml, fmaxf(1, roundf(sw / 2)), ink);
+        hard_rect(c, x0 - ml, roundf(al->y.minor_pos[i] - sw / 4), ml, fmaxf(1, roundf(sw / 2)),
+                  ink);
     if (al->y2.present)
         for (size_t i = 0; i < al->y2.n_minor; i++)
-            hard_rect(c, x1 + sw, roundf(al->y2.minor_pos[i] - sw / 4), ml, fmaxf(1, roundf(sw / 2)), ink);
+            hard_rect(c, x1 + sw, roundf(al->y2.minor_pos[i] - sw / 4), ml,
+                      fmaxf(1, roundf(sw / 2)), ink);
 }
 
 static void paint_axis_text(pctx *c, const stv__axis *spec, const stv_axis_layout *o, char which)
@@ -683,7 +794,8 @@ static void paint_axis_text(pctx *c, const stv__axis *spec, const stv_axis_layou
         text_at_box(c, o->ticks[i].label, c->fs, 0, b->x, b->y, 0, ink);
     }
     if (spec->label && o->label_box.w > 0)
-        text_at_box(c, spec->label, c->fs, 0, o->label_box.x, o->label_box.y, which == 'x' ? 0 : 90, ink);
+        text_at_box(c, spec->label, c->fs, 0, o->label_box.x, o->label_box.y, which == 'x' ? 0 : 90,
+                    ink);
     if (o->exponent_box.w > 0) {
         /* rebuild the note the layout measured */
         stv_ticks t;
@@ -701,9 +813,9 @@ static void paint_axis_text(pctx *c, const stv__axis *spec, const stv_axis_layou
 static void rounded_box(pctx *c, stv_rect b, float rad, float *xy, size_t *n)
 {
     /* 4 quarter circles of 5 points each, clockwise from the top-left */
-    float cx[4] = { b.x + rad, b.x + b.w - rad, b.x + b.w - rad, b.x + rad };
-    float cy[4] = { b.y + rad, b.y + rad, b.y + b.h - rad, b.y + b.h - rad };
-    float start[4] = { 180, 270, 0, 90 };
+    float cx[4] = {b.x + rad, b.x + b.w - rad, b.x + b.w - rad, b.x + rad};
+    float cy[4] = {b.y + rad, b.y + rad, b.y + b.h - rad, b.y + b.h - rad};
+    float start[4] = {180, 270, 0, 90};
     size_t k = 0;
     for (int q = 0; q < 4; q++)
         for (int i = 0; i <= 4; i++) {
@@ -718,7 +830,8 @@ static void rounded_box(pctx *c, stv_rect b, float rad, float *xy, size_t *n)
 static void paint_legend(pctx *c, const stv_axes *ax, const stv_axes_layout *al)
 {
     stv__legend_metrics m;
-    if (!stv__legend_measure(c->p->font, ax, c->ppt, c->f->font_size, ax->legend_columns, &m)) return;
+    if (!stv__legend_measure(c->p->font, ax, c->ppt, c->f->font_size, ax->legend_columns, &m))
+        return;
     stv_rect b = al->legend_box;
     if (b.w <= 0) return;
     /* the layout may have used more columns (outside bottom) */
@@ -753,32 +866,44 @@ static void paint_legend(pctx *c, const stv_axes *ax, const stv_axes_layout *al)
         stv__rgba8 sc = stv__rgba(s->color, 1);
         float lw = s->width * c->ppt;
         switch (s->kind) {
-        case STV__BARS: case STV__FILL: {
+        case STV__BARS:
+        case STV__FILL: {
             float h = m.font_px * 0.7f;
             stv_color fc = s->color;
             if (s->kind == STV__FILL) fc.a = fminf(1, fc.a * 1.6f);
-            stv__fill_convex(c->g, (float[]){ x, cy - h / 2, x + m.handle_w, cy - h / 2, x + m.handle_w, cy + h / 2, x, cy + h / 2 },
+            stv__fill_convex(c->g,
+                             (float[]){x, cy - h / 2, x + m.handle_w, cy - h / 2, x + m.handle_w,
+                                       cy + h / 2, x, cy + h / 2},
                              4, stv__rgba(fc, 1));
             break;
         }
         case STV__SCATTER: {
-            stv__rgba8 none = { { 0, 0, 0, 0 } };
+            stv__rgba8 none = {{0, 0, 0, 0}};
             float ms = fminf(s->marker_size * c->ppt, m.font_px);
-            if (s->hollow) stv__marker(c->g, s->marker, x + m.handle_w / 2, cy, ms, none, sc, fmaxf(s->edge_width * c->ppt, c->ppt));
-            else stv__marker(c->g, s->marker, x + m.handle_w / 2, cy, ms, sc, sc, s->edge_width * c->ppt);
+            if (s->hollow)
+                stv__marker(c->g, s->marker, x + m.handle_w / 2, cy, ms, none, sc,
+                            fmaxf(s->edge_width * c->ppt, c->ppt));
+            else
+                stv__marker(c->g, s->marker, x + m.handle_w / 2, cy, ms, sc, sc,
+                            s->edge_width * c->ppt);
             break;
         }
         case STV__STEM:
-            stv__stroke(c->g, (float[]){ x + m.handle_w / 2, cy + m.font_px * 0.45f, x + m.handle_w / 2, cy }, 2, lw, sc, NULL, 0, 0);
-            stv__marker(c->g, s->marker, x + m.handle_w / 2, cy, fminf(s->marker_size * c->ppt, m.font_px * 0.8f), sc, sc, 0);
+            stv__stroke(
+                c->g, (float[]){x + m.handle_w / 2, cy + m.font_px * 0.45f, x + m.handle_w / 2, cy},
+                2, lw, sc, NULL, 0, 0);
+            stv__marker(c->g, s->marker, x + m.handle_w / 2, cy,
+                        fminf(s->marker_size * c->ppt, m.font_px * 0.8f), sc, sc, 0);
             break;
         default: {
             float pat[4];
             int nd = stv__dash_pattern(s->dash, lw, pat);
             if (s->dash != STV_DASH_NONE)
-                stv__stroke(c->g, (float[]){ x, cy, x + m.handle_w, cy }, 2, lw, sc, nd ? pat : NULL, nd, 0);
+                stv__stroke(c->g, (float[]){x, cy, x + m.handle_w, cy}, 2, lw, sc, nd ? pat : NULL,
+                            nd, 0);
             if (s->marker)
-                stv__marker(c->g, s->marker, x + m.handle_w / 2, cy, fminf(s->marker_size * c->ppt, m.font_px), sc, sc, 0);
+                stv__marker(c->g, s->marker, x + m.handle_w / 2, cy,
+                            fminf(s->marker_size * c->ppt, m.font_px), sc, sc, 0);
         }
         }
         text_at_box(c, s->label, m.font_px, 0, x + m.handle_w + m.handle_pad, ty, 0, STV__INK);
@@ -803,7 +928,7 @@ static int shape_by_z(const void *a, const void *b)
 
 int stv__paint(stv__painter *p, const stv_figure *f, const stv_figure_layout *L, stv_error *err)
 {
-    pctx c = { p, p->geom, f, L, L->px_per_pt, f->font_size * L->px_per_pt, f->width, f->height };
+    pctx c = {p, p->geom, f, L, L->px_per_pt, f->font_size * L->px_per_pt, f->width, f->height};
     for (size_t i = 0; i < f->n_axes; i++) {
         const stv_axes *ax = f->axes[i];
         const stv_axes_layout *al = &L->axes[i];
@@ -811,12 +936,15 @@ int stv__paint(stv__painter *p, const stv_figure *f, const stv_figure_layout *L,
         if (!ax->frameless) paint_grid(&c, ax, al);
         /* bars get a baseline at 0, under everything else */
         if (ax->n_bars) {
-            double xs[2] = { stv_axis_from_px(al, 'x', al->plot.x), stv_axis_from_px(al, 'x', al->plot.x + al->plot.w) };
-            double ys[2] = { 0, 0 };
-            stroke_data(&c, al, xs, ys, 2, 'y', snap_w(STV__SPINE_PT * c.ppt), stv__rgba(STV__INK, 1), STV_DASH_SOLID);
+            double xs[2] = {stv_axis_from_px(al, 'x', al->plot.x),
+                            stv_axis_from_px(al, 'x', al->plot.x + al->plot.w)};
+            double ys[2] = {0, 0};
+            stroke_data(&c, al, xs, ys, 2, 'y', snap_w(STV__SPINE_PT * c.ppt),
+                        stv__rgba(STV__INK, 1), STV_DASH_SOLID);
         }
         const stv__series **order = ax->n_series ? malloc(ax->n_series * sizeof *order) : NULL;
-        if (ax->n_series && !order) return stv_error_set(err, STV_ERR_NOMEM, "render: out of memory");
+        if (ax->n_series && !order)
+            return stv_error_set(err, STV_ERR_NOMEM, "render: out of memory");
         for (size_t k = 0; k < ax->n_series; k++) order[k] = &ax->series[k];
         if (order) qsort(order, ax->n_series, sizeof *order, by_z);
         for (size_t k = 0; k < ax->n_series; k++) paint_series(&c, ax, al, order[k]);
@@ -824,9 +952,11 @@ int stv__paint(stv__painter *p, const stv_figure *f, const stv_figure_layout *L,
         for (size_t k = 0; k < ax->n_series; k++)
             if (ax->series[k].kind == STV__STEM) { /* stem baseline */
                 const stv__series *s = &ax->series[k];
-                double xs[2] = { stv_axis_from_px(al, 'x', al->plot.x), stv_axis_from_px(al, 'x', al->plot.x + al->plot.w) };
-                double ys[2] = { s->baseline, s->baseline };
-                stroke_data(&c, al, xs, ys, 2, s->y2 ? '2' : 'y', snap_w(STV__SPINE_PT * c.ppt), stv__rgba(STV__INK, 1), STV_DASH_SOLID);
+                double xs[2] = {stv_axis_from_px(al, 'x', al->plot.x),
+                                stv_axis_from_px(al, 'x', al->plot.x + al->plot.w)};
+                double ys[2] = {s->baseline, s->baseline};
+                stroke_data(&c, al, xs, ys, 2, s->y2 ? '2' : 'y', snap_w(STV__SPINE_PT * c.ppt),
+                            stv__rgba(STV__INK, 1), STV_DASH_SOLID);
                 break;
             }
         clip_full(&c);
@@ -837,7 +967,8 @@ int stv__paint(stv__painter *p, const stv_figure *f, const stv_figure_layout *L,
             if (al->y2.present) paint_axis_text(&c, &ax->y2, &al->y2, '2');
         }
         if (ax->title && al->title_box.w > 0)
-            text_at_box(&c, ax->title, c.fs * 1.2f, 0, al->title_box.x, al->title_box.y, 0, STV__INK);
+            text_at_box(&c, ax->title, c.fs * 1.2f, 0, al->title_box.x, al->title_box.y, 0,
+                        STV__INK);
         const stv__shape **so = ax->n_shapes ? malloc(ax->n_shapes * sizeof *so) : NULL;
         if (ax->n_shapes && !so) return stv_error_set(err, STV_ERR_NOMEM, "render: out of memory");
         for (size_t k = 0; k < ax->n_shapes; k++) so[k] = &ax->shapes[k];
@@ -850,8 +981,9 @@ int stv__paint(stv__painter *p, const stv_figure *f, const stv_figure_layout *L,
     if (f->title && L->title_box.w > 0)
         text_at_box(&c, f->title, c.fs * 1.4f, 0, L->title_box.x, L->title_box.y, 0, STV__INK);
     if (f->footer && L->footer_box.w > 0)
-        text_at_box(&c, f->footer, c.fs * 0.85f, 1, L->footer_box.x, L->footer_box.y, 0, STV_RGB(0x606060));
-    stv_axes_layout whole = { .plot = { 0, 0, (float)f->width, (float)f->height } };
+        text_at_box(&c, f->footer, c.fs * 0.85f, 1, L->footer_box.x, L->footer_box.y, 0,
+                    STV_RGB(0x606060));
+    stv_axes_layout whole = {.plot = {0, 0, (float)f->width, (float)f->height}};
     for (size_t k = 0; k < f->n_texts; k++) paint_shape(&c, &whole, &f->texts[k]);
     if (c.g->failed) return stv_error_set(err, STV_ERR_NOMEM, "render: out of memory for geometry");
     return 0;

@@ -12,40 +12,58 @@
 
 /* ------------------------------------------------------- figure data */
 
-enum stv__series_kind { STV__LINE, STV__SCATTER, STV__STEM, STV__BARS, STV__FILL, STV__HLINE, STV__VLINE };
+enum stv__series_kind {
+    STV__LINE,
+    STV__SCATTER,
+    STV__STEM,
+    STV__BARS,
+    STV__FILL,
+    STV__HLINE,
+    STV__VLINE
+};
 
 typedef struct stv__series {
-    int kind;              /* STV__* */
-    char *label;           /* owned; NULL = not in legend */
-    stv_color color;       /* resolved (never the zero default) */
-    float width;           /* points */
+    int kind;        /* STV__* */
+    char *label;     /* owned; NULL = not in legend */
+    stv_color color; /* resolved (never the zero default) */
+    float width;     /* points */
     stv_dash dash;
     stv_marker marker;
-    float marker_size;     /* points */
-    float edge_width;      /* points (scatter) */
+    float marker_size; /* points */
+    float edge_width;  /* points (scatter) */
     int hollow;
     int mark_every;
     int y2;
     int z;
-    double baseline;       /* stems */
-    double group_width;    /* bars */
-    int bar_index;         /* bars: index of this series among the bars */
+    double baseline;    /* stems */
+    double group_width; /* bars */
+    int bar_index;      /* bars: index of this series among the bars */
     size_t n;
-    double *x, *y, *y_lo;  /* owned copies; y_lo only for fills (NULL = 0);
-                              bars have x = 0..n-1 */
+    double *x, *y, *y_lo; /* owned copies; y_lo only for fills (NULL = 0);
+                             bars have x = 0..n-1 */
 } stv__series;
 
-enum stv__shape_kind { STV__TEXT, STV__SEGMENT, STV__ARROW, STV__ARC, STV__RECT, STV__CIRCLE,
-                       STV__POLYGON, STV__SPRING, STV__DAMPER, STV__GROUND };
+enum stv__shape_kind {
+    STV__TEXT,
+    STV__SEGMENT,
+    STV__ARROW,
+    STV__ARC,
+    STV__RECT,
+    STV__CIRCLE,
+    STV__POLYGON,
+    STV__SPRING,
+    STV__DAMPER,
+    STV__GROUND
+};
 
 typedef struct stv__shape {
-    int kind;              /* STV__TEXT.. */
-    stv_shape_desc d;      /* resolved defaults */
-    stv_text_desc t;       /* texts */
-    char *text;            /* owned */
-    double p[6];           /* coordinates, meaning per kind */
-    size_t n;              /* polygon */
-    double *x, *y;         /* owned */
+    int kind;         /* STV__TEXT.. */
+    stv_shape_desc d; /* resolved defaults */
+    stv_text_desc t;  /* texts */
+    char *text;       /* owned */
+    double p[6];      /* coordinates, meaning per kind */
+    size_t n;         /* polygon */
+    double *x, *y;    /* owned */
 } stv__shape;
 
 typedef struct stv__axis {
@@ -54,16 +72,16 @@ typedef struct stv__axis {
     int fixed_lo, fixed_hi;
     double lo, hi;
     int include_zero;
-    double margin;         /* < 0: default */
+    double margin; /* < 0: default */
     int no_grid;
-    char **tick_labels;    /* owned */
+    char **tick_labels; /* owned */
     size_t n_tick_labels;
     int enabled;
 } stv__axis;
 
 struct stv_axes {
     stv_figure *fig;
-    int index;             /* creation order */
+    int index; /* creation order */
     int row, col, rowspan, colspan;
     char *title;
     stv__axis x, y, y2;
@@ -75,8 +93,8 @@ struct stv_axes {
     size_t n_series, cap_series;
     stv__shape *shapes;
     size_t n_shapes, cap_shapes;
-    int cycle;             /* next default colour */
-    int n_bars;            /* bar series so far */
+    int cycle;  /* next default colour */
+    int n_bars; /* bar series so far */
 };
 
 struct stv_figure {
@@ -85,28 +103,29 @@ struct stv_figure {
     char *title, *footer, *source;
     int rows, cols;
     stv_color background;
-    stv_axes **axes;       /* creation order */
+    stv_axes **axes; /* creation order */
     size_t n_axes, cap_axes;
-    stv__shape *texts;     /* figure-level texts, pixel coordinates */
+    stv__shape *texts; /* figure-level texts, pixel coordinates */
     size_t n_texts, cap_texts;
-    int err_code;          /* sticky first error */
+    int err_code; /* sticky first error */
     char err_msg[256];
 };
 
-int stv__fig_fail(stv_figure *f, int code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+int stv__fig_fail(stv_figure *f, int code, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
 
 /* ----------------------------------------------------- style constants */
 
 /* Proportions in points or in units of the font size, after matplotlib's
  * defaults so our figures read like well-made matplotlib ones. */
-#define STV__TICK_LEN_PT 3.5f
-#define STV__TICK_PAD_PT 3.5f
-#define STV__LABEL_PAD_PT 4.0f
-#define STV__TITLE_PAD_PT 6.0f
-#define STV__SPINE_PT 0.8f
-#define STV__GRID_PT 0.6f
-#define STV__INK STV_RGB(0x262626)
-#define STV__GRID_COLOR STV_RGB(0xdcdcdc)
+#define STV__TICK_LEN_PT      3.5f
+#define STV__TICK_PAD_PT      3.5f
+#define STV__LABEL_PAD_PT     4.0f
+#define STV__TITLE_PAD_PT     6.0f
+#define STV__SPINE_PT         0.8f
+#define STV__GRID_PT          0.6f
+#define STV__INK              STV_RGB(0x262626)
+#define STV__GRID_COLOR       STV_RGB(0xdcdcdc)
 #define STV__MINOR_GRID_COLOR STV_RGB(0xefefef)
 
 /* ------------------------------------------------------------- text */
@@ -114,15 +133,15 @@ int stv__fig_fail(stv_figure *f, int code, const char *fmt, ...) __attribute__((
 typedef struct stv__font stv__font;
 
 typedef struct stv__text_ext {
-    float w;               /* advance width, px */
-    float ascent;          /* ink above the baseline, px (>= 0) */
-    float descent;         /* ink below the baseline, px (>= 0) */
+    float w;       /* advance width, px */
+    float ascent;  /* ink above the baseline, px (>= 0) */
+    float descent; /* ink below the baseline, px (>= 0) */
 } stv__text_ext;
 
 /* A rasterized glyph in the CPU atlas. */
 typedef struct stv__glyph {
-    int ax, ay, w, h;      /* atlas rectangle */
-    int left, top;         /* bitmap offset from the pen (top: up) */
+    int ax, ay, w, h; /* atlas rectangle */
+    int left, top;    /* bitmap offset from the pen (top: up) */
 } stv__glyph;
 
 int stv__font_open(stv__font **out, const char *pattern, stv_error *err);
@@ -143,7 +162,7 @@ typedef struct stv__atlas {
     int w, h;
     int dirty_y0, dirty_y1;
     int shelf_x, shelf_y, shelf_h;
-    int generation;        /* bumped when the atlas is cleared */
+    int generation; /* bumped when the atlas is cleared */
 } stv__atlas;
 stv__atlas *stv__font_atlas(stv__font *f);
 /* Called before the atlas is cleared (full), so pending draws are flushed. */
@@ -160,8 +179,8 @@ typedef struct stv__geom {
     stv__vtx *v;
     size_t n, cap;
     int failed;
-    float white_u, white_v;  /* atlas texel that is fully opaque */
-    size_t triangles;        /* statistics */
+    float white_u, white_v; /* atlas texel that is fully opaque */
+    size_t triangles;       /* statistics */
 } stv__geom;
 
 typedef struct stv__rgba8 {
@@ -199,8 +218,8 @@ typedef struct stv__legend_metrics {
     float col_w[16];
     float w, h;
 } stv__legend_metrics;
-int stv__legend_measure(stv__font *font, const stv_axes *ax, float ppt, float font_pt,
-                        int columns, stv__legend_metrics *m);
+int stv__legend_measure(stv__font *font, const stv_axes *ax, float ppt, float font_pt, int columns,
+                        stv__legend_metrics *m);
 
 int stv__layout(const stv_figure *f, stv__font *font, stv_figure_layout **out, stv_error *err);
 
@@ -215,7 +234,7 @@ typedef struct stv__painter {
     void *ctx;
     void (*flush)(void *ctx);
     void (*clip)(void *ctx, int x, int y, int w, int h); /* pixels, top-left origin */
-    double text_ms;        /* time spent in text (statistics) */
+    double text_ms;                                      /* time spent in text (statistics) */
 } stv__painter;
 
 int stv__paint(stv__painter *p, const stv_figure *f, const stv_figure_layout *L, stv_error *err);
@@ -237,9 +256,9 @@ extern const stv__gl_backend stv__gl_backend_default;
 /* ------------------------------------------------------------- PNG */
 
 typedef struct stv__png_desc {
-    const uint8_t *rgba;   /* bottom-up rows (GL order), 4 bytes per pixel */
+    const uint8_t *rgba; /* bottom-up rows (GL order), 4 bytes per pixel */
     int width, height;
-    int level;             /* zlib level */
+    int level; /* zlib level */
     const char *title, *software, *source;
 } stv__png_desc;
 

@@ -25,7 +25,10 @@ static void sink_write(png_structp png, png_bytep data, png_size_t n)
     }
 }
 
-static void sink_flush(png_structp png) { (void)png; }
+static void sink_flush(png_structp png)
+{
+    (void)png;
+}
 
 static void on_error(png_structp png, png_const_charp msg)
 {
@@ -34,12 +37,16 @@ static void on_error(png_structp png, png_const_charp msg)
     png_longjmp(png, 1);
 }
 
-static void on_warning(png_structp png, png_const_charp msg) { (void)png; (void)msg; }
+static void on_warning(png_structp png, png_const_charp msg)
+{
+    (void)png;
+    (void)msg;
+}
 
 int stv__png_write(const stv__png_desc *d, void *fp, stv_buf *buf, stv_error *err)
 {
     char msg[128] = "unknown libpng error";
-    sink s = { fp, buf, 0 };
+    sink s = {fp, buf, 0};
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, msg, on_error, on_warning);
     if (!png) return stv_error_set(err, STV_ERR_NOMEM, "png: out of memory");
     png_infop info = png_create_info_struct(png);
@@ -49,7 +56,7 @@ int stv__png_write(const stv__png_desc *d, void *fp, stv_buf *buf, stv_error *er
         png_destroy_write_struct(&png, info ? &info : NULL);
         return stv_error_set(err, STV_ERR_NOMEM, "png: out of memory");
     }
-    for (int y = 0; y < d->height; y++)  /* GL rows are bottom-up */
+    for (int y = 0; y < d->height; y++) /* GL rows are bottom-up */
         rows[y] = (png_bytep)d->rgba + (size_t)(d->height - 1 - y) * (size_t)d->width * 4;
     if (setjmp(png_jmpbuf(png))) {
         png_free(png, rows);
@@ -69,8 +76,8 @@ int stv__png_write(const stv__png_desc *d, void *fp, stv_buf *buf, stv_error *er
     png_set_filter(png, 0, PNG_FILTER_UP);
     png_text text[3];
     int nt = 0;
-    const char *keys[3] = { "Title", "Software", "Source" };
-    const char *vals[3] = { d->title, d->software, d->source };
+    const char *keys[3] = {"Title", "Software", "Source"};
+    const char *vals[3] = {d->title, d->software, d->source};
     for (int i = 0; i < 3; i++) {
         if (!vals[i]) continue;
         memset(&text[nt], 0, sizeof text[nt]);
@@ -91,6 +98,7 @@ int stv__png_write(const stv__png_desc *d, void *fp, stv_buf *buf, stv_error *er
     png_free(png, rows);
     png_destroy_write_struct(&png, &info);
     if (s.failed)
-        return stv_error_set(err, fp ? STV_ERR_IO : STV_ERR_NOMEM, "png: %s", fp ? "write failed" : "out of memory");
+        return stv_error_set(err, fp ? STV_ERR_IO : STV_ERR_NOMEM, "png: %s",
+                             fp ? "write failed" : "out of memory");
     return 0;
 }

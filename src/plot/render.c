@@ -31,14 +31,14 @@ struct stv_renderer {
     gl_fns gl;
     stv__font *font;
     int samples, level, max_w, max_h;
-    int fb_w, fb_h;              /* allocated framebuffer size */
+    int fb_w, fb_h; /* allocated framebuffer size */
     GLuint fbo_ms, rb_ms, fbo, rb;
-    GLuint tex;                  /* glyph atlas */
+    GLuint tex; /* glyph atlas */
     int tex_generation;
     stv__geom geom;
-    int clip[4];                 /* current scissor, top-left origin */
-    int cur_h;                   /* height of the figure being drawn */
-    uint8_t *pixels;             /* readback, bottom-up RGBA */
+    int clip[4];     /* current scissor, top-left origin */
+    int cur_h;       /* height of the figure being drawn */
+    uint8_t *pixels; /* readback, bottom-up RGBA */
     size_t pixels_cap;
     stv_render_stats stats;
     char gl_name[128];
@@ -47,10 +47,10 @@ struct stv_renderer {
 
 static int load_fns(stv_renderer *r, stv_error *err)
 {
-#define LOAD(name)                                                                     \
-    do {                                                                               \
-        *(void **)&r->gl.name = r->be->get_proc("gl" #name);                           \
-        if (!r->gl.name) return stv_error_set(err, STV_ERR_GL, "gl: missing gl" #name); \
+#define LOAD(name)                                                                                 \
+    do {                                                                                           \
+        *(void **)&r->gl.name = r->be->get_proc("gl" #name);                                       \
+        if (!r->gl.name) return stv_error_set(err, STV_ERR_GL, "gl: missing gl" #name);            \
     } while (0)
     LOAD(GenFramebuffers);
     LOAD(DeleteFramebuffers);
@@ -99,10 +99,12 @@ static int ensure_fbos(stv_renderer *r, int w, int h, stv_error *err)
         r->gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, r->samples, GL_RGBA8, nw, nh);
         r->gl.GenFramebuffers(1, &r->fbo_ms);
         r->gl.BindFramebuffer(GL_FRAMEBUFFER, r->fbo_ms);
-        r->gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, r->rb_ms);
+        r->gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                      r->rb_ms);
         if (r->gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
             free_fbos(r);
-            return stv_error_set(err, STV_ERR_GL, "gl: cannot create a %dx%d multisample framebuffer", nw, nh);
+            return stv_error_set(err, STV_ERR_GL,
+                                 "gl: cannot create a %dx%d multisample framebuffer", nw, nh);
         }
     }
     r->fb_w = nw;
@@ -127,7 +129,7 @@ void stv_renderer_close(stv_renderer *r)
 int stv_renderer_open(stv_renderer **out, const stv_render_options *opt, stv_error *err)
 {
     *out = NULL;
-    stv_render_options z = { 0 };
+    stv_render_options z = {0};
     if (!opt) opt = &z;
     stv_renderer *r = calloc(1, sizeof *r);
     if (!r) return stv_error_set(err, STV_ERR_NOMEM, "render: out of memory");
@@ -220,7 +222,8 @@ static int render(stv_renderer *r, const stv_figure *f, stv_error *err)
     }
     int W = f->width, H = f->height;
     if (W > r->max_w || H > r->max_h)
-        return stv_error_set(err, STV_ERR_INPUT, "render: %dx%d is larger than the %dx%d limit", W, H, r->max_w, r->max_h);
+        return stv_error_set(err, STV_ERR_INPUT, "render: %dx%d is larger than the %dx%d limit", W,
+                             H, r->max_w, r->max_h);
     memset(&r->stats, 0, sizeof r->stats);
     double t0 = stv__now_ms();
     stv_figure_layout *L;
@@ -231,12 +234,13 @@ static int render(stv_renderer *r, const stv_figure *f, stv_error *err)
         stv_figure_layout_free(L);
         return rc;
     }
-    while (glGetError() != GL_NO_ERROR) {}
+    while (glGetError() != GL_NO_ERROR) {
+    }
     r->gl.BindFramebuffer(GL_FRAMEBUFFER, r->samples > 1 ? r->fbo_ms : r->fbo);
     glViewport(0, 0, W, H);
     glMatrixMode(GL_PROJECTION);
     glLoadIdentity();
-    glOrtho(0, W, H, 0, -1, 1);  /* pixel coordinates, y down */
+    glOrtho(0, W, H, 0, -1, 1); /* pixel coordinates, y down */
     glMatrixMode(GL_MODELVIEW);
     glLoadIdentity();
     glDisable(GL_DEPTH_TEST);
@@ -265,7 +269,7 @@ static int render(stv_renderer *r, const stv_figure *f, stv_error *err)
     r->geom.n = 0;
     r->geom.failed = 0;
     r->geom.triangles = 0;
-    stv__painter p = { &r->geom, r->font, r, flush, set_clip, 0 };
+    stv__painter p = {&r->geom, r->font, r, flush, set_clip, 0};
     rc = stv__paint(&p, f, L, err);
     stv_figure_layout_free(L);
     flush(r);
@@ -286,7 +290,9 @@ static int render(stv_renderer *r, const stv_figure *f, stv_error *err)
     size_t need = (size_t)W * (size_t)H * 4;
     if (need > r->pixels_cap) {
         uint8_t *np = realloc(r->pixels, need);
-        if (!np) return stv_error_set(err, STV_ERR_NOMEM, "render: out of memory for %dx%d pixels", W, H);
+        if (!np)
+            return stv_error_set(err, STV_ERR_NOMEM, "render: out of memory for %dx%d pixels", W,
+                                 H);
         r->pixels = np;
         r->pixels_cap = need;
     }
@@ -294,7 +300,8 @@ static int render(stv_renderer *r, const stv_figure *f, stv_error *err)
     glReadPixels(0, 0, W, H, GL_RGBA, GL_UNSIGNED_BYTE, r->pixels);
     GLenum e = glGetError();
     r->stats.readback_ms = stv__now_ms() - t2;
-    if (e != GL_NO_ERROR) return stv_error_set(err, STV_ERR_GL, "gl: error 0x%x while rendering", (unsigned)e);
+    if (e != GL_NO_ERROR)
+        return stv_error_set(err, STV_ERR_GL, "gl: error 0x%x while rendering", (unsigned)e);
     return 0;
 }
 
@@ -302,7 +309,8 @@ static int encode(stv_renderer *r, const stv_figure *f, FILE *fp, stv_buf *buf, 
 {
     double t0 = stv__now_ms();
     size_t before = buf ? buf->len : 0;
-    stv__png_desc d = { r->pixels, f->width, f->height, r->level, f->title, "stv " STV_VERSION, f->source };
+    stv__png_desc d = {r->pixels, f->width,           f->height, r->level,
+                       f->title,  "stv " STV_VERSION, f->source};
     int rc = stv__png_write(&d, fp, buf, err);
     r->stats.encode_ms = stv__now_ms() - t0;
     if (buf) r->stats.png_bytes = buf->len - before;
@@ -325,14 +333,18 @@ int stv_render_png_file(stv_renderer *r, const stv_figure *f, const char *path, 
     if (!fp) return stv_error_set(err, STV_ERR_IO, "%s: %s", path, strerror(errno));
     rc = encode(r, f, fp, NULL, err);
     long size = ftell(fp);
-    if (fclose(fp) != 0 && !rc) rc = stv_error_set(err, STV_ERR_IO, "%s: %s", path, strerror(errno));
-    if (rc) { remove(path); return rc; }
+    if (fclose(fp) != 0 && !rc)
+        rc = stv_error_set(err, STV_ERR_IO, "%s: %s", path, strerror(errno));
+    if (rc) {
+        remove(path);
+        return rc;
+    }
     r->stats.png_bytes = size > 0 ? (size_t)size : 0;
     return 0;
 }
 
-int stv_render_rgb(stv_renderer *r, const stv_figure *f, unsigned char **rgb, int *width, int *height,
-                   stv_error *err)
+int stv_render_rgb(stv_renderer *r, const stv_figure *f, unsigned char **rgb, int *width,
+                   int *height, stv_error *err)
 {
     *rgb = NULL;
     if (!r) return stv_error_set(err, STV_ERR_INPUT, "render: NULL renderer");
@@ -356,7 +368,8 @@ int stv_render_rgb(stv_renderer *r, const stv_figure *f, unsigned char **rgb, in
     return 0;
 }
 
-int stv_renderer_layout(stv_renderer *r, const stv_figure *f, stv_figure_layout **out, stv_error *err)
+int stv_renderer_layout(stv_renderer *r, const stv_figure *f, stv_figure_layout **out,
+                        stv_error *err)
 {
     if (!r) return stv_error_set(err, STV_ERR_INPUT, "render: NULL renderer");
     return stv__layout(f, r->font, out, err);
@@ -364,8 +377,11 @@ int stv_renderer_layout(stv_renderer *r, const stv_figure *f, stv_figure_layout 
 
 stv_render_stats stv_renderer_stats(const stv_renderer *r)
 {
-    stv_render_stats z = { 0 };
+    stv_render_stats z = {0};
     return r ? r->stats : z;
 }
 
-const char *stv_renderer_gl_name(const stv_renderer *r) { return r ? r->gl_name : ""; }
+const char *stv_renderer_gl_name(const stv_renderer *r)
+{
+    return r ? r->gl_name : "";
+}

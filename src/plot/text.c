@@ -15,30 +15,30 @@
 
 /* Subpixel x positions per pixel: glyphs are cached at 1/4 px offsets so
  * spacing follows the unhinted advances (as Agg does), not whole pixels. */
-#define SUBPIX 4
+#define SUBPIX  4
 #define ATLAS_W 1024
 #define ATLAS_H 1024
 
 typedef struct glyph_entry {
-    uint32_t key_glyph;    /* glyph index + 1 (0 = empty slot) */
-    uint32_t key_size;     /* size in 1/64 px */
+    uint32_t key_glyph; /* glyph index + 1 (0 = empty slot) */
+    uint32_t key_size;  /* size in 1/64 px */
     uint8_t sub;
     stv__glyph g;
-    int generation;        /* atlas generation it was rasterized in */
+    int generation; /* atlas generation it was rasterized in */
 } glyph_entry;
 
 typedef struct adv_entry {
     uint32_t key_glyph, key_size;
-    float adv;             /* px */
+    float adv; /* px */
 } adv_entry;
 
 struct stv__font {
     FT_Library lib;
     FT_Face face;
-    uint32_t cur_size;     /* 1/64 px currently set on the face */
+    uint32_t cur_size; /* 1/64 px currently set on the face */
     glyph_entry *cache;
     size_t cache_cap, cache_n;
-    adv_entry *adv;        /* advance cache, for measuring without rasterizing */
+    adv_entry *adv; /* advance cache, for measuring without rasterizing */
     size_t adv_cap, adv_n;
     stv__atlas atlas;
     void (*on_full)(void *);
@@ -119,7 +119,10 @@ int stv__font_open(stv__font **out, const char *pattern, stv_error *err)
     if (rc) return rc;
     stv__font *f = calloc(1, sizeof *f);
     if (!f) return stv_error_set(err, STV_ERR_NOMEM, "font: out of memory");
-    if (FT_Init_FreeType(&f->lib)) { free(f); return stv_error_set(err, STV_ERR_GL, "font: FreeType init failed"); }
+    if (FT_Init_FreeType(&f->lib)) {
+        free(f);
+        return stv_error_set(err, STV_ERR_GL, "font: FreeType init failed");
+    }
     if (FT_New_Face(f->lib, path, 0, &f->face)) {
         stv__font_close(f);
         return stv_error_set(err, STV_ERR_GL, "font: cannot load %s", path);
@@ -151,7 +154,10 @@ void stv__font_close(stv__font *f)
     free(f);
 }
 
-stv__atlas *stv__font_atlas(stv__font *f) { return &f->atlas; }
+stv__atlas *stv__font_atlas(stv__font *f)
+{
+    return &f->atlas;
+}
 
 void stv__font_on_full(stv__font *f, void (*fn)(void *), void *ctx)
 {
@@ -201,7 +207,7 @@ static float glyph_advance(stv__font *f, uint32_t gi, uint32_t size64)
         i = hash3(gi + 1, size64, 0) & mask;
         while (f->adv[i].key_glyph) i = (i + 1) & mask;
     }
-    f->adv[i] = (adv_entry){ gi + 1, size64, adv };
+    f->adv[i] = (adv_entry){gi + 1, size64, adv};
     f->adv_n++;
     return adv;
 }
@@ -284,7 +290,7 @@ static const stv__glyph *glyph_raster(stv__font *f, uint32_t gi, uint32_t size64
     e->key_glyph = gi + 1;
     e->key_size = size64;
     e->sub = (uint8_t)sub;
-    e->g = (stv__glyph){ ax, ay, w, h, slot->bitmap_left, slot->bitmap_top };
+    e->g = (stv__glyph){ax, ay, w, h, slot->bitmap_left, slot->bitmap_top};
     e->generation = f->atlas.generation;
     f->cache_n++;
     return &e->g;
@@ -295,11 +301,21 @@ static uint32_t utf8_next(const char **ps)
 {
     const unsigned char *s = (const unsigned char *)*ps;
     uint32_t c = s[0];
-    int n = c < 0x80 ? 0 : (c & 0xe0) == 0xc0 ? 1 : (c & 0xf0) == 0xe0 ? 2 : (c & 0xf8) == 0xf0 ? 3 : -1;
-    if (n < 0) { (*ps)++; return 0xfffd; }
+    int n = c < 0x80             ? 0
+            : (c & 0xe0) == 0xc0 ? 1
+            : (c & 0xf0) == 0xe0 ? 2
+            : (c & 0xf8) == 0xf0 ? 3
+                                 : -1;
+    if (n < 0) {
+        (*ps)++;
+        return 0xfffd;
+    }
     c &= n == 0 ? 0x7f : n == 1 ? 0x1f : n == 2 ? 0x0f : 0x07;
     for (int i = 1; i <= n; i++) {
-        if ((s[i] & 0xc0) != 0x80) { *ps += i; return 0xfffd; }
+        if ((s[i] & 0xc0) != 0x80) {
+            *ps += i;
+            return 0xfffd;
+        }
         c = c << 6 | (s[i] & 0x3f);
     }
     *ps += n + 1;
@@ -313,8 +329,8 @@ typedef void (*emit_fn)(void *ctx, uint32_t cp, float px, float shift);
 
 static void walk(const char *s, float px, int raw, emit_fn emit, void *ctx)
 {
-    float size[8] = { px }, shift[8] = { 0 };
-    int depth = 0, braced[8] = { 0 }, single = 0; /* single: close after one char */
+    float size[8] = {px}, shift[8] = {0};
+    int depth = 0, braced[8] = {0}, single = 0; /* single: close after one char */
     while (*s) {
         if (!raw && (*s == '_' || *s == '^') && s[1] && depth < 7) {
             float up = *s == '^' ? 0.42f : -0.16f;
@@ -322,15 +338,27 @@ static void walk(const char *s, float px, int raw, emit_fn emit, void *ctx)
             shift[depth + 1] = shift[depth] + up * size[depth];
             depth++;
             s++;
-            if (*s == '{') { braced[depth] = 1; s++; }
-            else { braced[depth] = 0; single = 1; }
+            if (*s == '{') {
+                braced[depth] = 1;
+                s++;
+            } else {
+                braced[depth] = 0;
+                single = 1;
+            }
             continue;
         }
-        if (!raw && *s == '}' && depth > 0 && braced[depth]) { depth--; s++; continue; }
+        if (!raw && *s == '}' && depth > 0 && braced[depth]) {
+            depth--;
+            s++;
+            continue;
+        }
         if (!raw && *s == '\\' && s[1]) s++;
         uint32_t cp = utf8_next(&s);
         emit(ctx, cp, size[depth], shift[depth]);
-        if (single && !braced[depth]) { depth--; single = 0; }
+        if (single && !braced[depth]) {
+            depth--;
+            single = 0;
+        }
     }
 }
 
@@ -354,7 +382,7 @@ static void measure_emit(void *p, uint32_t cp, float px, float shift)
 
 void stv__text_measure(stv__font *f, const char *s, float px, int raw, stv__text_ext *e)
 {
-    measure_ctx m = { f, 0, 0.76f * px, 0.24f * px, 0 };
+    measure_ctx m = {f, 0, 0.76f * px, 0.24f * px, 0};
     if (s) walk(s, px, raw, measure_emit, &m);
     e->w = m.x;
     e->ascent = m.asc;
@@ -376,16 +404,21 @@ static void glyph_emit(void *p, uint32_t cp, float px, float shift)
     uint32_t s64 = (uint32_t)lroundf(px * 64);
     float fx = floorf(g->x);
     int sub = (int)((g->x - fx) * SUBPIX + 0.5f);
-    if (sub == SUBPIX) { sub = 0; fx += 1; }
+    if (sub == SUBPIX) {
+        sub = 0;
+        fx += 1;
+    }
     const stv__glyph *gl = glyph_raster(g->f, gi, s64, sub);
-    if (!gl) g->failed = 1;
-    else if (gl->w > 0) g->fn(g->ctx, gl, fx, -roundf(shift));
+    if (!gl)
+        g->failed = 1;
+    else if (gl->w > 0)
+        g->fn(g->ctx, gl, fx, -roundf(shift));
     g->x += glyph_advance(g->f, gi, s64);
 }
 
 int stv__text_glyphs(stv__font *f, const char *s, float px, int raw, stv__glyph_fn fn, void *ctx)
 {
-    glyph_ctx g = { f, 0, fn, ctx, 0 };
+    glyph_ctx g = {f, 0, fn, ctx, 0};
     if (s) walk(s, px, raw, glyph_emit, &g);
     return g.failed ? STV_ERR_GL : 0;
 }

@@ -11,10 +11,18 @@
 /* Makes [lo, hi] ascending, finite and of non-zero width. */
 static void sane_range(double *lo, double *hi)
 {
-    if (!isfinite(*lo) && !isfinite(*hi)) { *lo = 0; *hi = 1; }
-    else if (!isfinite(*lo)) *lo = *hi - 1;
-    else if (!isfinite(*hi)) *hi = *lo + 1;
-    if (*lo > *hi) { double t = *lo; *lo = *hi; *hi = t; }
+    if (!isfinite(*lo) && !isfinite(*hi)) {
+        *lo = 0;
+        *hi = 1;
+    } else if (!isfinite(*lo))
+        *lo = *hi - 1;
+    else if (!isfinite(*hi))
+        *hi = *lo + 1;
+    if (*lo > *hi) {
+        double t = *lo;
+        *lo = *hi;
+        *hi = t;
+    }
     if (*hi - *lo <= fmax(fabs(*lo), fabs(*hi)) * 4 * DBL_EPSILON) {
         /* zero width: open up around the value, by 10% of it or by 1 */
         double d = *lo == 0 ? 1 : fabs(*lo) * 0.1;
@@ -26,12 +34,24 @@ static void sane_range(double *lo, double *hi)
 void stv_auto_limits(double *lo, double *hi, double margin, int log_scale)
 {
     if (log_scale) {
-        double a = *lo > 0 && isfinite(*lo) ? log10(*lo) : NAN, b = *hi > 0 && isfinite(*hi) ? log10(*hi) : NAN;
-        if (isnan(a) && isnan(b)) { a = 0; b = 1; }
-        else if (isnan(a)) a = b - 1;
-        else if (isnan(b)) b = a + 1;
-        if (a > b) { double t = a; a = b; b = t; }
-        if (b - a < 1e-9) { a -= 0.5; b += 0.5; }
+        double a = *lo > 0 && isfinite(*lo) ? log10(*lo) : NAN,
+               b = *hi > 0 && isfinite(*hi) ? log10(*hi) : NAN;
+        if (isnan(a) && isnan(b)) {
+            a = 0;
+            b = 1;
+        } else if (isnan(a))
+            a = b - 1;
+        else if (isnan(b))
+            b = a + 1;
+        if (a > b) {
+            double t = a;
+            a = b;
+            b = t;
+        }
+        if (b - a < 1e-9) {
+            a -= 0.5;
+            b += 0.5;
+        }
         double m = (b - a) * margin;
         *lo = pow(10, a - m);
         *hi = pow(10, b + m);
@@ -56,7 +76,7 @@ int stv_ticks_linear(double lo, double hi, int max_ticks, stv_ticks *t)
     if (max_ticks < 2) return STV_ERR_INPUT;
     if (max_ticks > STV_MAX_TICKS) max_ticks = STV_MAX_TICKS;
     sane_range(&lo, &hi);
-    static const double mant[] = { 1, 2, 2.5, 5 };
+    static const double mant[] = {1, 2, 2.5, 5};
     double range = hi - lo;
     int e = (int)floor(log10(range / max_ticks)) - 1;
     double step = 0;
@@ -64,7 +84,10 @@ int stv_ticks_linear(double lo, double hi, int max_ticks, stv_ticks *t)
     for (int k = 0; k < 40 && step == 0; k++, e++) {
         for (int m = 0; m < 4; m++) {
             double s = mant[m] * pow(10, e);
-            if (count_in(lo, hi, s) <= max_ticks) { step = s; break; }
+            if (count_in(lo, hi, s) <= max_ticks) {
+                step = s;
+                break;
+            }
         }
     }
     if (step == 0) step = range;
@@ -74,8 +97,14 @@ int stv_ticks_linear(double lo, double hi, int max_ticks, stv_ticks *t)
          * smaller nice step, which gives at least two */
         for (double s = step; s > range * 1e-6;) {
             double m = s / pow(10, floor(log10(s) + 1e-9));
-            s = fabs(m - 5) < 1e-6 ? s / 2 : fabs(m - 2.5) < 1e-6 ? s / 1.25 : fabs(m - 2) < 1e-6 ? s / 2 : s / 2;
-            if (count_in(lo, hi, s) >= 2) { step = s; break; }
+            s = fabs(m - 5) < 1e-6     ? s / 2
+                : fabs(m - 2.5) < 1e-6 ? s / 1.25
+                : fabs(m - 2) < 1e-6   ? s / 2
+                                       : s / 2;
+            if (count_in(lo, hi, s) >= 2) {
+                step = s;
+                break;
+            }
         }
         limit = STV_MAX_TICKS;
     }
@@ -83,7 +112,7 @@ int stv_ticks_linear(double lo, double hi, int max_ticks, stv_ticks *t)
     for (int i = 0; i < limit; i++) {
         double v = (a + i) * step;
         if (v > hi + step * 1e-9) break;
-        if (fabs(v) < step * 1e-9) v = 0;  /* no -0 or 1e-17 at zero */
+        if (fabs(v) < step * 1e-9) v = 0; /* no -0 or 1e-17 at zero */
         t->v[t->n++] = v;
     }
     t->step = step;
@@ -108,9 +137,19 @@ int stv_ticks_log(double lo, double hi, int max_ticks, stv_ticks *t)
     memset(t, 0, sizeof *t);
     if (max_ticks < 2) return STV_ERR_INPUT;
     if (max_ticks > STV_MAX_TICKS) max_ticks = STV_MAX_TICKS;
-    if (!(lo > 0) || !(hi > 0) || !isfinite(lo) || !isfinite(hi)) { lo = 1; hi = 10; }
-    if (lo > hi) { double s = lo; lo = hi; hi = s; }
-    if (hi / lo < 1 + 1e-9) { lo /= 2; hi *= 2; }
+    if (!(lo > 0) || !(hi > 0) || !isfinite(lo) || !isfinite(hi)) {
+        lo = 1;
+        hi = 10;
+    }
+    if (lo > hi) {
+        double s = lo;
+        lo = hi;
+        hi = s;
+    }
+    if (hi / lo < 1 + 1e-9) {
+        lo /= 2;
+        hi *= 2;
+    }
     double a = log10(lo), b = log10(hi);
     int d0 = (int)ceil(a - 1e-9), d1 = (int)floor(b + 1e-9);
     int ndec = d1 - d0 + 1;
@@ -126,7 +165,8 @@ int stv_ticks_log(double lo, double hi, int max_ticks, stv_ticks *t)
             for (int d = d0 - 1; d <= d1; d++)
                 for (int m = 2; m <= 9; m++) {
                     double v = m * pow(10, d);
-                    if (v >= lo * (1 - 1e-9) && v <= hi * (1 + 1e-9) && t->n_minor < STV_MAX_TICKS * 2)
+                    if (v >= lo * (1 - 1e-9) && v <= hi * (1 + 1e-9) &&
+                        t->n_minor < STV_MAX_TICKS * 2)
                         t->minor[t->n_minor++] = v;
                 }
             if (k == 1 && ndec == 2) {
@@ -141,8 +181,10 @@ int stv_ticks_log(double lo, double hi, int max_ticks, stv_ticks *t)
                     size_t nm = 0;
                     for (size_t i = 0; i < t->n_minor; i++) {
                         double m = t->minor[i] / pow(10, floor(log10(t->minor[i]) + 1e-9));
-                        if (fabs(m - 2) < 1e-6 || fabs(m - 5) < 1e-6) t->v[t->n++] = t->minor[i];
-                        else t->minor[nm++] = t->minor[i];
+                        if (fabs(m - 2) < 1e-6 || fabs(m - 5) < 1e-6)
+                            t->v[t->n++] = t->minor[i];
+                        else
+                            t->minor[nm++] = t->minor[i];
                     }
                     t->n_minor = nm;
                     for (size_t i = 1; i < t->n; i++) /* ascending */
@@ -155,7 +197,8 @@ int stv_ticks_log(double lo, double hi, int max_ticks, stv_ticks *t)
             }
             if (k == 2) /* the skipped decades become minor ticks too */
                 for (int d = start - 1; d <= d1; d += 2)
-                    if (d >= d0 && t->n_minor < STV_MAX_TICKS * 2) t->minor[t->n_minor++] = pow(10, d);
+                    if (d >= d0 && t->n_minor < STV_MAX_TICKS * 2)
+                        t->minor[t->n_minor++] = pow(10, d);
         }
         return 0;
     }
@@ -165,8 +208,10 @@ int stv_ticks_log(double lo, double hi, int max_ticks, stv_ticks *t)
         for (int m = 1; m <= 9; m++) {
             double v = m * pow(10, d);
             if (v < lo * (1 - 1e-9) || v > hi * (1 + 1e-9)) continue;
-            if ((m == 1 || m == 2 || m == 5) && t->n < STV_MAX_TICKS) t->v[t->n++] = v;
-            else if (t->n_minor < STV_MAX_TICKS * 2) t->minor[t->n_minor++] = v;
+            if ((m == 1 || m == 2 || m == 5) && t->n < STV_MAX_TICKS)
+                t->v[t->n++] = v;
+            else if (t->n_minor < STV_MAX_TICKS * 2)
+                t->minor[t->n_minor++] = v;
         }
     if (t->n > (size_t)max_ticks || t->n < 2) {
         /* too many (impossible in practice) or too few: linear nice ticks */
@@ -191,8 +236,12 @@ static size_t put_minus(const char *s, char *buf, size_t size)
     size_t o = 0;
     for (; *s; s++) {
         if (*s == '-') {
-            if (o + 3 < size) { memcpy(buf + o, "\xe2\x88\x92", 3); o += 3; }
-        } else if (o + 1 < size) buf[o++] = *s;
+            if (o + 3 < size) {
+                memcpy(buf + o, "\xe2\x88\x92", 3);
+                o += 3;
+            }
+        } else if (o + 1 < size)
+            buf[o++] = *s;
     }
     if (size) buf[o < size ? o : size - 1] = '\0';
     return o;

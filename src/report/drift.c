@@ -10,7 +10,7 @@
 
 typedef struct leaf {
     char path[160];
-    double value;      /* NaN for null (cJSON writes non-finite numbers as null) */
+    double value; /* NaN for null (cJSON writes non-finite numbers as null) */
 } leaf;
 
 typedef struct leaves {
@@ -25,7 +25,10 @@ static void push(leaves *L, const char *path, double value)
     if (L->n == L->cap) {
         size_t cap = L->cap ? 2 * L->cap : 1024;
         leaf *v = realloc(L->v, cap * sizeof *v);
-        if (!v) { L->failed = 1; return; }
+        if (!v) {
+            L->failed = 1;
+            return;
+        }
         L->v = v;
         L->cap = cap;
     }
@@ -37,9 +40,12 @@ static void push(leaves *L, const char *path, double value)
 static void flatten(const cJSON *j, const char *path, leaves *L)
 {
     char sub[160];
-    if (cJSON_IsNumber(j)) push(L, path, j->valuedouble);
-    else if (cJSON_IsNull(j)) push(L, path, NAN);
-    else if (cJSON_IsBool(j)) push(L, path, cJSON_IsTrue(j) ? 1 : 0);
+    if (cJSON_IsNumber(j))
+        push(L, path, j->valuedouble);
+    else if (cJSON_IsNull(j))
+        push(L, path, NAN);
+    else if (cJSON_IsBool(j))
+        push(L, path, cJSON_IsTrue(j) ? 1 : 0);
     else if (cJSON_IsArray(j)) {
         int i = 0;
         for (const cJSON *c = j->child; c; c = c->next, i++) {
@@ -65,7 +71,9 @@ int stv_drift_load(stv_drift *d, const char *path, double tolerance, stv_error *
     d->baseline_path = path;
     d->tolerance = tolerance;
     FILE *f = fopen(path, "rb");
-    if (!f) return stv_error_set(err, STV_ERR_INPUT, "%s: cannot open baseline: %s", path, strerror(errno));
+    if (!f)
+        return stv_error_set(err, STV_ERR_INPUT, "%s: cannot open baseline: %s", path,
+                             strerror(errno));
     stv_buf b = {0};
     char chunk[65536];
     size_t n;
@@ -79,7 +87,8 @@ int stv_drift_load(stv_drift *d, const char *path, double tolerance, stv_error *
     d->baseline_json = b.data ? cJSON_ParseWithLength(b.data, b.len) : NULL;
     stv_buf_free(&b);
     if (!d->baseline_json)
-        return stv_error_set(err, STV_ERR_INPUT, "%s: baseline is not a results.json (invalid JSON)", path);
+        return stv_error_set(err, STV_ERR_INPUT,
+                             "%s: baseline is not a results.json (invalid JSON)", path);
     return 0;
 }
 
@@ -96,9 +105,12 @@ static int add_row(stv_drift *d, const char *key, double b, double c, size_t *ca
     snprintf(r->key, sizeof r->key, "%s", key);
     r->baseline = b;
     r->current = c;
-    if (isnan(b) && isnan(c)) r->deviation = 0;
-    else if (isnan(b) || isnan(c)) r->deviation = INFINITY;
-    else r->deviation = fabs(c - b) / fmax(fmax(fabs(b), fabs(c)), 1e-12);
+    if (isnan(b) && isnan(c))
+        r->deviation = 0;
+    else if (isnan(b) || isnan(c))
+        r->deviation = INFINITY;
+    else
+        r->deviation = fabs(c - b) / fmax(fmax(fabs(b), fabs(c)), 1e-12);
     if (one_sided) r->deviation = INFINITY;
     r->beyond = !(r->deviation <= d->tolerance);
     d->beyond += r->beyond;

@@ -29,10 +29,10 @@ static double now_ms(void)
 
 /* One figure's output, filled by whichever thread rendered it. */
 typedef struct figure_job {
-    char base[96];            /* figNN-slug */
-    char src[128], csv[128];  /* paths relative to the report */
-    stv_buf png;              /* kept only with --embed */
-    char *data_uri;           /* --embed */
+    char base[96];           /* figNN-slug */
+    char src[128], csv[128]; /* paths relative to the report */
+    stv_buf png;             /* kept only with --embed */
+    char *data_uri;          /* --embed */
     int rc;
     stv_error err;
 } figure_job;
@@ -44,10 +44,10 @@ typedef struct render_pool {
     stv_figure_style style;
     figure_job *jobs;
     int njobs;
-    atomic_int next;          /* next figure to take */
+    atomic_int next; /* next figure to take */
     atomic_int done;
-    atomic_int failed;        /* stop taking work once one fails */
-    pthread_mutex_t lock;     /* progress lines and the summed timings */
+    atomic_int failed;    /* stop taking work once one fails */
+    pthread_mutex_t lock; /* progress lines and the summed timings */
     double render_ms, encode_ms;
 } render_pool;
 
@@ -150,7 +150,10 @@ static char *data_uri(const stv_buf *png)
     size_t i = 0;
     for (; i + 2 < n; i += 3) {
         unsigned v = (unsigned)s[i] << 16 | (unsigned)s[i + 1] << 8 | s[i + 2];
-        *o++ = tbl[v >> 18 & 63]; *o++ = tbl[v >> 12 & 63]; *o++ = tbl[v >> 6 & 63]; *o++ = tbl[v & 63];
+        *o++ = tbl[v >> 18 & 63];
+        *o++ = tbl[v >> 12 & 63];
+        *o++ = tbl[v >> 6 & 63];
+        *o++ = tbl[v & 63];
     }
     if (i < n) {
         unsigned v = (unsigned)s[i] << 16 | (i + 1 < n ? (unsigned)s[i + 1] << 8 : 0);
@@ -248,8 +251,11 @@ int stv_report_run(const stv_config *cfg, const stv_report_options *opt, stv_rep
     if ((rc = stv_results_json(&study, &check, &json, err))) goto done;
     if (opt->baseline && (rc = stv_drift_compare(&drift, json.data, err))) goto done;
     stats->drift_beyond = drift.beyond;
-    stv_report_input in = {.study = &study, .check = &check, .digest = digest,
-                           .figures = rf, .nfigures = pool.njobs,
+    stv_report_input in = {.study = &study,
+                           .check = &check,
+                           .digest = digest,
+                           .figures = rf,
+                           .nfigures = pool.njobs,
                            .drift = opt->baseline ? &drift : NULL};
     if ((rc = stv_report_html(&in, &html, err))) goto done;
     if ((rc = write_text(&od, "results.json", &json, err)) ||

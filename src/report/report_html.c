@@ -1,4 +1,5 @@
-/* report_html.c: stv_report_html: the study -> the template context -> report.html (CSS inlined). */
+/* report_html.c: stv_report_html: the study -> the template context -> report.html (CSS inlined).
+ */
 #include "stv/report_html.h"
 
 #include <stdio.h>
@@ -15,22 +16,30 @@ extern const size_t stv__report_html_len, stv__report_css_len;
  * catalogue's section keys ("background", "model", ...) name where each
  * figure goes; a key we do not know sends the figure to "other" rather
  * than dropping it. */
-enum { S_INTRO, S_MODEL, S_MODAL, S_FREQ, S_TIME, S_PERT, S_ABS, S_SENS, S_RIDE, S_CONCL, S_CONV, S_NSEC };
+enum {
+    S_INTRO,
+    S_MODEL,
+    S_MODAL,
+    S_FREQ,
+    S_TIME,
+    S_PERT,
+    S_ABS,
+    S_SENS,
+    S_RIDE,
+    S_CONCL,
+    S_CONV,
+    S_NSEC
+};
 
 static const struct {
-    const char *key;         /* member of the root context */
-    const char *figures;     /* catalogue section key whose figures go here */
+    const char *key;     /* member of the root context */
+    const char *figures; /* catalogue section key whose figures go here */
 } section_keys[S_NSEC] = {
-    [S_INTRO] = {"intro", "background"},
-    [S_MODEL] = {"model", "model"},
-    [S_MODAL] = {"modal", "modal"},
-    [S_FREQ] = {"frequency", "frequency"},
-    [S_TIME] = {"time", "time"},
-    [S_PERT] = {"perturbation", "perturbation"},
-    [S_ABS] = {"absorber", "absorber"},
-    [S_SENS] = {"sensitivity", "sensitivity"},
-    [S_RIDE] = {"ride", "ride"},
-    [S_CONCL] = {"conclusions", NULL},
+    [S_INTRO] = {"intro", "background"}, [S_MODEL] = {"model", "model"},
+    [S_MODAL] = {"modal", "modal"},      [S_FREQ] = {"frequency", "frequency"},
+    [S_TIME] = {"time", "time"},         [S_PERT] = {"perturbation", "perturbation"},
+    [S_ABS] = {"absorber", "absorber"},  [S_SENS] = {"sensitivity", "sensitivity"},
+    [S_RIDE] = {"ride", "ride"},         [S_CONCL] = {"conclusions", NULL},
     [S_CONV] = {"conventions", NULL},
 };
 
@@ -127,8 +136,8 @@ static void drift_values(const stv_report_input *in, stv_tval *root)
              "%s: %d numbers compared against %s, %d moved, %d beyond the tolerance of %g "
              "(relative), %d keys on one side only.",
              d->beyond || d->missing ? "✗ Drift" : "✓ No drift beyond tolerance", d->compared,
-             d->baseline_path ? d->baseline_path : "the baseline", d->nrows, d->beyond, d->tolerance,
-             d->missing);
+             d->baseline_path ? d->baseline_path : "the baseline", d->nrows, d->beyond,
+             d->tolerance, d->missing);
     stv_tval_set_str(dr.obj, "summary", sum);
     stv_tval_set_str(dr.obj, "summary_cls", d->beyond || d->missing ? "fail" : "pass");
 }
@@ -136,10 +145,12 @@ static void drift_values(const stv_report_input *in, stv_tval *root)
 static void intro_facts(const stv_study *s, stv__rpt_section *intro)
 {
     if (stv__rpt_vehicle_is_thesis(s))
-        stv__rpt_para(intro->facts, "", "The vehicle's parameters are those of the thesis case (STUDY.md §3).");
+        stv__rpt_para(intro->facts, "",
+                      "The vehicle's parameters are those of the thesis case (STUDY.md §3).");
     else
-        stv__rpt_para(intro->facts, "", "The vehicle is not the thesis case: the thesis's printed values "
-                  "are shown for reference only.");
+        stv__rpt_para(intro->facts, "",
+                      "The vehicle is not the thesis case: the thesis's printed values "
+                      "are shown for reference only.");
 }
 
 /* Fills the whole context; failures are sticky in the tree, checked once. */

@@ -1,4 +1,5 @@
-/* report_html_text.c: the report's computed prose: the thesis's conclusions checked against the numbers, the conventions chosen, and the warnings. */
+/* report_html_text.c: the report's computed prose: the thesis's conclusions checked against the
+ * numbers, the conventions chosen, and the warnings. */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -13,7 +14,7 @@
  * rounding of the printed matrices' consequences on a plot; an amplitude
  * change below 10 % is hard to see on the thesis's linear amplitude axes. */
 #define BARELY_FREQ 0.02
-#define BARELY_AMP 0.10
+#define BARELY_AMP  0.10
 /* "Cancelled": the primary bounce at ω is below 1e-3 of its value without
  * the absorber (exactly zero in theory for cA = 0, e = 0). */
 #define CANCELLED 1e-3
@@ -41,8 +42,13 @@ static void verdict(stv__rpt_table *t, const char *claim, int holds, const char 
     stv_tval *r = stv__rpt_table_row(t, "");
     stv__rpt_cell_head(r, claim);
     stv__rpt_cell(r, shown);
-    stv__rpt_cell_cls(r, holds > 0 ? "✓ holds" : holds == 0 ? "✗ does not hold" : "– cannot be judged",
-                      holds > 0 ? "pass" : holds == 0 ? "fail" : "na");
+    stv__rpt_cell_cls(r,
+                      holds > 0    ? "✓ holds"
+                      : holds == 0 ? "✗ does not hold"
+                                   : "– cannot be judged",
+                      holds > 0    ? "pass"
+                      : holds == 0 ? "fail"
+                                   : "na");
 }
 
 /* Max |S_i| of each parameter over results [r0, r1) of the sensitivity set. */
@@ -63,8 +69,14 @@ static void sort_desc(const double v[STV_NPARAMS], int order[STV_NPARAMS])
     }
 }
 
-static int is_mass(int p) { return p == STV_P_MASS || p == STV_P_INERTIA; }
-static int is_damping(int p) { return p == STV_P_CF || p == STV_P_CR; }
+static int is_mass(int p)
+{
+    return p == STV_P_MASS || p == STV_P_INERTIA;
+}
+static int is_damping(int p)
+{
+    return p == STV_P_CF || p == STV_P_CR;
+}
 
 /* Conclusion 1: rank the parameters by max |S| over every result. */
 static void conclusion_sensitivity(stv__rpt_table *t, const stv_study *s)
@@ -94,18 +106,21 @@ static void conclusion_sensitivity(stv__rpt_table *t, const stv_study *s)
         char a[STV__RPT_NUM], b[STV__RPT_NUM];
         stv__rpt_fmt_num(a, sizeof a, mf[of[0]], 3);
         stv__rpt_fmt_num(b, sizeof b, mf[of[STV_NPARAMS - 1]], 3);
-        snprintf(freq, sizeof freq, " Over the natural frequencies alone: most sensitive to %s (%s), least to %s (%s).",
-                 short_name(of[0]), a, short_name(of[STV_NPARAMS - 1]), b);
+        snprintf(
+            freq, sizeof freq,
+            " Over the natural frequencies alone: most sensitive to %s (%s), least to %s (%s).",
+            short_name(of[0]), a, short_name(of[STV_NPARAMS - 1]), b);
     }
-    const int holds = se->nresults == 0 ? -1
-                    : is_mass(order[0]) && is_damping(order[STV_NPARAMS - 1]);
+    const int holds =
+        se->nresults == 0 ? -1 : is_mass(order[0]) && is_damping(order[STV_NPARAMS - 1]);
     char most[STV__RPT_NUM], least[STV__RPT_NUM];
     stv__rpt_fmt_num(most, sizeof most, mx[order[0]], 3);
     stv__rpt_fmt_num(least, sizeof least, mx[order[STV_NPARAMS - 1]], 3);
     verdict(t, "The system is most sensitive to mass (and inertia), least to damping.", holds,
             "Most sensitive to %s (max |S_i| = %s), least to %s (%s). Ranking by max |S_i| over "
-            "the %d results: %s.%s", short_name(order[0]), most,
-            short_name(order[STV_NPARAMS - 1]), least, se->nresults, rank, freq);
+            "the %d results: %s.%s",
+            short_name(order[0]), most, short_name(order[STV_NPARAMS - 1]), least, se->nresults,
+            rank, freq);
 }
 
 /* Conclusion 2: the front damper sweep against the nominal curves. */
@@ -127,7 +142,8 @@ static void conclusion_damper(stv__rpt_table *t, const stv_study *s)
     verdict(t, "Damper changes barely move the resonance frequencies.",
             isnan(df) ? -1 : df < BARELY_FREQ,
             "cF × 1 to × %s moves the highest bounce and pitch peaks by at most %s in frequency "
-            "(threshold %g %%).", x, f + (f[0] == '+'), 100 * BARELY_FREQ);
+            "(threshold %g %%).",
+            x, f + (f[0] == '+'), 100 * BARELY_FREQ);
     verdict(t, "Damper changes barely move the curves except far from resonance.",
             isnan(da) ? -1 : da < BARELY_AMP,
             "Over the same levels the peak amplitudes change by up to %s (threshold %g %%): "
@@ -139,8 +155,9 @@ static void conclusion_damper(stv__rpt_table *t, const stv_study *s)
 static void conclusion_absorber(stv__rpt_table *t, const stv_study *s)
 {
     if (s->model_abs.n < 3) {
-        verdict(t, "With the absorber tuned to the excitation, bounce is cancelled at that frequency.", 0,
-                "This study has no absorber (μ = 0).");
+        verdict(t,
+                "With the absorber tuned to the excitation, bounce is cancelled at that frequency.",
+                0, "This study has no absorber (μ = 0).");
         return;
     }
     const double w = s->omega;
@@ -153,8 +170,8 @@ static void conclusion_absorber(stv__rpt_table *t, const stv_study *s)
     verdict(t, "With the absorber tuned to the excitation, bounce is cancelled at that frequency.",
             isfinite(y0) && y0 > 0 ? y1 / y0 < CANCELLED : -1,
             "Primary bounce amplitude at ω = %.5g rad/s: %s mm without, %s mm with the absorber "
-            "(ratio %s; cA = %g N s/m, e = %g m).", w, a, b, r, s->absorber.damping,
-            s->absorber.position);
+            "(ratio %s; cA = %g N s/m, e = %g m).",
+            w, a, b, r, s->absorber.damping, s->absorber.position);
     const stv_peak *lo, *hi;
     stv__rpt_absorber_split(s, &lo, &hi);
     if (!lo || !hi) {
@@ -169,15 +186,17 @@ static void conclusion_absorber(stv__rpt_table *t, const stv_study *s)
     stv__rpt_fmt_pct(ph, sizeof ph, dh);
     verdict(t, "Two new resonances appear.", 1,
             "Bounce resonances at %.5g rad/s (%s from ω) and %.5g rad/s (%s) replace the one at ω; "
-            "%s within the %g %% the thesis (ch. 2) gives.", lo->omega, pl, hi->omega, ph,
+            "%s within the %g %% the thesis (ch. 2) gives.",
+            lo->omega, pl, hi->omega, ph,
             fabs(dl) <= SPLIT_BAND && fabs(dh) <= SPLIT_BAND ? "both" : "not both",
             100 * SPLIT_BAND);
 }
 
 void stv__rpt_sec_conclusions(const stv_report_input *in, stv__rpt_section *sec)
 {
-    stv__rpt_table t = stv__rpt_table_new(sec->tables, "conclusions-table",
-                                  "The thesis's conclusions (ch. 4 to 7) against the computed numbers");
+    stv__rpt_table t =
+        stv__rpt_table_new(sec->tables, "conclusions-table",
+                           "The thesis's conclusions (ch. 4 to 7) against the computed numbers");
     stv__rpt_table_col(&t, "the thesis says", 0);
     stv__rpt_table_col(&t, "the numbers show", 0);
     stv__rpt_table_col(&t, "verdict", 0);
@@ -190,63 +209,101 @@ void stv__rpt_conventions(const stv_study *s, stv_tval *list)
 {
     const stv_config *c = &s->cfg;
     const int L = c->perturbation.levels;
-    stv__rpt_para(list, "", "Coordinates ISO 8855: z up, bounce y positive up, pitch θ positive nose-down; "
-              "suspension deflections front y − a θ, rear y + b θ, with a, b > 0 distances from the CG.");
-    stv__rpt_para(list, "", "The thesis prints the off-diagonal as −a kF − b kR: that holds with a, b as "
-              "signed coordinates; with distances it is the form above, −a kF + b kR (and likewise for C).");
-    stv__rpt_para(list, "", "Poles from the first-order form A = [[0, I], [−M⁻¹K, −M⁻¹C]]. The thesis's "
-              "eig([[0,I],[K,0]], [[I,0],[C,M]]) is not a valid first-order form (it gives real poles "
-              "for this system); the poles it prints match the correct form.");
-    stv__rpt_para(list, "", "Poles sorted by |s|, then positive imaginary part first; mode k is the k-th pole "
-              "with Im s > 0. An over-damped mode has none: its per-mode results are shown as —, not invented.");
-    stv__rpt_para(list, "", "Perturbation levels: %d in equal steps, the nominal included: m × 1 to × %g "
-              "(I scaled alike), kF × 1 to × %g, cF × 1 to × %g, kA × %g to × %g of tuned, μ = %g to %g (%s).",
-              L, 1 + c->perturbation.mass, 1 + c->perturbation.front_stiffness,
-              1 + c->perturbation.front_damping, c->perturbation.absorber_stiffness_min,
-              c->perturbation.absorber_stiffness_max, c->perturbation.absorber_mass_ratio_min,
-              c->perturbation.absorber_mass_ratio_max,
-              c->perturbation.absorber_retune ? "kA re-tuned to mA ω²" : "kA held");
-    stv__rpt_para(list, "", "Phase φ so that x = |X| sin(ωt + φ), φ = atan2(p, q), in degrees, starting in "
-              "(−180°, 180°] at the first grid point and unwrapped from there.");
+    stv__rpt_para(
+        list, "",
+        "Coordinates ISO 8855: z up, bounce y positive up, pitch θ positive nose-down; "
+        "suspension deflections front y − a θ, rear y + b θ, with a, b > 0 distances from the CG.");
+    stv__rpt_para(list, "",
+                  "The thesis prints the off-diagonal as −a kF − b kR: that holds with a, b as "
+                  "signed coordinates; with distances it is the form above, −a kF + b kR (and "
+                  "likewise for C).");
+    stv__rpt_para(
+        list, "",
+        "Poles from the first-order form A = [[0, I], [−M⁻¹K, −M⁻¹C]]. The thesis's "
+        "eig([[0,I],[K,0]], [[I,0],[C,M]]) is not a valid first-order form (it gives real poles "
+        "for this system); the poles it prints match the correct form.");
+    stv__rpt_para(
+        list, "",
+        "Poles sorted by |s|, then positive imaginary part first; mode k is the k-th pole "
+        "with Im s > 0. An over-damped mode has none: its per-mode results are shown as —, not "
+        "invented.");
+    stv__rpt_para(list, "",
+                  "Perturbation levels: %d in equal steps, the nominal included: m × 1 to × %g "
+                  "(I scaled alike), kF × 1 to × %g, cF × 1 to × %g, kA × %g to × %g of tuned, μ = "
+                  "%g to %g (%s).",
+                  L, 1 + c->perturbation.mass, 1 + c->perturbation.front_stiffness,
+                  1 + c->perturbation.front_damping, c->perturbation.absorber_stiffness_min,
+                  c->perturbation.absorber_stiffness_max, c->perturbation.absorber_mass_ratio_min,
+                  c->perturbation.absorber_mass_ratio_max,
+                  c->perturbation.absorber_retune ? "kA re-tuned to mA ω²" : "kA held");
+    stv__rpt_para(list, "",
+                  "Phase φ so that x = |X| sin(ωt + φ), φ = atan2(p, q), in degrees, starting in "
+                  "(−180°, 180°] at the first grid point and unwrapped from there.");
     stv__rpt_para(list, "", "The absorber starts unstretched and at rest: xA(0) = y0 − e θ0.");
-    stv__rpt_para(list, "", "Figures 40 and 41 sweep kF and m over 0.5–1.5 × nominal; in the m sweep the "
-              "pitch inertia I is held fixed (unlike the perturbation study, where it scales with m).");
-    stv__rpt_para(list, "", "Uncertainty u_i = %g %% of every parameter, a and b included; u_R = ±√Σ(θ_i u_i)². "
-              "θ_i analytic (eigenvalue derivatives), checked against central differences (both shown).",
-              100 * c->sensitivity.uncertainty);
-    stv__rpt_para(list, "", "Forcing F0 = %g N, vertical, at the CG. Excitation frequency ω = %.5g rad/s (%s).",
-              c->excitation.force, s->omega,
-              !c->excitation.frequency_auto ? "set in the study file"
-              : s->omega_fallback ? "fallback: the first undamped natural frequency is not positive"
-                                  : "the first undamped natural frequency");
-    stv__rpt_para(list, "", "The thesis check compares shape ratios by the mode-shape direction atan(r) in "
-              "rad: the printed ratios come from unrounded matrices, which the one-decimal printed "
-              "matrices miss by about 1e-3 relative (see src/study/thesis_check.c).");
-    stv__rpt_para(list, "", "Frequency axis 0 to %.4g %s; peaks refined to 1e-6 relative in frequency. "
-              "Table amplitudes in mm (bounce, absorber) and mrad (pitch).",
-              stv__rpt_freq(s, s->wmax), stv__rpt_freq_unit(s));
+    stv__rpt_para(
+        list, "",
+        "Figures 40 and 41 sweep kF and m over 0.5–1.5 × nominal; in the m sweep the "
+        "pitch inertia I is held fixed (unlike the perturbation study, where it scales with m).");
+    stv__rpt_para(
+        list, "",
+        "Uncertainty u_i = %g %% of every parameter, a and b included; u_R = ±√Σ(θ_i u_i)². "
+        "θ_i analytic (eigenvalue derivatives), checked against central differences (both shown).",
+        100 * c->sensitivity.uncertainty);
+    stv__rpt_para(
+        list, "",
+        "Forcing F0 = %g N, vertical, at the CG. Excitation frequency ω = %.5g rad/s (%s).",
+        c->excitation.force, s->omega,
+        !c->excitation.frequency_auto ? "set in the study file"
+        : s->omega_fallback ? "fallback: the first undamped natural frequency is not positive"
+                            : "the first undamped natural frequency");
+    stv__rpt_para(
+        list, "",
+        "The thesis check compares shape ratios by the mode-shape direction atan(r) in "
+        "rad: the printed ratios come from unrounded matrices, which the one-decimal printed "
+        "matrices miss by about 1e-3 relative (see src/study/thesis_check.c).");
+    stv__rpt_para(list, "",
+                  "Frequency axis 0 to %.4g %s; peaks refined to 1e-6 relative in frequency. "
+                  "Table amplitudes in mm (bounce, absorber) and mrad (pitch).",
+                  stv__rpt_freq(s, s->wmax), stv__rpt_freq_unit(s));
 }
 
 static void flag_warnings(stv_tval *list, const char *what, unsigned flags)
 {
     if (flags & STV_MODAL_UNSTABLE)
-        stv__rpt_para(list, "", "%s is unstable: a pole has Re s > 0; the steady state and the peaks do not describe it.", what);
+        stv__rpt_para(list, "",
+                      "%s is unstable: a pole has Re s > 0; the steady state and the peaks do not "
+                      "describe it.",
+                      what);
     if (flags & STV_MODAL_RIGID)
-        stv__rpt_para(list, "", "%s has a rigid-body mode (a zero pole, e.g. a zero spring): the response at ω = 0 is unbounded.", what);
+        stv__rpt_para(list, "",
+                      "%s has a rigid-body mode (a zero pole, e.g. a zero spring): the response at "
+                      "ω = 0 is unbounded.",
+                      what);
     if (flags & STV_MODAL_OVERDAMPED)
-        stv__rpt_para(list, "", "%s is over-damped in at least one mode (a real pole): that mode has no natural frequency and its results are shown as —.", what);
+        stv__rpt_para(list, "",
+                      "%s is over-damped in at least one mode (a real pole): that mode has no "
+                      "natural frequency and its results are shown as —.",
+                      what);
     if (flags & STV_MODAL_UNDAMPED)
-        stv__rpt_para(list, "", "%s is undamped in at least one mode (a pole on the imaginary axis): its resonance peak is unbounded.", what);
+        stv__rpt_para(list, "",
+                      "%s is undamped in at least one mode (a pole on the imaginary axis): its "
+                      "resonance peak is unbounded.",
+                      what);
     if (flags & STV_MODAL_REPEATED)
-        stv__rpt_para(list, "", "%s has repeated poles: the time response was integrated numerically.", what);
+        stv__rpt_para(list, "",
+                      "%s has repeated poles: the time response was integrated numerically.", what);
 }
 
 /* Short names of the flags, "unstable, over-damped", for the sweep lines. */
 static void flag_names(unsigned flags, char *buf, size_t n)
 {
-    static const struct { unsigned bit; const char *name; } names[] = {
-        {STV_MODAL_UNSTABLE, "unstable"}, {STV_MODAL_RIGID, "a rigid-body mode"},
-        {STV_MODAL_OVERDAMPED, "over-damped"}, {STV_MODAL_UNDAMPED, "undamped"}};
+    static const struct {
+        unsigned bit;
+        const char *name;
+    } names[] = {{STV_MODAL_UNSTABLE, "unstable"},
+                 {STV_MODAL_RIGID, "a rigid-body mode"},
+                 {STV_MODAL_OVERDAMPED, "over-damped"},
+                 {STV_MODAL_UNDAMPED, "undamped"}};
     buf[0] = '\0';
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
         if (flags & names[i].bit) {
@@ -263,7 +320,8 @@ void stv__rpt_warnings(const stv_study *s, stv_tval *list)
     /* Only what the absorber, or a perturbation level, adds: the nominal
      * system's own flags are said once above. */
     if (s->model_abs.n == 3)
-        flag_warnings(list, "The vehicle with absorber", s->modal_abs.flags & shown & ~s->modal.flags);
+        flag_warnings(list, "The vehicle with absorber",
+                      s->modal_abs.flags & shown & ~s->modal.flags);
     for (int k = 0; k < STV_NSWEEPS; k++) {
         const int abs = k == STV_SWEEP_ABSORBER_STIFFNESS || k == STV_SWEEP_ABSORBER_MASS;
         const unsigned nominal = abs ? s->modal_abs.flags | s->modal.flags : s->modal.flags;
@@ -278,6 +336,8 @@ void stv__rpt_warnings(const stv_study *s, stv_tval *list)
         }
     }
     if (s->omega_fallback)
-        stv__rpt_para(list, "", "The first undamped natural frequency is not positive: the excitation "
-                      "frequency fell back to %.5g rad/s.", s->omega);
+        stv__rpt_para(list, "",
+                      "The first undamped natural frequency is not positive: the excitation "
+                      "frequency fell back to %.5g rad/s.",
+                      s->omega);
 }

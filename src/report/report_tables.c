@@ -1,4 +1,5 @@
-/* report_tables.c: number formatting, the table model, and the tables of the model, modal, check, frequency, time, sensitivity and drift sections. */
+/* report_tables.c: number formatting, the table model, and the tables of the model, modal, check,
+ * frequency, time, sensitivity and drift sections. */
 #include "report/report_tables.h"
 
 #include <complex.h>
@@ -28,9 +29,18 @@ static void superscript(char *buf, size_t n, int e)
 
 void stv__rpt_fmt_num(char *buf, size_t n, double x, int sig)
 {
-    if (isnan(x)) { snprintf(buf, n, "—"); return; }
-    if (isinf(x)) { snprintf(buf, n, x < 0 ? "-∞" : "∞"); return; }
-    if (x == 0) { snprintf(buf, n, "0"); return; }
+    if (isnan(x)) {
+        snprintf(buf, n, "—");
+        return;
+    }
+    if (isinf(x)) {
+        snprintf(buf, n, x < 0 ? "-∞" : "∞");
+        return;
+    }
+    if (x == 0) {
+        snprintf(buf, n, "0");
+        return;
+    }
     sig = sig < 1 ? 1 : sig > 15 ? 15 : sig;
     /* Round first, then read the exponent: 9.9996 to 4 digits is 10.00. */
     char e[48];
@@ -71,8 +81,10 @@ void stv__rpt_fmt_complex(char *buf, size_t n, double re, double im, int sig)
     char a[STV__RPT_NUM], b[STV__RPT_NUM];
     stv__rpt_fmt_num(a, sizeof a, re, sig);
     stv__rpt_fmt_num(b, sizeof b, fabs(im), sig);
-    if (im == 0) snprintf(buf, n, "%s", a);
-    else snprintf(buf, n, "%s %s %si", a, im < 0 ? "-" : "+", b);
+    if (im == 0)
+        snprintf(buf, n, "%s", a);
+    else
+        snprintf(buf, n, "%s %s %si", a, im < 0 ? "-" : "+", b);
 }
 
 double stv__rpt_freq(const stv_study *s, double omega)
@@ -85,8 +97,14 @@ const char *stv__rpt_freq_unit(const stv_study *s)
     return s->cfg.frequency.unit == STV_UNIT_HZ ? "Hz" : "rad/s";
 }
 
-double stv__rpt_amp_scale(int j) { return 1e3; }
-const char *stv__rpt_amp_unit(int j) { return j == RPT_PITCH ? "mrad" : "mm"; }
+double stv__rpt_amp_scale(int j)
+{
+    return 1e3;
+}
+const char *stv__rpt_amp_unit(int j)
+{
+    return j == RPT_PITCH ? "mrad" : "mm";
+}
 
 const char *stv__rpt_coord_name(int j)
 {
@@ -110,7 +128,10 @@ stv__rpt_table stv__rpt_table_new(stv_tval *tables, const char *id, const char *
     return t;
 }
 
-void stv__rpt_table_note(stv__rpt_table *t, const char *note) { stv_tval_set_str(t->obj, "note", note); }
+void stv__rpt_table_note(stv__rpt_table *t, const char *note)
+{
+    stv_tval_set_str(t->obj, "note", note);
+}
 
 void stv__rpt_table_col(stv__rpt_table *t, const char *text, int num)
 {
@@ -134,10 +155,22 @@ static void cell(stv_tval *cells, const char *text, const char *cls, int th)
     stv_tval_set_bool(c, "th", th);
 }
 
-void stv__rpt_cell(stv_tval *cells, const char *text) { cell(cells, text, "txt", 0); }
-void stv__rpt_cell_cls(stv_tval *cells, const char *text, const char *cls) { cell(cells, text, cls, 0); }
-void stv__rpt_cell_head(stv_tval *cells, const char *text) { cell(cells, text, "txt", 1); }
-void stv__rpt_cell_numtext(stv_tval *cells, const char *text) { cell(cells, text, "num", 0); }
+void stv__rpt_cell(stv_tval *cells, const char *text)
+{
+    cell(cells, text, "txt", 0);
+}
+void stv__rpt_cell_cls(stv_tval *cells, const char *text, const char *cls)
+{
+    cell(cells, text, cls, 0);
+}
+void stv__rpt_cell_head(stv_tval *cells, const char *text)
+{
+    cell(cells, text, "txt", 1);
+}
+void stv__rpt_cell_numtext(stv_tval *cells, const char *text)
+{
+    cell(cells, text, "num", 0);
+}
 
 void stv__rpt_cell_num(stv_tval *cells, double x, int sig)
 {
@@ -183,28 +216,37 @@ int stv__rpt_vehicle_is_thesis(const stv_study *s)
     return 1;
 }
 
-static int built_in(const stv_study *s) { return strcmp(s->cfg.source, "(built-in thesis case)") == 0; }
+static int built_in(const stv_study *s)
+{
+    return strcmp(s->cfg.source, "(built-in thesis case)") == 0;
+}
 
 /* Where the thesis case's parts come from (STUDY.md §3): the thesis prints
  * matrices, not parts. */
 static const char *thesis_origin(stv_param p)
 {
     switch (p) {
-    case STV_P_MASS: return "thesis ch. 3: printed M[1][1]";
-    case STV_P_INERTIA: return "thesis ch. 3: printed M[2][2]";
+    case STV_P_MASS:
+        return "thesis ch. 3: printed M[1][1]";
+    case STV_P_INERTIA:
+        return "thesis ch. 3: printed M[2][2]";
     case STV_P_A:
-    case STV_P_B: return "STUDY.md §3: reproduces the printed K with kR = 1.6 kF";
-    case STV_P_KF: return "STUDY.md §3: printed K with kR = 1.6 kF (thesis ch. 4: rear 60 % stiffer)";
-    case STV_P_KR: return "STUDY.md §3: 1.6 kF (thesis ch. 4: rear springs 60 % stiffer)";
-    default: return "STUDY.md §3: damping proportional to stiffness, printed C = 0.04235 K";
+    case STV_P_B:
+        return "STUDY.md §3: reproduces the printed K with kR = 1.6 kF";
+    case STV_P_KF:
+        return "STUDY.md §3: printed K with kR = 1.6 kF (thesis ch. 4: rear 60 % stiffer)";
+    case STV_P_KR:
+        return "STUDY.md §3: 1.6 kF (thesis ch. 4: rear springs 60 % stiffer)";
+    default:
+        return "STUDY.md §3: damping proportional to stiffness, printed C = 0.04235 K";
     }
 }
 
 static const char *param_name(stv_param p)
 {
     static const char *const names[STV_NPARAMS] = {
-        "sprung mass m", "pitch inertia I", "CG to front suspension a", "CG to rear suspension b",
-        "front spring kF", "rear spring kR", "front damper cF", "rear damper cR"};
+        "sprung mass m",   "pitch inertia I", "CG to front suspension a", "CG to rear suspension b",
+        "front spring kF", "rear spring kR",  "front damper cF",          "rear damper cR"};
     return names[p];
 }
 
@@ -224,9 +266,11 @@ static void parameters_table(const stv_study *s, stv_tval *tables)
         stv__rpt_cell_val(r, x, 7);
         stv__rpt_cell(r, stv_param_unit((stv_param)p));
         char src[1200];
-        if (built_in(s)) snprintf(src, sizeof src, "%s", thesis_origin((stv_param)p));
-        else snprintf(src, sizeof src, "study file %s%s", s->cfg.source,
-                      x == stv_param_get(&thesis, (stv_param)p) ? " (thesis value)" : "");
+        if (built_in(s))
+            snprintf(src, sizeof src, "%s", thesis_origin((stv_param)p));
+        else
+            snprintf(src, sizeof src, "study file %s%s", s->cfg.source,
+                     x == stv_param_get(&thesis, (stv_param)p) ? " (thesis value)" : "");
         stv__rpt_cell(r, src);
     }
 }
@@ -252,8 +296,8 @@ static void settings_table(const stv_study *s, stv_tval *tables)
     setting(&t, "forcing amplitude F0", c->excitation.force, 4, "N", "vertical force at the CG");
     setting(&t, "excitation frequency ω", s->omega, 5, "rad/s",
             !c->excitation.frequency_auto ? "set in the study file"
-            : s->omega_fallback ? "auto: fallback (no positive first undamped frequency)"
-                                : "auto: first undamped natural frequency");
+            : s->omega_fallback           ? "auto: fallback (no positive first undamped frequency)"
+                                          : "auto: first undamped natural frequency");
     setting(&t, "absorber mass ratio μ", c->absorber.mass_ratio, 4, "", "mA = μ m");
     setting(&t, "absorber spring kA", s->absorber.stiffness, 5, "N/m",
             c->absorber.stiffness_auto ? "auto: tuned, kA = mA ω²" : "set in the study file");
@@ -264,9 +308,11 @@ static void settings_table(const stv_study *s, stv_tval *tables)
     setting(&t, "initial bounce y0", c->time.bounce0, 4, "m", "at rest");
     setting(&t, "initial pitch θ0", c->time.pitch0, 4, "rad", "at rest");
     setting(&t, "frequency axis maximum", stv__rpt_freq(s, s->wmax), 5, stv__rpt_freq_unit(s),
-            c->frequency.max_auto ? "auto: 3 × the highest natural frequency" : "set in the study file");
+            c->frequency.max_auto ? "auto: 3 × the highest natural frequency"
+                                  : "set in the study file");
     setting(&t, "perturbation levels", c->perturbation.levels, 3, "", "nominal included");
-    setting(&t, "parameter uncertainty", 100 * c->sensitivity.uncertainty, 3, "%", "of every parameter");
+    setting(&t, "parameter uncertainty", 100 * c->sensitivity.uncertainty, 3, "%",
+            "of every parameter");
 }
 
 /* One matrix as assembled beside the thesis's printed one; units of the
@@ -316,7 +362,7 @@ void stv__rpt_sec_model(const stv_report_input *in, stv__rpt_section *sec)
 /* ---- Modal analysis ---------------------------------------------------------- */
 
 void stv__rpt_poles_table(stv_tval *tables, const stv_study *s, const stv_modal *md, const char *id,
-                      const char *heading, const char *caption)
+                          const char *heading, const char *caption)
 {
     stv__rpt_table t = stv__rpt_table_new(tables, id, caption);
     stv_tval_set_str(t.obj, "heading", heading);
@@ -354,7 +400,8 @@ void stv__rpt_poles_table(stv_tval *tables, const stv_study *s, const stv_modal 
 
 static void undamped_table(stv_tval *tables, const stv_modal *md)
 {
-    stv__rpt_table t = stv__rpt_table_new(tables, "undamped", "Undamped natural frequencies, K r = ω² M r");
+    stv__rpt_table t =
+        stv__rpt_table_new(tables, "undamped", "Undamped natural frequencies, K r = ω² M r");
     stv__rpt_table_col(&t, "k", 0);
     stv__rpt_table_col(&t, "ω [rad/s]", 1);
     stv__rpt_table_col(&t, "f [Hz]", 1);
@@ -374,7 +421,7 @@ void stv__rpt_sec_modal(const stv_report_input *in, stv__rpt_section *sec)
 {
     const stv_study *s = in->study;
     stv__rpt_poles_table(sec->tables, s, &s->modal, "poles", "Poles",
-                     "Poles of the vehicle, sorted by |s|, positive imaginary part first");
+                         "Poles of the vehicle, sorted by |s|, positive imaginary part first");
     undamped_table(sec->tables, &s->modal);
 }
 
@@ -382,7 +429,8 @@ void stv__rpt_sec_check(const stv_report_input *in, stv__rpt_section *sec)
 {
     const stv_check *c = in->check;
     if (!c) return;
-    stv__rpt_table t = stv__rpt_table_new(sec->tables, "check-table", "Printed (thesis ch. 3) against computed");
+    stv__rpt_table t =
+        stv__rpt_table_new(sec->tables, "check-table", "Printed (thesis ch. 3) against computed");
     stv__rpt_table_col(&t, "quantity", 0);
     stv__rpt_table_col(&t, "unit", 0);
     stv__rpt_table_col(&t, "printed", 1);
@@ -413,8 +461,8 @@ void stv__rpt_sec_check(const stv_report_input *in, stv__rpt_section *sec)
 
 /* ---- Frequency and time response -------------------------------------------- */
 
-static void peak_row(stv__rpt_table *t, const stv_study *s, int j, const char *what,
-                     double omega, double amp)
+static void peak_row(stv__rpt_table *t, const stv_study *s, int j, const char *what, double omega,
+                     double amp)
 {
     char name[64];
     snprintf(name, sizeof name, "%s, %s", stv__rpt_coord_name(j), what);
@@ -426,8 +474,8 @@ static void peak_row(stv__rpt_table *t, const stv_study *s, int j, const char *w
 }
 
 /* Every resonance peak of each coordinate, then its amplitude at ω. */
-static void peaks_table(stv_tval *tables, const stv_study *s, const stv_model *m,
-                        const stv_frf *f, const char *id, const char *caption)
+static void peaks_table(stv_tval *tables, const stv_study *s, const stv_model *m, const stv_frf *f,
+                        const char *id, const char *caption)
 {
     stv__rpt_table t = stv__rpt_table_new(tables, id, caption);
     char h[64];
@@ -446,7 +494,8 @@ static void peaks_table(stv_tval *tables, const stv_study *s, const stv_model *m
         peak_row(&t, s, j, "at the excitation ω", s->omega, stv_frf_amplitude(m, j, s->omega));
     }
     char note[160];
-    snprintf(note, sizeof note, "Forcing %g N at the CG; ω = %.5g rad/s is the excitation frequency.",
+    snprintf(note, sizeof note,
+             "Forcing %g N at the CG; ω = %.5g rad/s is the excitation frequency.",
              s->cfg.excitation.force, s->omega);
     stv__rpt_table_note(&t, note);
 }
@@ -462,7 +511,8 @@ static void time_row(stv__rpt_table *t, const char *name, const stv_timeseries *
 {
     stv_tval *r = stv__rpt_table_row(t, "");
     stv__rpt_cell_head(r, name);
-    stv__rpt_cell(r, ts->method == STV_TIME_ANALYTIC ? "closed form" : "ODE integration (V singular)");
+    stv__rpt_cell(r,
+                  ts->method == STV_TIME_ANALYTIC ? "closed form" : "ODE integration (V singular)");
     stv__rpt_cell_num(r, ts->ode_deviation, 2);
     for (int j = 0; j < 2; j++) {
         double peak = 0, last = ts->samples ? ts->x[j][ts->samples - 1] : NAN;
@@ -475,7 +525,8 @@ static void time_row(stv__rpt_table *t, const char *name, const stv_timeseries *
 void stv__rpt_sec_time(const stv_report_input *in, stv__rpt_section *sec)
 {
     const stv_study *s = in->study;
-    stv__rpt_table t = stv__rpt_table_new(sec->tables, "time-table", "Time response from the initial state");
+    stv__rpt_table t =
+        stv__rpt_table_new(sec->tables, "time-table", "Time response from the initial state");
     stv__rpt_table_col(&t, "system", 0);
     stv__rpt_table_col(&t, "solution", 0);
     stv__rpt_table_col(&t, "max |closed form − ODE| / peak", 1);
@@ -486,10 +537,11 @@ void stv__rpt_sec_time(const stv_report_input *in, stv__rpt_section *sec)
     if (s->time.samples) time_row(&t, "vehicle", &s->time);
     if (s->time_abs.samples) time_row(&t, "with absorber", &s->time_abs);
     char note[256];
-    snprintf(note, sizeof note,
-             "0 to %g s from y0 = %g m, θ0 = %g rad, at rest; forcing %g N sin(ωt), ω = %.5g rad/s.",
-             s->cfg.time.duration, s->cfg.time.bounce0, s->cfg.time.pitch0,
-             s->cfg.excitation.force, s->omega);
+    snprintf(
+        note, sizeof note,
+        "0 to %g s from y0 = %g m, θ0 = %g rad, at rest; forcing %g N sin(ωt), ω = %.5g rad/s.",
+        s->cfg.time.duration, s->cfg.time.bounce0, s->cfg.time.pitch0, s->cfg.excitation.force,
+        s->omega);
     stv__rpt_table_note(&t, note);
 }
 
@@ -547,7 +599,8 @@ static void sens_result_table(stv_tval *tables, const stv_sensitivity *se, int i
 /* Normalized sensitivities of every result at a glance. */
 static void sens_matrix_table(stv_tval *tables, const stv_sensitivity *se)
 {
-    stv__rpt_table t = stv__rpt_table_new(tables, "sens-matrix", "Normalized sensitivities S_i (rows: parameters, columns: results)");
+    stv__rpt_table t = stv__rpt_table_new(
+        tables, "sens-matrix", "Normalized sensitivities S_i (rows: parameters, columns: results)");
     stv_tval_set_str(t.obj, "heading", "Overview");
     stv__rpt_table_col(&t, "parameter", 0);
     for (int i = 0; i < se->nresults; i++) stv__rpt_table_col(&t, se->r[i].name, 1);
@@ -562,7 +615,8 @@ static void sens_matrix_table(stv_tval *tables, const stv_sensitivity *se)
         }
         stv__rpt_cell_num(row, mx, 3);
     }
-    stv__rpt_table_note(&t, "S_i = (x_i/R) ∂R/∂x_i: the relative change of R per relative change of x_i.");
+    stv__rpt_table_note(
+        &t, "S_i = (x_i/R) ∂R/∂x_i: the relative change of R per relative change of x_i.");
 }
 
 void stv__rpt_sec_sensitivity(const stv_report_input *in, stv__rpt_section *sec)
@@ -580,7 +634,8 @@ void stv__rpt_sec_drift(const stv_report_input *in, stv__rpt_section *sec)
 {
     const stv_drift *d = in->drift;
     if (!d) return;
-    stv__rpt_table t = stv__rpt_table_new(sec->tables, "drift-table", "Numbers that moved against the baseline");
+    stv__rpt_table t =
+        stv__rpt_table_new(sec->tables, "drift-table", "Numbers that moved against the baseline");
     stv__rpt_table_col(&t, "key", 0);
     stv__rpt_table_col(&t, "baseline", 1);
     stv__rpt_table_col(&t, "current", 1);
@@ -594,7 +649,7 @@ void stv__rpt_sec_drift(const stv_report_input *in, stv__rpt_section *sec)
         stv__rpt_cell_num(r, row->current, 10);
         stv__rpt_cell_num(r, row->deviation, 3);
         stv__rpt_cell_cls(r, row->beyond ? "✗ beyond tolerance" : "within tolerance",
-                      row->beyond ? "fail" : "pass");
+                          row->beyond ? "fail" : "pass");
     }
     if (d->nrows == 0) stv__rpt_table_note(&t, "No number moved.");
 }

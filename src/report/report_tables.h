@@ -1,4 +1,5 @@
-/* report_tables.h: shared by the report builders (report_html*.c, report_tables*.c): number formatting, the table model of templates/report.html, and one builder per section. */
+/* report_tables.h: shared by the report builders (report_html*.c, report_tables*.c): number
+ * formatting, the table model of templates/report.html, and one builder per section. */
 #ifndef STV_REPORT_TABLES_H
 #define STV_REPORT_TABLES_H
 
@@ -32,7 +33,7 @@ enum { RPT_BOUNCE = 0, RPT_PITCH = 1, RPT_ABSORBER = 2 };
 /* Amplitudes shown in mm (bounce, absorber) or mrad (pitch). */
 double stv__rpt_amp_scale(int coordinate);
 const char *stv__rpt_amp_unit(int coordinate);
-const char *stv__rpt_coord_name(int coordinate);   /* "bounce y", "pitch θ", "absorber xA" */
+const char *stv__rpt_coord_name(int coordinate); /* "bounce y", "pitch θ", "absorber xA" */
 
 /* ---- Tables -------------------------------------------------------------
  * A table in the template context is an object
@@ -50,13 +51,13 @@ void stv__rpt_table_note(stv__rpt_table *t, const char *note);
 void stv__rpt_table_col(stv__rpt_table *t, const char *text, int num);
 /* New row; cls "" or e.g. "fail", "beyond". Returns its cell list. */
 stv_tval *stv__rpt_table_row(stv__rpt_table *t, const char *cls);
-void stv__rpt_cell(stv_tval *cells, const char *text);             /* text, left */
+void stv__rpt_cell(stv_tval *cells, const char *text); /* text, left */
 void stv__rpt_cell_cls(stv_tval *cells, const char *text, const char *cls);
-void stv__rpt_cell_head(stv_tval *cells, const char *text);        /* <th scope="row"> */
-void stv__rpt_cell_num(stv_tval *cells, double x, int sig);        /* number, right */
+void stv__rpt_cell_head(stv_tval *cells, const char *text); /* <th scope="row"> */
+void stv__rpt_cell_num(stv_tval *cells, double x, int sig); /* number, right */
 void stv__rpt_cell_pct(stv_tval *cells, double fraction);
-void stv__rpt_cell_val(stv_tval *cells, double x, int sig);     /* given value: zeros trimmed */
-void stv__rpt_cell_numtext(stv_tval *cells, const char *text);     /* preformatted number */
+void stv__rpt_cell_val(stv_tval *cells, double x, int sig);    /* given value: zeros trimmed */
+void stv__rpt_cell_numtext(stv_tval *cells, const char *text); /* preformatted number */
 
 /* A paragraph list item: {text, cls}. */
 void stv__rpt_para(stv_tval *list, const char *cls, const char *fmt, ...)
@@ -78,11 +79,12 @@ void stv__rpt_sec_time(const stv_report_input *in, stv__rpt_section *sec);
 void stv__rpt_sec_perturbation(const stv_report_input *in, stv__rpt_section *sec);
 void stv__rpt_sec_absorber(const stv_report_input *in, stv__rpt_section *sec);
 void stv__rpt_sec_sensitivity(const stv_report_input *in, stv__rpt_section *sec);
-void stv__rpt_sec_ride(const stv_report_input *in, stv__rpt_section *sec);   /* report_tables_ride.c */
+void stv__rpt_sec_ride(const stv_report_input *in,
+                       stv__rpt_section *sec); /* report_tables_ride.c */
 void stv__rpt_sec_drift(const stv_report_input *in, stv__rpt_section *sec);
 /* The damp-style pole table of md (vehicle or absorber model). */
 void stv__rpt_poles_table(stv_tval *tables, const stv_study *s, const stv_modal *md, const char *id,
-                      const char *heading, const char *caption);
+                          const char *heading, const char *caption);
 /* report_html_text.c: computed prose. */
 void stv__rpt_sec_conclusions(const stv_report_input *in, stv__rpt_section *sec);
 void stv__rpt_conventions(const stv_study *s, stv_tval *list);
@@ -93,7 +95,7 @@ void stv__rpt_warnings(const stv_study *s, stv_tval *list);
  * FRF ref, of the highest-peak frequency and amplitude of coordinate j
  * (NaN if a level or the nominal has no finite peak). */
 void stv__rpt_sweep_peak_shift(const stv_sweep *sw, const stv_frf *ref, int j, double *dfreq,
-                           double *damp);
+                               double *damp);
 /* Bounce peaks of the absorber model nearest below and above ω (NULL if none). */
 void stv__rpt_absorber_split(const stv_study *s, const stv_peak **below, const stv_peak **above);
 

@@ -1,4 +1,5 @@
-/* report_tables_ride.c: the section beyond the thesis: ride on an ISO 8608 road, the damped absorber, the reference vehicles, the optimization. */
+/* report_tables_ride.c: the section beyond the thesis: ride on an ISO 8608 road, the damped
+ * absorber, the reference vehicles, the optimization. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -7,7 +8,8 @@
 
 /* A row "name | value | unit" of a two-column fact table; given = 1 for a
  * setting (no trailing zeros), 0 for a computed value. */
-static void fact_row(stv__rpt_table *t, const char *name, double v, int sig, const char *unit, int given)
+static void fact_row(stv__rpt_table *t, const char *name, double v, int sig, const char *unit,
+                     int given)
 {
     stv_tval *r = stv__rpt_table_row(t, "");
     stv__rpt_cell_head(r, name);
@@ -56,9 +58,10 @@ static void road_table(stv_tval *tables, const stv_study *s)
     given_row(&t, "rider position d, forward of the CG", rc->rider_position, 4, "m");
     given_row(&t, "integration band, from", rc->f_min, 4, "Hz");
     given_row(&t, "integration band, to", rc->f_max, 4, "Hz");
-    stv__rpt_table_note(&t, "ISO 8608 classes at the geometric mean of each class: A = 16×10⁻⁶ m³, "
-                            "×4 per class, H = 262144×10⁻⁶ m³; some tools use the class upper limits "
-                            "(twice these). Gd(n) = Gd(n0) (n/n0)⁻², in time G(f) = Gd(f/V)/V.");
+    stv__rpt_table_note(&t,
+                        "ISO 8608 classes at the geometric mean of each class: A = 16×10⁻⁶ m³, "
+                        "×4 per class, H = 262144×10⁻⁶ m³; some tools use the class upper limits "
+                        "(twice these). Gd(n) = Gd(n0) (n/n0)⁻², in time G(f) = Gd(f/V)/V.");
 }
 
 static void rms_table(stv_tval *tables, const stv_study *s)
@@ -70,10 +73,11 @@ static void rms_table(stv_tval *tables, const stv_study *s)
     stv__rpt_table_col(&t, "vehicle alone", 1);
     if (tmd) stv__rpt_table_col(&t, "with tuned mass damper", 1);
     stv__rpt_table_col(&t, "unit", 0);
-    static const char *const name[STV_ROAD_NOUT] = { "bounce y", "pitch θ", "rider vertical acceleration",
-                                                     "front suspension stroke", "rear suspension stroke" };
-    static const double scale[STV_ROAD_NOUT] = { 1e3, 1e3, 1, 1e3, 1e3 };
-    static const char *const unit[STV_ROAD_NOUT] = { "mm", "mrad", "m/s²", "mm", "mm" };
+    static const char *const name[STV_ROAD_NOUT] = {
+        "bounce y", "pitch θ", "rider vertical acceleration", "front suspension stroke",
+        "rear suspension stroke"};
+    static const double scale[STV_ROAD_NOUT] = {1e3, 1e3, 1, 1e3, 1e3};
+    static const char *const unit[STV_ROAD_NOUT] = {"mm", "mrad", "m/s²", "mm", "mm"};
     for (int k = 0; k < STV_ROAD_NOUT; k++) {
         stv_tval *r = stv__rpt_table_row(&t, "");
         stv__rpt_cell_head(r, name[k]);
@@ -92,17 +96,19 @@ static void rms_table(stv_tval *tables, const stv_study *s)
         if (tmd) stv__rpt_cell_numtext(r, stv_comfort_reaction(b->rms_wk));
         stv__rpt_cell(r, "");
     }
-    stv__rpt_table_note(&t, "Spectral: ∫|H|²G df over the band; a_w weights the acceleration with "
-                            "ISO 2631-1 Wk (vertical, seated). Comfort reactions: < 0.315 not "
-                            "uncomfortable, 0.315–0.63 a little, 0.5–1 fairly, 0.8–1.6 uncomfortable, "
-                            "1.25–2.5 very, > 2 extremely uncomfortable (m/s²; where ranges overlap, the higher).");
+    stv__rpt_table_note(
+        &t, "Spectral: ∫|H|²G df over the band; a_w weights the acceleration with "
+            "ISO 2631-1 Wk (vertical, seated). Comfort reactions: < 0.315 not "
+            "uncomfortable, 0.315–0.63 a little, 0.5–1 fairly, 0.8–1.6 uncomfortable, "
+            "1.25–2.5 very, > 2 extremely uncomfortable (m/s²; where ranges overlap, the higher).");
 }
 
 static void absorber_tables(stv__rpt_section *sec, const stv_study *s)
 {
     const stv_absorber_comparison *c = &s->ride.absorber_cmp;
     const stv_absorber_tuning *tu = &c->tuned;
-    stv__rpt_table t = stv__rpt_table_new(sec->tables, "ride-tmd-tuning", "Den Hartog tuning on the vehicle");
+    stv__rpt_table t =
+        stv__rpt_table_new(sec->tables, "ride-tmd-tuning", "Den Hartog tuning on the vehicle");
     stv_tval_set_str(t.obj, "heading", "The absorber done right");
     stv__rpt_table_col(&t, "quantity", 0);
     stv__rpt_table_col(&t, "value", 1);
@@ -115,20 +121,23 @@ static void absorber_tables(stv__rpt_section *sec, const stv_study *s)
     value_row(&t, "damping ratio ζ = √(3μ/(8(1+μ)³)), referred to ω1", tu->zeta, 4, "");
     value_row(&t, "absorber spring kA = mA (f ω1)²", tu->absorber.stiffness, 5, "N/m");
     value_row(&t, "absorber damper cA = 2 ζ mA ω1", tu->absorber.damping, 5, "N s/m");
-    stv__rpt_table_note(&t, "Modal reduction: mode 1 of the body seen at the attachment point e as a "
-                            "single mass m1 (same kinetic energy); the body's damping and mode 2 are "
-                            "ignored in the tuning, not in the responses.");
+    stv__rpt_table_note(&t,
+                        "Modal reduction: mode 1 of the body seen at the attachment point e as a "
+                        "single mass m1 (same kinetic energy); the body's damping and mode 2 are "
+                        "ignored in the tuning, not in the responses.");
 
-    stv__rpt_table u = stv__rpt_table_new(sec->tables, "ride-tmd-compare",
-                                          "Primary bounce under the study's force: none, undamped, tuned");
+    stv__rpt_table u =
+        stv__rpt_table_new(sec->tables, "ride-tmd-compare",
+                           "Primary bounce under the study's force: none, undamped, tuned");
     stv__rpt_table_col(&u, "absorber", 0);
     stv__rpt_table_col(&u, "peak |y| (mm)", 1);
     char at[48];
     snprintf(at, sizeof at, "at (%s)", stv__rpt_freq_unit(s));
     stv__rpt_table_col(&u, at, 1);
     stv__rpt_table_col(&u, "band RMS |y| (mm)", 1);
-    const stv_band_stats *st[3] = { &c->none_stats, &c->undamped_stats, &c->tuned_stats };
-    static const char *const name[3] = { "none", "undamped, kA = mA ω² (thesis)", "tuned mass damper (Den Hartog)" };
+    const stv_band_stats *st[3] = {&c->none_stats, &c->undamped_stats, &c->tuned_stats};
+    static const char *const name[3] = {"none", "undamped, kA = mA ω² (thesis)",
+                                        "tuned mass damper (Den Hartog)"};
     for (int k = 0; k < 3; k++) {
         stv_tval *r = stv__rpt_table_row(&u, "");
         stv__rpt_cell_head(r, name[k]);
@@ -138,9 +147,11 @@ static void absorber_tables(stv__rpt_section *sec, const stv_study *s)
     }
     char band[STV__RPT_NUM];
     stv__rpt_fmt_num(band, sizeof band, stv__rpt_freq(s, c->omega[c->points - 1]), 4);
-    stv__rpt_para(sec->facts, "",
-                  "Band RMS: the RMS response to a force with a flat spectrum over 0 … %s %s, the band of "
-                  "the frequency-response figures.", band, stv__rpt_freq_unit(s));
+    stv__rpt_para(
+        sec->facts, "",
+        "Band RMS: the RMS response to a force with a flat spectrum over 0 … %s %s, the band of "
+        "the frequency-response figures.",
+        band, stv__rpt_freq_unit(s));
 
     /* The thesis's conclusion, checked. */
     const double dp = c->tuned_stats.peak / c->undamped_stats.peak - 1;
@@ -151,29 +162,32 @@ static void absorber_tables(stv__rpt_section *sec, const stv_study *s)
     stv__rpt_fmt_num(p2, sizeof p2, c->tuned_stats.peak * 1e3, 3);
     stv__rpt_fmt_num(r2, sizeof r2, c->undamped_stats.peak * 1e3, 3);
     const int better = dp < 0 && dr < 0;
-    stv__rpt_para(sec->facts, better ? "pass" : "fail",
-                  "Is the thesis's conclusion, that a tuned mass damper suits a motorcycle better than its "
-                  "undamped absorber, borne out? %s: across the band the damper's highest bounce peak is "
-                  "%s mm against the undamped absorber's %s mm (%s), its band RMS %s. The undamped "
-                  "absorber cancels bounce at the one tuned frequency only and leaves two sharp resonances "
-                  "beside it; a road excites every frequency.",
-                  better ? "Yes" : "Not here", p2, r2, p1, r1);
+    stv__rpt_para(
+        sec->facts, better ? "pass" : "fail",
+        "Is the thesis's conclusion, that a tuned mass damper suits a motorcycle better than its "
+        "undamped absorber, borne out? %s: across the band the damper's highest bounce peak is "
+        "%s mm against the undamped absorber's %s mm (%s), its band RMS %s. The undamped "
+        "absorber cancels bounce at the one tuned frequency only and leaves two sharp resonances "
+        "beside it; a road excites every frequency.",
+        better ? "Yes" : "Not here", p2, r2, p1, r1);
     if (s->ride.response_tmd.points) {
         char w0[STV__RPT_NUM], w1[STV__RPT_NUM], dw[STV__RPT_NUM];
         stv__rpt_fmt_num(w0, sizeof w0, s->ride.response.rms_wk, 3);
         stv__rpt_fmt_num(w1, sizeof w1, s->ride.response_tmd.rms_wk, 3);
         stv__rpt_fmt_pct(dw, sizeof dw, s->ride.response_tmd.rms_wk / s->ride.response.rms_wk - 1);
-        stv__rpt_para(sec->facts, "",
-                      "On the road the damper changes the rider's a_w from %s to %s m/s² (%s): the road "
-                      "reaches the body through both wheels and excites pitch and frequencies far from "
-                      "the tuning too.", w0, w1, dw);
+        stv__rpt_para(
+            sec->facts, "",
+            "On the road the damper changes the rider's a_w from %s to %s m/s² (%s): the road "
+            "reaches the body through both wheels and excites pitch and frequencies far from "
+            "the tuning too.",
+            w0, w1, dw);
     }
 }
 
 /* ---- the reference vehicles -------------------------------------------- */
 
-static void ref_row(stv__rpt_table *t, const stv_study *s, const char *name, const char *unit, int sig,
-                    double own, int which, int mode)
+static void ref_row(stv__rpt_table *t, const stv_study *s, const char *name, const char *unit,
+                    int sig, double own, int which, int mode)
 {
     stv_tval *r = stv__rpt_table_row(t, "");
     char head[96];
@@ -184,9 +198,10 @@ static void ref_row(stv__rpt_table *t, const stv_study *s, const char *name, con
         const stv_reference *ref = &s->reference[i];
         const stv_vehicle *v = &ref->cfg.vehicle;
         const stv_pole *p = stv_modal_mode(&ref->modal, mode);
-        const double vals[] = { v->mass, v->pitch_inertia, v->cg_to_front, v->cg_to_rear,
-                                v->front_stiffness, v->rear_stiffness, v->front_damping, v->rear_damping,
-                                p ? p->wn / (2 * M_PI) : NAN, p ? p->zeta : NAN, ref->rms_wk };
+        const double vals[] = {v->mass,           v->pitch_inertia,   v->cg_to_front,
+                               v->cg_to_rear,     v->front_stiffness, v->rear_stiffness,
+                               v->front_damping,  v->rear_damping,    p ? p->wn / (2 * M_PI) : NAN,
+                               p ? p->zeta : NAN, ref->rms_wk};
         stv__rpt_cell_val(r, vals[which], sig);
     }
 }
@@ -194,19 +209,29 @@ static void ref_row(stv__rpt_table *t, const stv_study *s, const char *name, con
 static void references_table(stv__rpt_section *sec, const stv_study *s)
 {
     if (s->nreferences < 1) return;
-    stv__rpt_table t = stv__rpt_table_new(sec->tables, "ride-references", "The study's vehicle beside the reference vehicles");
+    stv__rpt_table t = stv__rpt_table_new(sec->tables, "ride-references",
+                                          "The study's vehicle beside the reference vehicles");
     stv_tval_set_str(t.obj, "heading", "Reference vehicles");
     stv__rpt_table_col(&t, "quantity", 0);
     stv__rpt_table_col(&t, s->cfg.vehicle.name, 1);
-    for (int i = 0; i < s->nreferences; i++) stv__rpt_table_col(&t, s->reference[i].cfg.vehicle.name, 1);
+    for (int i = 0; i < s->nreferences; i++)
+        stv__rpt_table_col(&t, s->reference[i].cfg.vehicle.name, 1);
     const stv_vehicle *v = &s->cfg.vehicle;
-    static const struct { const char *name, *unit; } par[8] = {
-        { "mass m", "kg" }, { "pitch inertia I", "kg m²" }, { "CG to front a", "m" }, { "CG to rear b", "m" },
-        { "front spring kF", "N/m" }, { "rear spring kR", "N/m" }, { "front damper cF", "N s/m" },
-        { "rear damper cR", "N s/m" },
+    static const struct {
+        const char *name, *unit;
+    } par[8] = {
+        {"mass m", "kg"},
+        {"pitch inertia I", "kg m²"},
+        {"CG to front a", "m"},
+        {"CG to rear b", "m"},
+        {"front spring kF", "N/m"},
+        {"rear spring kR", "N/m"},
+        {"front damper cF", "N s/m"},
+        {"rear damper cR", "N s/m"},
     };
-    const double own[8] = { v->mass, v->pitch_inertia, v->cg_to_front, v->cg_to_rear,
-                            v->front_stiffness, v->rear_stiffness, v->front_damping, v->rear_damping };
+    const double own[8] = {v->mass,          v->pitch_inertia,   v->cg_to_front,
+                           v->cg_to_rear,    v->front_stiffness, v->rear_stiffness,
+                           v->front_damping, v->rear_damping};
     for (int k = 0; k < 8; k++) ref_row(&t, s, par[k].name, par[k].unit, 5, own[k], k, 0);
     for (int m = 0; m < 2; m++) {
         const stv_pole *p = stv_modal_mode(&s->modal, m);
@@ -217,11 +242,13 @@ static void references_table(stv__rpt_section *sec, const stv_study *s)
         ref_row(&t, s, n2, "", 3, p ? p->zeta : NAN, 9, m);
     }
     char aw[96];
-    snprintf(aw, sizeof aw, "a_w on class %c at %g m/s", s->ride.road.road_class, s->ride.road.speed);
+    snprintf(aw, sizeof aw, "a_w on class %c at %g m/s", s->ride.road.road_class,
+             s->ride.road.speed);
     ref_row(&t, s, aw, "m/s²", 3, s->ride.ok ? s->ride.response.rms_wk : NAN, 10, 0);
-    stv__rpt_table_note(&t, "Each vehicle on the same road and speed with its own wheelbase and rider "
-                            "position; —: not analysed (no stationary response). Reference files are "
-                            "compiled in from templates/vehicles/, with their sources in each file.");
+    stv__rpt_table_note(&t,
+                        "Each vehicle on the same road and speed with its own wheelbase and rider "
+                        "position; —: not analysed (no stationary response). Reference files are "
+                        "compiled in from templates/vehicles/, with their sources in each file.");
     /* What differs: the body frequencies. */
     const stv_pole *p0 = stv_modal_mode(&s->modal, 0);
     for (int i = 0; i < s->nreferences; i++) {
@@ -231,14 +258,15 @@ static void references_table(stv__rpt_section *sec, const stv_study *s)
         stv__rpt_fmt_num(f0, sizeof f0, p0->wn / (2 * M_PI), 3);
         stv__rpt_fmt_num(fr, sizeof fr, pr->wn / (2 * M_PI), 3);
         stv__rpt_fmt_num(ratio, sizeof ratio, pr->wn / p0->wn, 2);
-        stv__rpt_para(sec->facts, "",
-                      "%s against %s: the first body mode is at %s Hz against %s Hz (×%s). A present-day "
-                      "road motorcycle's body modes sit at about 1–3 Hz; %s",
-                      s->cfg.vehicle.name, s->reference[i].cfg.vehicle.name, f0, fr, ratio,
-                      p0->wn / (2 * M_PI) < 1.0
-                          ? "the study vehicle's is far below that: its springs are very soft for its mass "
-                            "and inertia, so its comfort numbers describe a different machine."
-                          : "the study vehicle's is in that range.");
+        stv__rpt_para(
+            sec->facts, "",
+            "%s against %s: the first body mode is at %s Hz against %s Hz (×%s). A present-day "
+            "road motorcycle's body modes sit at about 1–3 Hz; %s",
+            s->cfg.vehicle.name, s->reference[i].cfg.vehicle.name, f0, fr, ratio,
+            p0->wn / (2 * M_PI) < 1.0
+                ? "the study vehicle's is far below that: its springs are very soft for its mass "
+                  "and inertia, so its comfort numbers describe a different machine."
+                : "the study vehicle's is in that range.");
     }
 }
 
@@ -253,16 +281,17 @@ static void optimization_tables(stv__rpt_section *sec, const stv_study *s)
     }
     const stv_opt_result *r = &o->result;
     const stv_opt_problem *p = &o->problem;
-    stv__rpt_table t = stv__rpt_table_new(sec->tables, "ride-optimization", "Optimized suspension: best point");
+    stv__rpt_table t =
+        stv__rpt_table_new(sec->tables, "ride-optimization", "Optimized suspension: best point");
     stv_tval_set_str(t.obj, "heading", "Optimization");
     stv__rpt_table_col(&t, "parameter", 0);
     stv__rpt_table_col(&t, "nominal", 1);
     stv__rpt_table_col(&t, "optimum", 1);
     stv__rpt_table_col(&t, "change", 1);
     stv__rpt_table_col(&t, "unit", 0);
-    static const char *const name[STV_OPT_NPARAM] = { "front spring kF", "rear spring kR", "front damper cF",
-                                                      "rear damper cR" };
-    static const char *const unit[STV_OPT_NPARAM] = { "N/m", "N/m", "N s/m", "N s/m" };
+    static const char *const name[STV_OPT_NPARAM] = {"front spring kF", "rear spring kR",
+                                                     "front damper cF", "rear damper cR"};
+    static const char *const unit[STV_OPT_NPARAM] = {"N/m", "N/m", "N s/m", "N s/m"};
     for (int i = 0; i < STV_OPT_NPARAM; i++) {
         const int freed = (p->free_mask >> i) & 1;
         stv_tval *row = stv__rpt_table_row(&t, "");
@@ -274,14 +303,16 @@ static void optimization_tables(stv__rpt_section *sec, const stv_study *s)
         stv__rpt_cell_pct(row, r->params0[i] != 0 ? r->params[i] / r->params0[i] - 1 : 0);
         stv__rpt_cell(row, unit[i]);
     }
-    stv__rpt_table_note(&t, "Bounds of every freed parameter: bound_lo … bound_hi × nominal ([optimize]).");
+    stv__rpt_table_note(
+        &t, "Bounds of every freed parameter: bound_lo … bound_hi × nominal ([optimize]).");
 
-    stv__rpt_table u = stv__rpt_table_new(sec->tables, "ride-optimization-effect", "Objective and constraints");
+    stv__rpt_table u =
+        stv__rpt_table_new(sec->tables, "ride-optimization-effect", "Objective and constraints");
     stv__rpt_table_col(&u, "quantity", 0);
     stv__rpt_table_col(&u, "nominal", 1);
     stv__rpt_table_col(&u, "optimum", 1);
     stv__rpt_table_col(&u, "unit", 0);
-    const stv_opt_eval *e[2] = { &r->before, &r->after };
+    const stv_opt_eval *e[2] = {&r->before, &r->after};
     stv_tval *row = stv__rpt_table_row(&u, "");
     stv__rpt_cell_head(row, "objective J: speed-weighted a_w");
     for (int k = 0; k < 2; k++) stv__rpt_cell_num(row, e[k]->objective, 4);
@@ -294,7 +325,7 @@ static void optimization_tables(stv__rpt_section *sec, const stv_study *s)
         for (int k = 0; k < 2; k++) stv__rpt_cell_num(row, e[k]->aw[j], 4);
         stv__rpt_cell(row, "m/s²");
     }
-    static const char *const side[2] = { "front", "rear" };
+    static const char *const side[2] = {"front", "rear"};
     for (int q = 0; q < 2; q++) {
         char h[64];
         snprintf(h, sizeof h, "worst RMS %s stroke", side[q]);
@@ -308,16 +339,18 @@ static void optimization_tables(stv__rpt_section *sec, const stv_study *s)
         for (int k = 0; k < 2; k++) stv__rpt_cell_num(row, e[k]->margin[q] * 1e3, 3);
         stv__rpt_cell(row, "mm");
     }
-    stv__rpt_table_note(&u, "The optimizer accepts a stroke excess of 10⁻⁸ of the limit: a margin of "
-                            "that order is an active constraint, not a violation.");
+    stv__rpt_table_note(&u,
+                        "The optimizer accepts a stroke excess of 10⁻⁸ of the limit: a margin of "
+                        "that order is an active constraint, not a violation.");
     char lim[STV__RPT_NUM], imp[STV__RPT_NUM];
     stv__rpt_fmt_val(lim, sizeof lim, p->stroke_limit * 1e3, 4);
     stv__rpt_fmt_num(imp, sizeof imp, r->improvement_pct, 3);
-    stv__rpt_para(sec->facts, "",
-                  "Optimization (GSL Nelder-Mead, augmented Lagrangian for the stroke limit of %s mm RMS, "
-                  "class %c): J improves by %s %%; %d of %d seeded starts reached the same optimum "
-                  "(within 10⁻⁴ of J), the best from start %d; %ld evaluations.",
-                  lim, p->road_class, imp, r->same_optimum, r->starts, r->best_start + 1, r->evaluations);
+    stv__rpt_para(
+        sec->facts, "",
+        "Optimization (GSL Nelder-Mead, augmented Lagrangian for the stroke limit of %s mm RMS, "
+        "class %c): J improves by %s %%; %d of %d seeded starts reached the same optimum "
+        "(within 10⁻⁴ of J), the best from start %d; %ld evaluations.",
+        lim, p->road_class, imp, r->same_optimum, r->starts, r->best_start + 1, r->evaluations);
 }
 
 void stv__rpt_sec_ride(const stv_report_input *in, stv__rpt_section *sec)
@@ -331,7 +364,8 @@ void stv__rpt_sec_ride(const stv_report_input *in, stv__rpt_section *sec)
         if (s->ride.absorber_cmp.points)
             absorber_tables(sec, s);
         else
-            stv__rpt_para(sec->facts, "", "No absorber configured (μ = 0): no tuned mass damper to compare.");
+            stv__rpt_para(sec->facts, "",
+                          "No absorber configured (μ = 0): no tuned mass damper to compare.");
     }
     references_table(sec, s);
     optimization_tables(sec, s);

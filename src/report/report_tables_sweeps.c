@@ -9,10 +9,13 @@
 
 /* ---- Shared with the conclusions ---------------------------------------------- */
 
-static double rel(double x, double ref) { return (x - ref) / fabs(ref); }
+static double rel(double x, double ref)
+{
+    return (x - ref) / fabs(ref);
+}
 
 void stv__rpt_sweep_peak_shift(const stv_sweep *sw, const stv_frf *ref, int j, double *dfreq,
-                           double *damp)
+                               double *damp)
 {
     *dfreq = *damp = 0;
     const stv_peak *p0 = stv_frf_highest_peak(ref, j);
@@ -34,8 +37,10 @@ void stv__rpt_absorber_split(const stv_study *s, const stv_peak **below, const s
     if (f->n < 3) return;
     for (int k = 0; k < f->npeaks[RPT_BOUNCE]; k++) {
         const stv_peak *p = &f->peaks[RPT_BOUNCE][k];
-        if (p->omega < s->omega) *below = p;   /* ascending: the last one below wins */
-        else if (p->omega > s->omega && !*above) *above = p;
+        if (p->omega < s->omega)
+            *below = p; /* ascending: the last one below wins */
+        else if (p->omega > s->omega && !*above)
+            *above = p;
     }
 }
 
@@ -49,10 +54,14 @@ static int is_absorber_sweep(const stv_sweep *sw)
 static const char *sweep_title(const stv_study *s, const stv_sweep *sw)
 {
     switch (sw->kind) {
-    case STV_SWEEP_MASS: return "Mass m (pitch inertia I scaled alike)";
-    case STV_SWEEP_FRONT_STIFFNESS: return "Front spring kF";
-    case STV_SWEEP_FRONT_DAMPING: return "Front damper cF";
-    case STV_SWEEP_ABSORBER_STIFFNESS: return "Absorber spring kA (× tuned)";
+    case STV_SWEEP_MASS:
+        return "Mass m (pitch inertia I scaled alike)";
+    case STV_SWEEP_FRONT_STIFFNESS:
+        return "Front spring kF";
+    case STV_SWEEP_FRONT_DAMPING:
+        return "Front damper cF";
+    case STV_SWEEP_ABSORBER_STIFFNESS:
+        return "Absorber spring kA (× tuned)";
     default:
         return s->cfg.perturbation.absorber_retune ? "Absorber mass ratio μ (kA re-tuned to mA ω²)"
                                                    : "Absorber mass ratio μ (kA held)";
@@ -61,8 +70,11 @@ static const char *sweep_title(const stv_study *s, const stv_sweep *sw)
 
 static const char *value_symbol(const stv_sweep *sw)
 {
-    return sw->kind == STV_SWEEP_ABSORBER_MASS ? "mA" : sw->kind == STV_SWEEP_ABSORBER_STIFFNESS ? "kA"
-         : sw->kind == STV_SWEEP_MASS ? "m" : sw->kind == STV_SWEEP_FRONT_STIFFNESS ? "kF" : "cF";
+    return sw->kind == STV_SWEEP_ABSORBER_MASS        ? "mA"
+           : sw->kind == STV_SWEEP_ABSORBER_STIFFNESS ? "kA"
+           : sw->kind == STV_SWEEP_MASS               ? "m"
+           : sw->kind == STV_SWEEP_FRONT_STIFFNESS    ? "kF"
+                                                      : "cF";
 }
 
 static int same_model(const stv_model *a, const stv_model *b)
@@ -86,8 +98,10 @@ static stv_tval *level_row(stv__rpt_table *t, const stv_sweep *sw, const stv_mod
     stv_tval *r = stv__rpt_table_row(t, nom ? "nominal" : "");
     char b[STV__RPT_NUM + 32], v[STV__RPT_NUM];
     stv__rpt_fmt_val(v, sizeof v, lv->factor, 4);
-    if (sw->kind == STV_SWEEP_ABSORBER_MASS) snprintf(b, sizeof b, "μ = %s%s", v, nom ? " (nominal)" : "");
-    else snprintf(b, sizeof b, "× %s%s", v, nom ? " (nominal)" : "");
+    if (sw->kind == STV_SWEEP_ABSORBER_MASS)
+        snprintf(b, sizeof b, "μ = %s%s", v, nom ? " (nominal)" : "");
+    else
+        snprintf(b, sizeof b, "× %s%s", v, nom ? " (nominal)" : "");
     stv__rpt_cell_head(r, b);
     stv__rpt_cell_num(r, lv->value, 5);
     return r;
@@ -107,7 +121,8 @@ static void modes_table(stv_tval *tables, const stv_study *s, const stv_sweep *s
 {
     char id[64], cap[160], h[64];
     snprintf(id, sizeof id, "sweep-%s-modes", sw->key);
-    snprintf(cap, sizeof cap, "%s: natural frequency and damping ratio of each mode", sweep_title(s, sw));
+    snprintf(cap, sizeof cap, "%s: natural frequency and damping ratio of each mode",
+             sweep_title(s, sw));
     stv__rpt_table t = stv__rpt_table_new(tables, id, cap);
     stv_tval_set_str(t.obj, "heading", sweep_title(s, sw));
     level_cols(&t, sw);
@@ -130,7 +145,8 @@ static void modes_table(stv_tval *tables, const stv_study *s, const stv_sweep *s
             stv__rpt_cell_num(r, p ? p->zeta : NAN, 4);
         }
     }
-    stv__rpt_table_note(&t, "Δ: shift from the nominal system. —: the mode does not exist at this level (over-damped).");
+    stv__rpt_table_note(&t, "Δ: shift from the nominal system. —: the mode does not exist at this "
+                            "level (over-damped).");
 }
 
 static void peak_cells(stv_tval *r, const stv_study *s, const stv_frf *f, const stv_frf *ref, int j)
@@ -148,7 +164,8 @@ static void peaks_table(stv_tval *tables, const stv_study *s, const stv_sweep *s
 {
     char id[64], cap[160], h[64];
     snprintf(id, sizeof id, "sweep-%s-peaks", sw->key);
-    snprintf(cap, sizeof cap, "%s: highest resonance peak of each coordinate (at: its frequency, %s)",
+    snprintf(cap, sizeof cap,
+             "%s: highest resonance peak of each coordinate (at: its frequency, %s)",
              sweep_title(s, sw), stv__rpt_freq_unit(s));
     stv__rpt_table t = stv__rpt_table_new(tables, id, cap);
     /* Four columns per coordinate: with the absorber, 14 in all. */
@@ -169,8 +186,10 @@ static void peaks_table(stv_tval *tables, const stv_study *s, const stv_sweep *s
         for (int j = 0; j < nominal->n; j++) peak_cells(r, s, &sw->level[i].frf, ref, j);
     }
     char note[200];
-    snprintf(note, sizeof note, "Forcing %g N at the CG. Δ: shift of the highest peak from the "
-             "nominal system, in frequency and in amplitude.", s->cfg.excitation.force);
+    snprintf(note, sizeof note,
+             "Forcing %g N at the CG. Δ: shift of the highest peak from the "
+             "nominal system, in frequency and in amplitude.",
+             s->cfg.excitation.force);
     stv__rpt_table_note(&t, note);
 }
 
@@ -206,7 +225,8 @@ static void effect_row(stv__rpt_table *t, const char *name, double without, doub
 
 static void absorber_effect_table(stv_tval *tables, const stv_study *s)
 {
-    stv__rpt_table t = stv__rpt_table_new(tables, "absorber-effect", "The absorber at the excitation frequency");
+    stv__rpt_table t =
+        stv__rpt_table_new(tables, "absorber-effect", "The absorber at the excitation frequency");
     stv_tval_set_str(t.obj, "heading", "Tuning and effect");
     stv__rpt_table_col(&t, "quantity", 0);
     stv__rpt_table_col(&t, "without absorber", 1);
@@ -218,7 +238,8 @@ static void absorber_effect_table(stv_tval *tables, const stv_study *s)
     effect_row(&t, "absorber damper cA", NAN, s->absorber.damping, 4, "N s/m");
     effect_row(&t, "absorber position e", NAN, s->absorber.position, 4, "m");
     effect_row(&t, "tuning √(kA/mA)", NAN,
-               s->absorber.mass > 0 ? sqrt(s->absorber.stiffness / s->absorber.mass) : NAN, 5, "rad/s");
+               s->absorber.mass > 0 ? sqrt(s->absorber.stiffness / s->absorber.mass) : NAN, 5,
+               "rad/s");
     effect_row(&t, "excitation frequency ω", w, w, 5, "rad/s");
     for (int j = 0; j < 3; j++) {
         char name[64];
@@ -235,10 +256,11 @@ static void absorber_effect_table(stv_tval *tables, const stv_study *s)
     effect_row(&t, "bounce resonance above ω", NAN, hi ? hi->omega : NAN, 5, "rad/s");
     effect_row(&t, "highest bounce peak", p0 ? p0->amplitude * 1e3 : NAN,
                stv_frf_highest_peak(&s->frf_abs, RPT_BOUNCE)
-                   ? stv_frf_highest_peak(&s->frf_abs, RPT_BOUNCE)->amplitude * 1e3 : NAN,
+                   ? stv_frf_highest_peak(&s->frf_abs, RPT_BOUNCE)->amplitude * 1e3
+                   : NAN,
                4, "mm");
     stv__rpt_table_note(&t, "—: not applicable. The two bounce resonances nearest the excitation "
-                        "frequency are the ones the absorber introduces.");
+                            "frequency are the ones the absorber introduces.");
 }
 
 void stv__rpt_sec_absorber(const stv_report_input *in, stv__rpt_section *sec)
@@ -250,7 +272,7 @@ void stv__rpt_sec_absorber(const stv_report_input *in, stv__rpt_section *sec)
     }
     absorber_effect_table(sec->tables, s);
     stv__rpt_poles_table(sec->tables, s, &s->modal_abs, "poles-absorber", "Poles with the absorber",
-                     "Poles of the vehicle with the absorber (3 degrees of freedom)");
+                         "Poles of the vehicle with the absorber (3 degrees of freedom)");
     for (int k = STV_SWEEP_ABSORBER_STIFFNESS; k <= STV_SWEEP_ABSORBER_MASS; k++)
         sweep_tables(sec->tables, s, &s->sweep[k]);
 }

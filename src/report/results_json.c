@@ -19,8 +19,10 @@ static void add_num(cJSON *o, const char *k, double x)
 
 static void add_num_or_auto(cJSON *o, const char *k, double x, int is_auto)
 {
-    if (is_auto) cJSON_AddStringToObject(o, k, "auto");
-    else add_num(o, k, x);
+    if (is_auto)
+        cJSON_AddStringToObject(o, k, "auto");
+    else
+        add_num(o, k, x);
 }
 
 static cJSON *complex_pair(double complex z)
@@ -82,7 +84,8 @@ void *stv_config_to_json(const stv_config *c)
     o = cJSON_AddObjectToObject(root, "road");
     char cls[2] = {c->road.road_class, 0};
     cJSON_AddStringToObject(o, "class", cls);
-    cJSON *sp = cJSON_AddArrayToObject(o, "speeds"), *sw = cJSON_AddArrayToObject(o, "speed_weights");
+    cJSON *sp = cJSON_AddArrayToObject(o, "speeds"),
+          *sw = cJSON_AddArrayToObject(o, "speed_weights");
     for (int i = 0; i < c->road.nspeeds; i++) {
         cJSON_AddItemToArray(sp, num(c->road.speeds[i]));
         cJSON_AddItemToArray(sw, num(c->road.speed_weights[i]));
@@ -95,7 +98,8 @@ void *stv_config_to_json(const stv_config *c)
     cJSON *fr = cJSON_AddArrayToObject(o, "free");
     static const char *names[4] = {"kF", "kR", "cF", "cR"};
     for (int i = 0; i < 4; i++)
-        if (c->optimize.free_mask & (1u << i)) cJSON_AddItemToArray(fr, cJSON_CreateString(names[i]));
+        if (c->optimize.free_mask & (1u << i))
+            cJSON_AddItemToArray(fr, cJSON_CreateString(names[i]));
     add_num(o, "bound_lo", c->optimize.bound_lo);
     add_num(o, "bound_hi", c->optimize.bound_hi);
     add_num(o, "stroke_limit", c->optimize.stroke_limit);
@@ -205,7 +209,8 @@ static cJSON *sweeps_json(const stv_study *s)
         cJSON *lv = cJSON_AddArrayToObject(sj, "levels");
         for (int i = 0; i < sw->nlevels; i++) {
             cJSON *l = cJSON_CreateObject();
-            add_num(l, sw->kind == STV_SWEEP_ABSORBER_MASS ? "mass_ratio" : "factor", sw->level[i].factor);
+            add_num(l, sw->kind == STV_SWEEP_ABSORBER_MASS ? "mass_ratio" : "factor",
+                    sw->level[i].factor);
             add_num(l, "value", sw->level[i].value);
             add_modal(l, &sw->level[i].modal);
             cJSON_AddItemToObject(l, "peaks", peaks_json(&sw->level[i].frf));
@@ -281,8 +286,8 @@ static cJSON *time_json(const stv_timeseries *ts)
     return o;
 }
 
-static const char *road_outputs[STV_ROAD_NOUT] = {"bounce_m", "pitch_rad", "rider_acceleration_m_s2",
-                                                  "front_stroke_m", "rear_stroke_m"};
+static const char *road_outputs[STV_ROAD_NOUT] = {
+    "bounce_m", "pitch_rad", "rider_acceleration_m_s2", "front_stroke_m", "rear_stroke_m"};
 
 static cJSON *ride_json(const stv_ride *r)
 {
@@ -318,7 +323,8 @@ static cJSON *ride_json(const stv_ride *r)
     for (int c = 0; c < STV_ROAD_CLASSES; c++) {
         char k[2] = {(char)('A' + c), 0};
         cJSON *a = cJSON_AddArrayToObject(sw, k);
-        for (size_t i = 0; i < r->sweep.nspeeds; i++) cJSON_AddItemToArray(a, num(r->sweep.rms_wk[c][i]));
+        for (size_t i = 0; i < r->sweep.nspeeds; i++)
+            cJSON_AddItemToArray(a, num(r->sweep.rms_wk[c][i]));
     }
     return o;
 }
@@ -390,8 +396,9 @@ int stv_results_json(const stv_study *s, const stv_check *check, stv_buf *out, s
     stv_config_digest(&s->cfg, digest);
     cJSON_AddStringToObject(root, "config_digest", digest);
     cJSON_AddStringToObject(root, "vehicle", s->cfg.vehicle.name);
-    cJSON_AddStringToObject(root, "convention",
-                            "ISO 8855: z up, pitch positive nose-down; front deflection y - a*theta");
+    cJSON_AddStringToObject(
+        root, "convention",
+        "ISO 8855: z up, pitch positive nose-down; front deflection y - a*theta");
     add_num(root, "excitation_frequency_rad_s", s->omega);
     cJSON_AddBoolToObject(root, "excitation_frequency_fallback", s->omega_fallback);
     add_num(root, "frequency_axis_max_rad_s", s->wmax);
@@ -411,7 +418,8 @@ int stv_results_json(const stv_study *s, const stv_check *check, stv_buf *out, s
     add_num(ab, "position", s->absorber.position);
     add_num(ab, "primary_bounce_at_excitation",
             stv_frf_amplitude(&s->model_abs, STV_DOF_BOUNCE, s->omega));
-    add_num(ab, "bare_bounce_at_excitation", stv_frf_amplitude(&s->model, STV_DOF_BOUNCE, s->omega));
+    add_num(ab, "bare_bounce_at_excitation",
+            stv_frf_amplitude(&s->model, STV_DOF_BOUNCE, s->omega));
     add_modal(ab, &s->modal_abs);
     cJSON_AddItemToObject(ab, "peaks", peaks_json(&s->frf_abs));
     if (s->time_abs.n) cJSON_AddItemToObject(ab, "time_response", time_json(&s->time_abs));
@@ -430,5 +438,6 @@ int stv_results_json(const stv_study *s, const stv_check *check, stv_buf *out, s
     stv_buf_adds(out, txt);
     stv_buf_addc(out, '\n');
     free(txt);
-    return stv_buf_failed(out) ? stv_error_set(err, STV_ERR_NOMEM, "out of memory for results.json") : 0;
+    return stv_buf_failed(out) ? stv_error_set(err, STV_ERR_NOMEM, "out of memory for results.json")
+                               : 0;
 }

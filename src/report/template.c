@@ -8,19 +8,19 @@
 
 enum {
     DEFAULT_MAX_DEPTH = 64,
-    NAME_SHOWN = 40,   /* longest name quoted in an error message */
+    NAME_SHOWN = 40, /* longest name quoted in an error message */
 };
 #define DEFAULT_MAX_OUTPUT ((size_t)256 << 20)
-#define DEFAULT_MAX_STEPS ((size_t)64 << 20)
+#define DEFAULT_MAX_STEPS  ((size_t)64 << 20)
 
 typedef enum tok_kind { T_TEXT, T_VAR, T_RAW, T_SECTION, T_INVERTED, T_CLOSE } tok_kind;
 
 typedef struct tok {
     tok_kind kind;
-    const char *s;   /* text, or the tag's name (trimmed); points into the template */
-    size_t n;        /* bytes at s */
-    int line;        /* line of the tag's "{{" (of the text's first byte for T_TEXT) */
-    size_t close;    /* T_SECTION, T_INVERTED: index of the matching T_CLOSE */
+    const char *s; /* text, or the tag's name (trimmed); points into the template */
+    size_t n;      /* bytes at s */
+    int line;      /* line of the tag's "{{" (of the text's first byte for T_TEXT) */
+    size_t close;  /* T_SECTION, T_INVERTED: index of the matching T_CLOSE */
 } tok;
 
 /* Everything the parser needs; the token list is the result. */
@@ -31,14 +31,13 @@ typedef struct parser {
     stv_error *err;
     tok *toks;
     size_t n, cap;
-    size_t *open;    /* indices of the sections not closed yet */
-    int depth;       /* entries in open */
-    int max_depth;   /* from opts */
-    int deepest;     /* deepest nesting seen: sizes the render context stack */
+    size_t *open;  /* indices of the sections not closed yet */
+    int depth;     /* entries in open */
+    int max_depth; /* from opts */
+    int deepest;   /* deepest nesting seen: sizes the render context stack */
 } parser;
 
-static int fail_at(const stv_template_opts *o, stv_error *err, int code, int line,
-                   const char *what)
+static int fail_at(const stv_template_opts *o, stv_error *err, int code, int line, const char *what)
 {
     if (o->name) return stv_error_set(err, code, "%s:%d: %s", o->name, line, what);
     return stv_error_set(err, code, "line %d: %s", line, what);
@@ -50,7 +49,10 @@ static void describe_name(char *dst, size_t cap, const char *s, size_t n)
     size_t shown = n < NAME_SHOWN ? n : NAME_SHOWN;
     for (size_t i = 0; i < shown; i++) {
         unsigned char c = (unsigned char)s[i];
-        if (c < 0x20 || c >= 0x7f) { snprintf(dst, cap, "(unprintable)"); return; }
+        if (c < 0x20 || c >= 0x7f) {
+            snprintf(dst, cap, "(unprintable)");
+            return;
+        }
     }
     snprintf(dst, cap, "%.*s%s", (int)shown, s, n > shown ? "..." : "");
 }
@@ -65,7 +67,7 @@ static int push_tok(parser *p, tok_kind kind, const char *s, size_t n, int line)
         p->toks = t;
         p->cap = cap;
     }
-    p->toks[p->n++] = (tok){ .kind = kind, .s = s, .n = n, .line = line };
+    p->toks[p->n++] = (tok){.kind = kind, .s = s, .n = n, .line = line};
     return 0;
 }
 
@@ -78,8 +80,8 @@ static int count_newlines(const char *s, size_t n)
 
 static int is_name_char(unsigned char c)
 {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-           c == '_' || c == '-';
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '-';
 }
 
 /* "." alone, or segments of [A-Za-z0-9_-] joined by single dots. */
@@ -88,7 +90,7 @@ static int check_name(parser *p, const char *s, size_t n, int line)
     char shown[NAME_SHOWN + 16], msg[128];
     if (n == 0) return fail_at(p->opts, p->err, STV_ERR_INPUT, line, "empty tag name");
     if (n == 1 && s[0] == '.') return 0;
-    int seg = 0;   /* bytes in the current dotted segment */
+    int seg = 0; /* bytes in the current dotted segment */
     for (size_t i = 0; i < n; i++) {
         if (s[i] == '.') {
             if (seg == 0) break;
@@ -109,8 +111,7 @@ static int check_name(parser *p, const char *s, size_t n, int line)
 /* Finds `close` (2 or 3 bytes) from i; -1 if absent, or if a newline comes
  * first and the tag must fit on one line: a missing "}}" is then reported on
  * the line of the "{{" rather than swallowing text up to some later tag. */
-static ptrdiff_t find_close(const char *t, size_t len, size_t i, const char *close,
-                            int one_line)
+static ptrdiff_t find_close(const char *t, size_t len, size_t i, const char *close, int one_line)
 {
     size_t cn = strlen(close);
     for (; i + cn <= len; i++) {
@@ -131,10 +132,14 @@ static int standalone(const char *t, size_t len, size_t text_start, size_t tag_s
     if (ls != 0 && t[ls - 1] != '\n') return 0;
     size_t re = tag_end;
     while (re < len && (t[re] == ' ' || t[re] == '\t')) re++;
-    if (re == len) *next = len;
-    else if (t[re] == '\n') *next = re + 1;
-    else if (t[re] == '\r' && re + 1 < len && t[re + 1] == '\n') *next = re + 2;
-    else return 0;
+    if (re == len)
+        *next = len;
+    else if (t[re] == '\n')
+        *next = re + 1;
+    else if (t[re] == '\r' && re + 1 < len && t[re + 1] == '\n')
+        *next = re + 2;
+    else
+        return 0;
     *cut = ls;
     return 1;
 }
@@ -162,8 +167,8 @@ static int close_section(parser *p, const char *s, size_t n, int line)
     tok *o = &p->toks[p->open[p->depth - 1]];
     if (o->n != n || memcmp(o->s, s, n) != 0) {
         describe_name(shown2, sizeof shown2, o->s, o->n);
-        snprintf(msg, sizeof msg, "'{{/%s}}' does not match '{{%c%s}}' opened on line %d",
-                 shown, o->kind == T_SECTION ? '#' : '^', shown2, o->line);
+        snprintf(msg, sizeof msg, "'{{/%s}}' does not match '{{%c%s}}' opened on line %d", shown,
+                 o->kind == T_SECTION ? '#' : '^', shown2, o->line);
         return fail_at(p->opts, p->err, STV_ERR_INPUT, line, msg);
     }
     o->close = p->n - 1;
@@ -191,18 +196,29 @@ static int parse_tag(parser *p, size_t at, int line, size_t text_start, size_t *
     } else {
         body = q + 1;
         switch (sigil) {
-        case '#': kind = T_SECTION; break;
-        case '^': kind = T_INVERTED; break;
-        case '/': kind = T_CLOSE; break;
-        case '&': kind = T_RAW; break;
-        case '!': comment = 1; break;
+        case '#':
+            kind = T_SECTION;
+            break;
+        case '^':
+            kind = T_INVERTED;
+            break;
+        case '/':
+            kind = T_CLOSE;
+            break;
+        case '&':
+            kind = T_RAW;
+            break;
+        case '!':
+            comment = 1;
+            break;
         case '>':
             return fail_at(p->opts, p->err, STV_ERR_INPUT, line,
                            "partials '{{>name}}' are not supported");
         case '=':
             return fail_at(p->opts, p->err, STV_ERR_INPUT, line,
                            "delimiter changes '{{=...=}}' are not supported");
-        default: body = q;
+        default:
+            body = q;
         }
         c = find_close(t, p->len, body, "}}", !comment);
         if (c < 0)
@@ -223,7 +239,10 @@ static int parse_tag(parser *p, size_t at, int line, size_t text_start, size_t *
 
     const char *s = t + body;
     size_t n = (size_t)c - body;
-    while (n && (s[0] == ' ' || s[0] == '\t')) { s++; n--; }
+    while (n && (s[0] == ' ' || s[0] == '\t')) {
+        s++;
+        n--;
+    }
     while (n && (s[n - 1] == ' ' || s[n - 1] == '\t')) n--;
     int rc = check_name(p, s, n, line);
     if (rc) return rc;
@@ -249,8 +268,7 @@ static int parse(parser *p)
         line += count_newlines(p->t + at, resume - at);
         pos = text_start = resume;
     }
-    if (p->len > text_start &&
-        push_tok(p, T_TEXT, p->t + text_start, p->len - text_start, 0) != 0)
+    if (p->len > text_start && push_tok(p, T_TEXT, p->t + text_start, p->len - text_start, 0) != 0)
         return STV_ERR_NOMEM;
     if (p->depth > 0) {
         const tok *o = &p->toks[p->open[p->depth - 1]];
@@ -267,10 +285,10 @@ static int parse(parser *p)
 
 typedef struct renderer {
     const tok *toks;
-    const stv_tval **stack;   /* context stack, innermost last */
-    int sp;                   /* entries in stack */
+    const stv_tval **stack; /* context stack, innermost last */
+    int sp;                 /* entries in stack */
     stv_buf *out;
-    size_t start;             /* out->len on entry */
+    size_t start; /* out->len on entry */
     size_t steps;
     const stv_template_opts *opts;
     size_t max_output, max_steps;
@@ -298,12 +316,18 @@ static const stv_tval *lookup(const renderer *r, const char *s, size_t n)
 static int truthy(const stv_tval *v)
 {
     switch (stv_tval_kind_of(v)) {
-    case STV_TVAL_STR: return stv_tval_text(v)[0] != '\0';
-    case STV_TVAL_NUM: return 1;
-    case STV_TVAL_BOOL: return stv_tval_bool(v);
-    case STV_TVAL_LIST: return stv_tval_count(v) > 0;
-    case STV_TVAL_OBJECT: return 1;
-    default: return 0;
+    case STV_TVAL_STR:
+        return stv_tval_text(v)[0] != '\0';
+    case STV_TVAL_NUM:
+        return 1;
+    case STV_TVAL_BOOL:
+        return stv_tval_bool(v);
+    case STV_TVAL_LIST:
+        return stv_tval_count(v) > 0;
+    case STV_TVAL_OBJECT:
+        return 1;
+    default:
+        return 0;
     }
 }
 
@@ -319,15 +343,19 @@ static int render_var(renderer *r, const tok *k)
     switch (stv_tval_kind_of(v)) {
     case STV_TVAL_STR:
     case STV_TVAL_NUM:
-        if (k->kind == T_RAW) stv_buf_adds(r->out, stv_tval_text(v));
-        else stv_buf_add_html(r->out, stv_tval_text(v));
+        if (k->kind == T_RAW)
+            stv_buf_adds(r->out, stv_tval_text(v));
+        else
+            stv_buf_add_html(r->out, stv_tval_text(v));
         return 0;
-    case STV_TVAL_BOOL: stv_buf_adds(r->out, stv_tval_bool(v) ? "true" : "false"); return 0;
+    case STV_TVAL_BOOL:
+        stv_buf_adds(r->out, stv_tval_bool(v) ? "true" : "false");
+        return 0;
     default:
         if (!r->opts->strict) return 0;
         describe_name(shown, sizeof shown, k->s, k->n);
-        snprintf(msg, sizeof msg, v ? "'%s' is a list or object, not a value"
-                                    : "no value named '%s'", shown);
+        snprintf(msg, sizeof msg,
+                 v ? "'%s' is a list or object, not a value" : "no value named '%s'", shown);
         return render_fail(r, k, STV_ERR_INPUT, msg);
     }
 }
@@ -357,8 +385,10 @@ static int render_section(renderer *r, size_t i)
             if (rc) return rc;
         }
         return 0;
-    case STV_TVAL_BOOL: return render_body(r, k, i, NULL);
-    default: return render_body(r, k, i, v);
+    case STV_TVAL_BOOL:
+        return render_body(r, k, i, NULL);
+    default:
+        return render_body(r, k, i, v);
     }
 }
 
@@ -368,18 +398,28 @@ static int render_range(renderer *r, size_t i, size_t end)
     while (i < end) {
         const tok *k = &r->toks[i];
         if (++r->steps > r->max_steps) {
-            snprintf(msg, sizeof msg, "rendering takes more than %zu steps "
-                     "(sections nested over long lists?)", r->max_steps);
+            snprintf(msg, sizeof msg,
+                     "rendering takes more than %zu steps "
+                     "(sections nested over long lists?)",
+                     r->max_steps);
             return render_fail(r, k, STV_ERR_INPUT, msg);
         }
         int rc = 0;
         switch (k->kind) {
-        case T_TEXT: stv_buf_add(r->out, k->s, k->n); break;
+        case T_TEXT:
+            stv_buf_add(r->out, k->s, k->n);
+            break;
         case T_VAR:
-        case T_RAW: rc = render_var(r, k); break;
+        case T_RAW:
+            rc = render_var(r, k);
+            break;
         case T_SECTION:
-        case T_INVERTED: rc = render_section(r, i); i = k->close; break;
-        case T_CLOSE: break;   /* not reached: ranges end before their close */
+        case T_INVERTED:
+            rc = render_section(r, i);
+            i = k->close;
+            break;
+        case T_CLOSE:
+            break; /* not reached: ranges end before their close */
         }
         if (rc) return rc;
         if (stv_buf_failed(r->out))
@@ -407,7 +447,7 @@ int stv_template_render_opts(const char *tmpl, size_t len, const stv_tval *ctx,
     if (stv_buf_failed(out))
         return stv_error_set(err, STV_ERR_NOMEM, "output buffer already failed");
 
-    parser p = { .t = tmpl, .len = len, .opts = &o, .err = err, .max_depth = o.max_depth };
+    parser p = {.t = tmpl, .len = len, .opts = &o, .err = err, .max_depth = o.max_depth};
     /* The open-section stack can't be deeper than there are tags. */
     size_t open_cap = (size_t)o.max_depth < len / 5 + 1 ? (size_t)o.max_depth : len / 5 + 1;
     p.open = malloc(open_cap * sizeof *p.open);
@@ -415,10 +455,18 @@ int stv_template_render_opts(const char *tmpl, size_t len, const stv_tval *ctx,
     if (p.max_depth > (int)open_cap) p.max_depth = (int)open_cap;
     int rc = parse(&p);
     free(p.open);
-    if (rc) { free(p.toks); return rc; }
+    if (rc) {
+        free(p.toks);
+        return rc;
+    }
 
-    renderer r = { .toks = p.toks, .out = out, .start = out->len, .opts = &o,
-                   .max_output = o.max_output, .max_steps = o.max_steps, .err = err };
+    renderer r = {.toks = p.toks,
+                  .out = out,
+                  .start = out->len,
+                  .opts = &o,
+                  .max_output = o.max_output,
+                  .max_steps = o.max_steps,
+                  .err = err};
     r.stack = malloc(((size_t)p.deepest + 1) * sizeof *r.stack);
     if (!r.stack) {
         free(p.toks);
@@ -426,12 +474,12 @@ int stv_template_render_opts(const char *tmpl, size_t len, const stv_tval *ctx,
     }
     r.stack[r.sp++] = ctx;
     rc = render_range(&r, 0, p.n);
-    if (rc) {   /* leave out as it was: what came before this call is intact */
+    if (rc) { /* leave out as it was: what came before this call is intact */
         out->len = r.start;
         if (out->data) out->data[out->len] = '\0';
         out->failed = 0;
     } else if (!out->data) {
-        stv_buf_add(out, "", 0);   /* an empty render still leaves a terminated string */
+        stv_buf_add(out, "", 0); /* an empty render still leaves a terminated string */
         if (stv_buf_failed(out)) rc = stv_error_set(err, STV_ERR_NOMEM, "out of memory");
     }
     free(r.stack);

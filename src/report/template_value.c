@@ -9,12 +9,12 @@
 
 struct stv_tval {
     stv_tval_kind kind;
-    int failed;          /* an allocation in this subtree failed (propagated to the root) */
-    stv_tval *parent;    /* so a failure deep down marks the root */
-    char *text;          /* STR, NUM: owned, NUL-terminated */
-    int b;               /* BOOL */
-    stv_tval **items;    /* LIST, OBJECT: owned children */
-    char **keys;         /* OBJECT: owned names, parallel to items */
+    int failed;       /* an allocation in this subtree failed (propagated to the root) */
+    stv_tval *parent; /* so a failure deep down marks the root */
+    char *text;       /* STR, NUM: owned, NUL-terminated */
+    int b;            /* BOOL */
+    stv_tval **items; /* LIST, OBJECT: owned children */
+    char **keys;      /* OBJECT: owned names, parallel to items */
     size_t n, cap;
 };
 
@@ -32,8 +32,14 @@ static stv_tval *new_value(stv_tval_kind kind)
     return v;
 }
 
-stv_tval *stv_tval_object(void) { return new_value(STV_TVAL_OBJECT); }
-stv_tval *stv_tval_list(void) { return new_value(STV_TVAL_LIST); }
+stv_tval *stv_tval_object(void)
+{
+    return new_value(STV_TVAL_OBJECT);
+}
+stv_tval *stv_tval_list(void)
+{
+    return new_value(STV_TVAL_LIST);
+}
 
 static void free_children(stv_tval *v)
 {
@@ -70,15 +76,21 @@ static char *vformat(const char *fmt, va_list ap)
 {
     stv_buf b = {0};
     stv_buf_vprintf(&b, fmt, ap);
-    if (stv_buf_failed(&b) || !b.data) { stv_buf_free(&b); return NULL; }
-    return b.data;   /* ownership moves to the caller */
+    if (stv_buf_failed(&b) || !b.data) {
+        stv_buf_free(&b);
+        return NULL;
+    }
+    return b.data; /* ownership moves to the caller */
 }
 
 static char *format_double(double x)
 {
     stv_buf b = {0};
     stv_buf_add_double(&b, x);
-    if (stv_buf_failed(&b) || !b.data) { stv_buf_free(&b); return NULL; }
+    if (stv_buf_failed(&b) || !b.data) {
+        stv_buf_free(&b);
+        return NULL;
+    }
     return b.data;
 }
 
@@ -93,7 +105,7 @@ static int grow(stv_tval *c)
     c->items = items;
     if (c->kind == STV_TVAL_OBJECT) {
         char **keys = realloc(c->keys, cap * sizeof *keys);
-        if (!keys) return -1;   /* items grew harmlessly; cap stays old */
+        if (!keys) return -1; /* items grew harmlessly; cap stays old */
         c->keys = keys;
     }
     c->cap = cap;
@@ -104,11 +116,17 @@ static int grow(stv_tval *c)
  * appended for lists, under key for objects (replacing an existing key). */
 static int attach(stv_tval *c, const char *key, stv_tval *v)
 {
-    if (!c) { stv_tval_free(v); return -1; }
+    if (!c) {
+        stv_tval_free(v);
+        return -1;
+    }
     if (!v) return mark_failed(c);
     v->parent = c;
     if (c->kind == STV_TVAL_OBJECT) {
-        if (!key) { stv_tval_free(v); return mark_failed(c); }
+        if (!key) {
+            stv_tval_free(v);
+            return mark_failed(c);
+        }
         for (size_t i = 0; i < c->n; i++) {
             if (strcmp(c->keys[i], key) == 0) {
                 stv_tval_free(c->items[i]);
@@ -117,13 +135,20 @@ static int attach(stv_tval *c, const char *key, stv_tval *v)
             }
         }
         char *k = dup_str(key);
-        if (!k || grow(c) != 0) { free(k); stv_tval_free(v); return mark_failed(c); }
+        if (!k || grow(c) != 0) {
+            free(k);
+            stv_tval_free(v);
+            return mark_failed(c);
+        }
         c->keys[c->n] = k;
     } else if (c->kind == STV_TVAL_LIST && !key) {
-        if (grow(c) != 0) { stv_tval_free(v); return mark_failed(c); }
+        if (grow(c) != 0) {
+            stv_tval_free(v);
+            return mark_failed(c);
+        }
     } else {
         stv_tval_free(v);
-        return mark_failed(c);   /* wrong container for the call: a caller bug, reported */
+        return mark_failed(c); /* wrong container for the call: a caller bug, reported */
     }
     c->items[c->n++] = v;
     return 0;
@@ -134,7 +159,10 @@ static stv_tval *text_value(stv_tval_kind kind, char *text)
 {
     if (!text) return NULL;
     stv_tval *v = new_value(kind);
-    if (!v) { free(text); return NULL; }
+    if (!v) {
+        free(text);
+        return NULL;
+    }
     v->text = text;
     return v;
 }
@@ -149,7 +177,10 @@ static stv_tval *bool_value(int b)
 /* Both setters and pushers come down to attach(); key is NULL for lists. */
 static int put_text(stv_tval *c, const char *key, stv_tval_kind kind, char *text)
 {
-    if (!c) { free(text); return -1; }
+    if (!c) {
+        free(text);
+        return -1;
+    }
     return attach(c, key, text_value(kind, text));
 }
 
@@ -233,13 +264,15 @@ static char *format_cell(const char *fmt, double x)
     if (!fmt) return format_double(x);
     stv_buf b = {0};
     stv_buf_printf(&b, fmt, x);
-    if (stv_buf_failed(&b) || !b.data) { stv_buf_free(&b); return NULL; }
+    if (stv_buf_failed(&b) || !b.data) {
+        stv_buf_free(&b);
+        return NULL;
+    }
     return b.data;
 }
 
 stv_tval *stv_tval_set_table(stv_tval *obj, const char *key, size_t nrows, size_t ncols,
-                             const char *const *columns, const double *cells,
-                             const char *fmt)
+                             const char *const *columns, const double *cells, const char *fmt)
 {
     stv_tval *t = stv_tval_set_object(obj, key);
     stv_tval *cols = stv_tval_set_list(t, "columns");
@@ -287,8 +320,7 @@ const stv_tval *stv_tval_get(const stv_tval *obj, const char *name, size_t n)
     if (!obj || obj->kind != STV_TVAL_OBJECT) return NULL;
     for (size_t i = 0; i < obj->n; i++) {
         /* memcmp after the length test: name may hold NULs and is not terminated */
-        if (strlen(obj->keys[i]) == n && memcmp(obj->keys[i], name, n) == 0)
-            return obj->items[i];
+        if (strlen(obj->keys[i]) == n && memcmp(obj->keys[i], name, n) == 0) return obj->items[i];
     }
     return NULL;
 }

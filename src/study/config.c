@@ -86,9 +86,13 @@ typedef struct check {
     stv_error *err;
 } check;
 
-static int line_of(const check *c, int key) { return c->lines && key >= 0 ? c->lines[key] : 0; }
+static int line_of(const check *c, int key)
+{
+    return c->lines && key >= 0 ? c->lines[key] : 0;
+}
 
-static int fail(const check *c, int key, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static int fail(const check *c, int key, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
 static int fail(const check *c, int key, const char *fmt, ...)
 {
     char what[400];
@@ -102,7 +106,10 @@ static int fail(const check *c, int key, const char *fmt, ...)
 
 /* Of two keys whose combination is wrong, blame the one written last: that
  * is where the reader notices the conflict. */
-static int later(const check *c, int k1, int k2) { return line_of(c, k2) >= line_of(c, k1) ? k2 : k1; }
+static int later(const check *c, int k1, int k2)
+{
+    return line_of(c, k2) >= line_of(c, k1) ? k2 : k1;
+}
 
 static int check_key(const check *c, int i)
 {
@@ -119,7 +126,8 @@ static int check_key(const check *c, int i)
         return 0;
     }
     case STV_CFG_INT:
-        if (stv_config_key_range(k, *(const int *)at, 0, why, sizeof why)) return fail(c, i, "%s", why);
+        if (stv_config_key_range(k, *(const int *)at, 0, why, sizeof why))
+            return fail(c, i, "%s", why);
         return 0;
     case STV_CFG_UINT:
         if (stv_config_key_range(k, *(const unsigned *)at, 0, why, sizeof why))
@@ -128,8 +136,7 @@ static int check_key(const check *c, int i)
     case STV_CFG_NAME: {
         const char *s = at;
         if (!memchr(s, '\0', sizeof c->cfg->vehicle.name)) return fail(c, i, "not terminated");
-        if (!name_is_clean(s))
-            return fail(c, i, "must be UTF-8 text without control characters");
+        if (!name_is_clean(s)) return fail(c, i, "must be UTF-8 text without control characters");
         return 0;
     }
     case STV_CFG_BOOL:
@@ -196,9 +203,9 @@ int stv_config_validate_lines(const stv_config *cfg, const int *lines, stv_error
         int rc = check_key(&c, (int)i);
         if (rc) return rc;
     }
-    int rc = ordered(&c, "perturbation", "absorber_stiffness_min", "absorber_stiffness_max",
-                     cfg->perturbation.absorber_stiffness_min,
-                     cfg->perturbation.absorber_stiffness_max);
+    int rc =
+        ordered(&c, "perturbation", "absorber_stiffness_min", "absorber_stiffness_max",
+                cfg->perturbation.absorber_stiffness_min, cfg->perturbation.absorber_stiffness_max);
     if (!rc)
         rc = ordered(&c, "perturbation", "absorber_mass_ratio_min", "absorber_mass_ratio_max",
                      cfg->perturbation.absorber_mass_ratio_min,

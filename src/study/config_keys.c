@@ -8,13 +8,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define OFF(field) offsetof(stv_config, field)
-#define NOAUTO (-1)
+#define OFF(field)  offsetof(stv_config, field)
+#define NOAUTO      (-1)
 #define AUTO(field) ((int)offsetof(stv_config, field))
 /* Physical magnitudes above this are typos, and would overflow the products
  * (a² kF, ω² M) the analysis forms. */
-#define BIG 1e15
-#define FAR 1e4 /* m: distances */
+#define BIG    1e15
+#define FAR    1e4 /* m: distances */
 #define TWO_PI 6.283185307179586
 
 /* Order = order of the template and of messages listing a section's keys. */
@@ -28,10 +28,10 @@ static const stv_config_key keys[] = {
      STV_CFG_LO_OPEN | STV_CFG_LATE, "m"},
     {"vehicle", "cg_to_rear", STV_CFG_DOUBLE, OFF(vehicle.cg_to_rear), NOAUTO, 0, FAR,
      STV_CFG_LO_OPEN | STV_CFG_LATE, "m"},
-    {"vehicle", "front_stiffness", STV_CFG_DOUBLE, OFF(vehicle.front_stiffness), NOAUTO, -BIG,
-     BIG, 0, "N/m"},
-    {"vehicle", "rear_stiffness", STV_CFG_DOUBLE, OFF(vehicle.rear_stiffness), NOAUTO, -BIG, BIG,
+    {"vehicle", "front_stiffness", STV_CFG_DOUBLE, OFF(vehicle.front_stiffness), NOAUTO, -BIG, BIG,
      0, "N/m"},
+    {"vehicle", "rear_stiffness", STV_CFG_DOUBLE, OFF(vehicle.rear_stiffness), NOAUTO, -BIG, BIG, 0,
+     "N/m"},
     {"vehicle", "front_damping", STV_CFG_DOUBLE, OFF(vehicle.front_damping), NOAUTO, -BIG, BIG, 0,
      "N s/m"},
     {"vehicle", "rear_damping", STV_CFG_DOUBLE, OFF(vehicle.rear_damping), NOAUTO, -BIG, BIG, 0,
@@ -90,8 +90,7 @@ static const stv_config_key keys[] = {
     {"road", "speeds", STV_CFG_SPEEDS, OFF(road.speeds), NOAUTO, 0, 200, STV_CFG_LO_OPEN, "m/s"},
     {"road", "speed_weights", STV_CFG_WEIGHTS, OFF(road.speed_weights), NOAUTO, 0, BIG, 0, ""},
     {"road", "wheelbase", STV_CFG_DOUBLE, OFF(road.wheelbase), NOAUTO, 0, FAR, 0, "m"},
-    {"road", "rider_position", STV_CFG_DOUBLE, OFF(road.rider_position), NOAUTO, -FAR, FAR, 0,
-     "m"},
+    {"road", "rider_position", STV_CFG_DOUBLE, OFF(road.rider_position), NOAUTO, -FAR, FAR, 0, "m"},
     {"road", "f_min", STV_CFG_DOUBLE, OFF(road.f_min), NOAUTO, 0, 1e4, STV_CFG_LO_OPEN, "Hz"},
     {"road", "f_max", STV_CFG_DOUBLE, OFF(road.f_max), NOAUTO, 0, 1e4, STV_CFG_LO_OPEN, "Hz"},
 
@@ -110,9 +109,15 @@ static const stv_config_key keys[] = {
 #define NKEYS (sizeof keys / sizeof keys[0])
 _Static_assert(NKEYS <= STV_CONFIG_MAX_KEYS, "raise STV_CONFIG_MAX_KEYS");
 
-size_t stv_config_key_count(void) { return NKEYS; }
+size_t stv_config_key_count(void)
+{
+    return NKEYS;
+}
 
-const stv_config_key *stv_config_key_at(size_t i) { return i < NKEYS ? &keys[i] : NULL; }
+const stv_config_key *stv_config_key_at(size_t i)
+{
+    return i < NKEYS ? &keys[i] : NULL;
+}
 
 int stv_config_key_find(const char *section, const char *name)
 {

@@ -13,22 +13,22 @@
 #include <strings.h>
 #include <sys/stat.h>
 
-#define TWO_PI 6.283185307179586
+#define TWO_PI   6.283185307179586
 #define MAX_FILE (1u << 20) /* a study file is a page of text; more is a mistake */
 
 /* Everything one parse needs; inih hands it back to the reader and handler. */
 typedef struct parse_ctx {
-    stv_config cfg;                         /* filled here, copied out on success */
-    const char *name;                       /* file name in messages */
+    stv_config cfg;   /* filled here, copied out on success */
+    const char *name; /* file name in messages */
     const char *text;
     size_t len, pos;
-    int lineno;                             /* line last handed to inih */
-    char section[64];                       /* current section, "" before any */
-    int key_line[STV_CONFIG_MAX_KEYS];      /* where each key was set, 0 = default */
+    int lineno;                        /* line last handed to inih */
+    char section[64];                  /* current section, "" before any */
+    int key_line[STV_CONFIG_MAX_KEYS]; /* where each key was set, 0 = default */
     int section_line[STV_CONFIG_MAX_SECTIONS];
-    int nweights;                           /* speed_weights items given */
+    int nweights; /* speed_weights items given */
     stv_error *err;
-    int err_line;                           /* line of the recorded error, 0 = none */
+    int err_line; /* line of the recorded error, 0 = none */
 } parse_ctx;
 
 /* Records the first error only: inih keeps calling after a failure, and the
@@ -143,8 +143,7 @@ static char *read_line(char *str, int num, void *stream)
              STV_CONFIG_MAX_LINE);
         return NULL;
     }
-    while (n && (*start == ' ' || *start == '\t' || *start == '\v' || *start == '\f'))
-        start++, n--;
+    while (n && (*start == ' ' || *start == '\t' || *start == '\v' || *start == '\f')) start++, n--;
     memcpy(str, start, n);
     str[n] = '\0';
     if (str[0] == '[')
@@ -198,7 +197,8 @@ static int parse_integer(parse_ctx *c, const char *key, const char *s, long long
     int digits_only = *p != '\0';
     for (const char *q = p; *q; q++) digits_only &= isdigit((unsigned char)*q) != 0;
     if (!digits_only)
-        return fail(c, key, looks_numeric(s) ? "must be a whole number, got '%s'" : "not a number: '%s'",
+        return fail(c, key,
+                    looks_numeric(s) ? "must be a whole number, got '%s'" : "not a number: '%s'",
                     show(s, shown, sizeof shown));
     errno = 0;
     long long v = strtoll(s, NULL, 10);
@@ -256,8 +256,7 @@ static int set_list(parse_ctx *c, const stv_config_key *k, const char *value)
         c->cfg.optimize.free_mask = mask;
         return 1;
     }
-    if (n > STV_MAX_SPEEDS)
-        return fail(c, k->name, "at most %d values, got %d", STV_MAX_SPEEDS, n);
+    if (n > STV_MAX_SPEEDS) return fail(c, k->name, "at most %d values, got %d", STV_MAX_SPEEDS, n);
     double v[STV_MAX_SPEEDS] = {0};
     for (int i = 0; i < n; i++) {
         if (!items[i][0]) return fail(c, k->name, "item %d of the list is empty", i + 1);
@@ -280,7 +279,8 @@ static int set_value(parse_ctx *c, const stv_config_key *k, const char *value)
     char shown[48], why[200];
     switch (k->type) {
     case STV_CFG_DOUBLE: {
-        int *is_auto = k->auto_offset >= 0 ? (int *)(void *)((char *)&c->cfg + k->auto_offset) : NULL;
+        int *is_auto =
+            k->auto_offset >= 0 ? (int *)(void *)((char *)&c->cfg + k->auto_offset) : NULL;
         if (is_auto && !strcasecmp(value, "auto")) return *is_auto = 1, 1;
         double v = 0;
         if (!parse_double(c, k->name, value, &v)) return 0;
@@ -295,7 +295,8 @@ static int set_value(parse_ctx *c, const stv_config_key *k, const char *value)
     case STV_CFG_UINT: {
         long long v = 0;
         if (!parse_integer(c, k->name, value, &v)) return 0;
-        if (stv_config_key_range(k, (double)v, 0, why, sizeof why)) return fail(c, k->name, "%s", why);
+        if (stv_config_key_range(k, (double)v, 0, why, sizeof why))
+            return fail(c, k->name, "%s", why);
         if (k->type == STV_CFG_INT) {
             int i = (int)v;
             memcpy(at, &i, sizeof i);
@@ -364,7 +365,8 @@ static int on_pair(void *user, const char *section, const char *name, const char
         stv_config_suggest(c->section, name, hint, sizeof hint);
         return fail(c, shown, "unknown key in [%s]%s", c->section, hint);
     }
-    if (c->key_line[k]) return fail(c, shown, "duplicate key (first set on line %d)", c->key_line[k]);
+    if (c->key_line[k])
+        return fail(c, shown, "duplicate key (first set on line %d)", c->key_line[k]);
     c->key_line[k] = c->lineno;
     if (!value[0]) return fail(c, shown, "missing value");
     return set_value(c, stv_config_key_at((size_t)k), value);

@@ -1,4 +1,5 @@
-/* figures.c: the catalogue of the study figures (41 of the thesis, 42 on beyond it), dispatch to their builders, and the helpers they share. */
+/* figures.c: the catalogue of the study figures (41 of the thesis, 42 on beyond it), dispatch to
+ * their builders, and the helpers they share. */
 #include "study/figures_internal.h"
 
 #include <math.h>
@@ -14,7 +15,10 @@ typedef struct fig_row {
     stv__fig_builder build;
 } fig_row;
 
-#define ROW(num, slug, cap, sec, fn) { { num, slug, cap, sec }, NULL, fn }
+#define ROW(num, slug, cap, sec, fn)                                                               \
+    {                                                                                              \
+        {num, slug, cap, sec}, NULL, fn                                                            \
+    }
 
 static const fig_row catalogue[] = {
     ROW(1, "springs", "Springs", "background", stv__fig_springs),
@@ -31,10 +35,11 @@ static const fig_row catalogue[] = {
     ROW(11, "amplitude-bounce", "Amplitude in Bounce Mode", "frequency", stv__fig_frf_nominal),
     ROW(12, "amplitude-pitch", "Amplitude in Pitch Mode", "frequency", stv__fig_frf_nominal),
     /* The thesis prints figure 12's caption again under figure 13. */
-    { { 13, "phase-bounce",
-        "Phase Angle in Bounce Mode (corrected: the thesis repeats the caption of Figure 12 here)",
-        "frequency" },
-      "Phase Angle in Bounce Mode", stv__fig_frf_nominal },
+    {{13, "phase-bounce",
+      "Phase Angle in Bounce Mode (corrected: the thesis repeats the caption of Figure 12 here)",
+      "frequency"},
+     "Phase Angle in Bounce Mode",
+     stv__fig_frf_nominal},
     ROW(14, "phase-pitch", "Phase Angle in Pitch Mode", "frequency", stv__fig_frf_nominal),
     ROW(15, "mass-amplitude-bounce", "Mass Perturbation for Amp in Bounce Mode", "perturbation",
         stv__fig_frf_perturbation),
@@ -44,16 +49,16 @@ static const fig_row catalogue[] = {
         stv__fig_frf_perturbation),
     ROW(18, "mass-phase-pitch", "Mass Perturbation for Phase in Pitch Mode", "perturbation",
         stv__fig_frf_perturbation),
-    ROW(19, "spring-amplitude-bounce", "Spring Perturbation for Amp in Bounce Mode",
-        "perturbation", stv__fig_frf_perturbation),
+    ROW(19, "spring-amplitude-bounce", "Spring Perturbation for Amp in Bounce Mode", "perturbation",
+        stv__fig_frf_perturbation),
     ROW(20, "spring-amplitude-pitch", "Spring Perturbation for Amp in Pitch Mode", "perturbation",
         stv__fig_frf_perturbation),
     ROW(21, "spring-phase-bounce", "Spring Perturbation for Phase in Bounce Mode", "perturbation",
         stv__fig_frf_perturbation),
     ROW(22, "spring-phase-pitch", "Spring Perturbation for Phase in Pitch Mode", "perturbation",
         stv__fig_frf_perturbation),
-    ROW(23, "damper-amplitude-bounce", "Damper Perturbation for Amp in Bounce Mode",
-        "perturbation", stv__fig_frf_perturbation),
+    ROW(23, "damper-amplitude-bounce", "Damper Perturbation for Amp in Bounce Mode", "perturbation",
+        stv__fig_frf_perturbation),
     ROW(24, "damper-amplitude-pitch", "Damper Perturbation for Amp in Pitch Mode", "perturbation",
         stv__fig_frf_perturbation),
     ROW(25, "damper-phase-bounce", "Damper Perturbation for Phase in Bounce Mode", "perturbation",
@@ -107,22 +112,28 @@ static const fig_row catalogue[] = {
     /* Beyond the thesis (issue 6): ride on a random road, the damped
      * absorber and the optimization. */
     ROW(42, "road-spectra", "Road Profile Spectra (ISO 8608)", "ride", stv__fig_road_spectra),
-    ROW(43, "road-frequency-response", "Frequency Responses to the Road", "ride", stv__fig_road_frf),
+    ROW(43, "road-frequency-response", "Frequency Responses to the Road", "ride",
+        stv__fig_road_frf),
     ROW(44, "ride-spectra", "Rider Acceleration Spectra (ISO 2631-1 Weighting)", "ride",
         stv__fig_response_spectra),
-    ROW(45, "comfort-vs-speed", "Ride Comfort vs Speed per Road Class", "ride", stv__fig_comfort_speed),
-    ROW(46, "stroke-vs-speed", "Suspension Stroke vs Speed per Road Class", "ride", stv__fig_stroke_speed),
+    ROW(45, "comfort-vs-speed", "Ride Comfort vs Speed per Road Class", "ride",
+        stv__fig_comfort_speed),
+    ROW(46, "stroke-vs-speed", "Suspension Stroke vs Speed per Road Class", "ride",
+        stv__fig_stroke_speed),
     ROW(47, "tuned-mass-damper", "The Absorber Done Right: Undamped vs Tuned Mass Damper", "ride",
         stv__fig_absorber_damped),
-    ROW(48, "optimization-responses", "Optimized Suspension: Road Responses Before and After", "ride",
-        stv__fig_opt_responses),
+    ROW(48, "optimization-responses", "Optimized Suspension: Road Responses Before and After",
+        "ride", stv__fig_opt_responses),
     ROW(49, "optimization-objective", "Optimization Objective vs Each Freed Parameter", "ride",
         stv__fig_opt_scans),
 };
 
 #define NFIGS ((int)(sizeof catalogue / sizeof catalogue[0]))
 
-int stv_figures_count(void) { return NFIGS; }
+int stv_figures_count(void)
+{
+    return NFIGS;
+}
 
 const stv_figure_entry *stv_figures_entry(int i)
 {
@@ -146,8 +157,9 @@ int stv_figures_build(const stv_study *s, int i, const stv_figure_style *st, stv
     if (!s || !st || !fig || !csv)
         return stv_error_set(err, STV_ERR_INPUT, "stv_figures_build: NULL argument");
     if (i < 0 || i >= NFIGS)
-        return stv_error_set(err, STV_ERR_INPUT, "figure index %d out of range 0..%d", i, NFIGS - 1);
-    stv__figctx c = { .s = s, .e = &catalogue[i].e, .st = st, .csv = csv, .err = err };
+        return stv_error_set(err, STV_ERR_INPUT, "figure index %d out of range 0..%d", i,
+                             NFIGS - 1);
+    stv__figctx c = {.s = s, .e = &catalogue[i].e, .st = st, .csv = csv, .err = err};
     int rc = catalogue[i].build(&c);
     if (!rc) rc = stv__fig_finish(&c);
     if (rc) {
@@ -163,15 +175,18 @@ int stv_figures_build(const stv_study *s, int i, const stv_figure_style *st, stv
 
 int stv__fig_new(stv__figctx *c, int rows, int cols)
 {
-    const fig_row *row = (const fig_row *)c->e;   /* e is the first member of its row */
+    const fig_row *row = (const fig_row *)c->e; /* e is the first member of its row */
     char title[256];
-    snprintf(title, sizeof title, "Figure %d: %s", c->e->number, row->title ? row->title : c->e->caption);
+    snprintf(title, sizeof title, "Figure %d: %s", c->e->number,
+             row->title ? row->title : c->e->caption);
     return stv_figure_create(&c->fig,
-                             &(stv_figure_desc){ .width = c->st->width, .height = c->st->height,
-                                                 .title = title,
-                                                 .footer = c->s->cfg.vehicle.name,
-                                                 .source = c->st->source,
-                                                 .rows = rows, .cols = cols },
+                             &(stv_figure_desc){.width = c->st->width,
+                                                .height = c->st->height,
+                                                .title = title,
+                                                .footer = c->s->cfg.vehicle.name,
+                                                .source = c->st->source,
+                                                .rows = rows,
+                                                .cols = cols},
                              c->err);
 }
 
@@ -180,23 +195,28 @@ int stv__fig_finish(stv__figctx *c)
     if (!c->fig) return stv_error_set(c->err, STV_ERR_INPUT, "builder made no figure");
     int rc = stv_figure_status(c->fig, c->err);
     if (rc) return rc;
-    if (stv_buf_failed(c->csv)) return stv_error_set(c->err, STV_ERR_NOMEM, "out of memory for the CSV");
+    if (stv_buf_failed(c->csv))
+        return stv_error_set(c->err, STV_ERR_NOMEM, "out of memory for the CSV");
     return 0;
 }
 
 int stv__fig_note_center(stv_axes *ax, const char *text)
 {
     return stv_fig_text(ax, 0.5, 0.5, text,
-                        &(stv_text_desc){ .coord = STV_COORD_AXES, .halign = STV_ALIGN_CENTER,
-                                          .valign = STV_ALIGN_MIDDLE, .box = 1, .size = 12 });
+                        &(stv_text_desc){.coord = STV_COORD_AXES,
+                                         .halign = STV_ALIGN_CENTER,
+                                         .valign = STV_ALIGN_MIDDLE,
+                                         .box = 1,
+                                         .size = 12});
 }
 
 int stv__fig_note(stv_axes *ax, double ax_x, double ax_y, stv_align halign, stv_align valign,
                   const char *text)
 {
-    return stv_fig_text(ax, ax_x, ax_y, text,
-                        &(stv_text_desc){ .coord = STV_COORD_AXES, .halign = halign,
-                                          .valign = valign, .box = 1, .size = 8.5f });
+    return stv_fig_text(
+        ax, ax_x, ax_y, text,
+        &(stv_text_desc){
+            .coord = STV_COORD_AXES, .halign = halign, .valign = valign, .box = 1, .size = 8.5f});
 }
 
 int stv__fig_key(stv__figctx *c, const char *text)
@@ -206,16 +226,17 @@ int stv__fig_key(stv__figctx *c, const char *text)
     const double dpi = fmin(c->st->width / 8.0, c->st->height / 5.0);
     const double fs = 10.0 * dpi / 72.0, pad = 0.7 * fs;
     return stv_fig_figtext(c->fig, pad, c->st->height - pad, text,
-                           &(stv_text_desc){ .coord = STV_COORD_PIXEL, .size = 8.5f,
-                                             .valign = STV_ALIGN_BOTTOM,
-                                             .color = STV_RGB(0x444444) });
+                           &(stv_text_desc){.coord = STV_COORD_PIXEL,
+                                            .size = 8.5f,
+                                            .valign = STV_ALIGN_BOTTOM,
+                                            .color = STV_RGB(0x444444)});
 }
 
 int stv__fig_empty(stv__figctx *c, const char *why)
 {
     int rc = stv__fig_new(c, 1, 1);
     if (rc) return rc;
-    stv_axes *ax = stv_fig_axes(c->fig, 0, 0, &(stv_axes_desc){ .frameless = 1 });
+    stv_axes *ax = stv_fig_axes(c->fig, 0, 0, &(stv_axes_desc){.frameless = 1});
     stv__fig_note_center(ax, why);
     /* The CSV still names what would be there, so a reader sees it is empty on purpose. */
     stv__csv_text(c->csv, 0, "note [text]");
@@ -275,7 +296,7 @@ void stv__fmt_sig(char *buf, size_t size, double v, int digits)
     if (!isfinite(v))
         snprintf(buf, size, "%s", isnan(v) ? "n/a" : v > 0 ? "∞" : "−∞");
     else
-        snprintf(buf, size, "%.*g", digits, v == 0 ? 0.0 : v);   /* no "−0" */
+        snprintf(buf, size, "%.*g", digits, v == 0 ? 0.0 : v); /* no "−0" */
     typographic_minus(buf, size);
 }
 
@@ -298,9 +319,10 @@ void stv__level_label(const stv_study *s, const stv_sweep *sw, int i, char *buf,
 {
     const stv_sweep_level *lv = &sw->level[i];
     char v[32], k[32];
-    const char *nominal = stv__level_is_nominal(s, sw, i)
-                              ? (sw->kind == STV_SWEEP_ABSORBER_STIFFNESS ? " (tuned)" : " (nominal)")
-                              : "";
+    const char *nominal =
+        stv__level_is_nominal(s, sw, i)
+            ? (sw->kind == STV_SWEEP_ABSORBER_STIFFNESS ? " (tuned)" : " (nominal)")
+            : "";
     if (sw->kind == STV_SWEEP_ABSORBER_MASS) {
         snprintf(v, sizeof v, "%.3g", lv->factor);
         stv__fmt_value(k, sizeof k, level_absorber_stiffness(lv));
@@ -338,7 +360,10 @@ void stv__csv_num(stv_buf *b, int col, double v)
     stv_buf_add_double(b, v);
 }
 
-void stv__csv_end(stv_buf *b) { stv_buf_adds(b, "\r\n"); }
+void stv__csv_end(stv_buf *b)
+{
+    stv_buf_adds(b, "\r\n");
+}
 
 /* ------------------------------------------------------------ y limits */
 
@@ -360,7 +385,7 @@ void stv__ylimit_add(stv__ylimit *l, const double *y, size_t n)
         if (isfinite(y[i]))
             l->vals[l->n++] = y[i];
         else
-            l->nonfinite = 1;   /* inf, or NaN where the dynamic stiffness is singular */
+            l->nonfinite = 1; /* inf, or NaN where the dynamic stiffness is singular */
     }
 }
 

@@ -1,4 +1,5 @@
-/* figures_absorber.c: the vehicle with the dynamic vibration absorber: time response (figure 27) and the k_A and μ families (28-39). */
+/* figures_absorber.c: the vehicle with the dynamic vibration absorber: time response (figure 27)
+ * and the k_A and μ families (28-39). */
 #include "study/figures_internal.h"
 
 static const char no_absorber[] = "no absorber configured (absorber mass ratio μ = 0)";
@@ -18,7 +19,8 @@ int stv__fig_frf_absorber(stv__figctx *c)
     const stv_study *s = c->s;
     if (s->model_abs.n != 3) return stv__fig_empty(c, no_absorber);
     const int k = (c->e->number - 28) / 6, which = (c->e->number - 28) % 6;
-    const stv_sweep *sw = &s->sweep[k == 0 ? STV_SWEEP_ABSORBER_STIFFNESS : STV_SWEEP_ABSORBER_MASS];
+    const stv_sweep *sw =
+        &s->sweep[k == 0 ? STV_SWEEP_ABSORBER_STIFFNESS : STV_SWEEP_ABSORBER_MASS];
     for (int i = 0; i < sw->nlevels; i++)
         if (sw->level[i].model.n != 3) return stv__fig_empty(c, no_absorber);
     return stv__fig_frf_family(c, sw, which % 3, which >= 3, 1);

@@ -1,4 +1,5 @@
-/* figures_frequency.c: amplitude and phase vs frequency, nominal (figures 11-14) and perturbation families (15-26, shared with 28-39). */
+/* figures_frequency.c: amplitude and phase vs frequency, nominal (figures 11-14) and perturbation
+ * families (15-26, shared with 28-39). */
 #include "study/figures_internal.h"
 
 #include <math.h>
@@ -7,15 +8,17 @@
 #include <string.h>
 
 static const stv__coord_info coords[3] = {
-    { "bounce", "|y| [m]", "φ_y [°]", "bounce amplitude [m]", "bounce phase [deg]", "m",
-      STV_BOUNCE },
-    { "pitch", "|θ| [rad]", "φ_θ [°]", "pitch amplitude [rad]", "pitch phase [deg]", "rad",
-      STV_PITCH },
-    { "absorber", "|x_A| [m]", "φ_{xA} [°]", "absorber amplitude [m]", "absorber phase [deg]", "m",
-      STV_ABSORBER },
+    {"bounce", "|y| [m]", "φ_y [°]", "bounce amplitude [m]", "bounce phase [deg]", "m", STV_BOUNCE},
+    {"pitch", "|θ| [rad]", "φ_θ [°]", "pitch amplitude [rad]", "pitch phase [deg]", "rad",
+     STV_PITCH},
+    {"absorber", "|x_A| [m]", "φ_{xA} [°]", "absorber amplitude [m]", "absorber phase [deg]", "m",
+     STV_ABSORBER},
 };
 
-const stv__coord_info *stv__coord(int j) { return &coords[j < 0 ? 0 : j > 2 ? 2 : j]; }
+const stv__coord_info *stv__coord(int j)
+{
+    return &coords[j < 0 ? 0 : j > 2 ? 2 : j];
+}
 
 /* Converted copy of the frequency grid (the study keeps rad/s). */
 static double *freq_axis(const stv_study *s, const stv_frf *f)
@@ -46,10 +49,12 @@ void stv__fig_mark_excitation(stv__figctx *c, stv_axes *ax)
     stv__fmt_value(v, sizeof v, x);
     /* Labelled through the legend: a text at the line would need the final
      * y limits, which the layout picks later. */
-    snprintf(label, sizeof label, "excitation %s = %s %s", s->cfg.frequency.unit == STV_UNIT_HZ ? "f" : "ω",
-             v, stv__freq_unit(s));
-    stv_fig_vline(ax, x, &(stv_line_desc){ .label = label, .color = STV_BLACK, .width = 1.2f,
-                                           .dash = STV_DASH_DASHED, .z = 4 });
+    snprintf(label, sizeof label, "excitation %s = %s %s",
+             s->cfg.frequency.unit == STV_UNIT_HZ ? "f" : "ω", v, stv__freq_unit(s));
+    stv_fig_vline(
+        ax, x,
+        &(stv_line_desc){
+            .label = label, .color = STV_BLACK, .width = 1.2f, .dash = STV_DASH_DASHED, .z = 4});
 }
 
 /* Unbounded peaks (undamped resonances) of coordinate j: a line at each and
@@ -61,7 +66,7 @@ static int mark_unbounded(const stv_study *s, stv_axes *ax, const stv_frf *f, in
     for (int p = 0; p < f->npeaks[j]; p++) {
         if (isfinite(f->peaks[j][p].amplitude)) continue;
         stv_fig_vline(ax, f->peaks[j][p].omega * k,
-                      &(stv_line_desc){ .color = STV_BLACK, .width = 1.0f, .dash = STV_DASH_DOTTED });
+                      &(stv_line_desc){.color = STV_BLACK, .width = 1.0f, .dash = STV_DASH_DOTTED});
         n++;
     }
     return n;
@@ -96,19 +101,21 @@ static void label_peak(const stv_study *s, stv_axes *ax, const stv_peak *p, cons
         snprintf(label, sizeof label, "%s %s, %s %s  ", w, stv__freq_unit(s), a, unit);
     else
         snprintf(label, sizeof label, "  %s %s, %s %s", w, stv__freq_unit(s), a, unit);
-    stv_fig_scatter(ax, &x, &p->amplitude, 1,
-                    &(stv_scatter_desc){ .color = STV_BLACK, .marker = STV_MARKER_CIRCLE,
-                                         .size = 7, .hollow = 1, .z = 5 });
+    stv_fig_scatter(
+        ax, &x, &p->amplitude, 1,
+        &(stv_scatter_desc){
+            .color = STV_BLACK, .marker = STV_MARKER_CIRCLE, .size = 7, .hollow = 1, .z = 5});
     stv_fig_text(ax, x, p->amplitude + dy, label,
-                 &(stv_text_desc){ .size = 8.5f, .halign = side < 0 ? STV_ALIGN_RIGHT : STV_ALIGN_LEFT,
-                                   .valign = STV_ALIGN_BOTTOM });
+                 &(stv_text_desc){.size = 8.5f,
+                                  .halign = side < 0 ? STV_ALIGN_RIGHT : STV_ALIGN_LEFT,
+                                  .valign = STV_ALIGN_BOTTOM});
 }
 
 /* Figures 11-14: one coordinate of the nominal system. */
 int stv__fig_frf_nominal(stv__figctx *c)
 {
     const stv_study *s = c->s;
-    const int which = c->e->number - 11;          /* 0 amp y, 1 amp θ, 2 phase y, 3 phase θ */
+    const int which = c->e->number - 11; /* 0 amp y, 1 amp θ, 2 phase y, 3 phase θ */
     const int j = which & 1, phase = which >= 2;
     const stv__coord_info *ci = stv__coord(j);
     const stv_frf *f = &s->frf;
@@ -116,19 +123,21 @@ int stv__fig_frf_nominal(stv__figctx *c)
     if (rc) return rc;
     char title[160];
     if (c->e->number == 13)
-        snprintf(title, sizeof title, "%s phase (caption corrected: the thesis repeats Figure 12's)",
-                 ci->name);
+        snprintf(title, sizeof title,
+                 "%s phase (caption corrected: the thesis repeats Figure 12's)", ci->name);
     else
         snprintf(title, sizeof title, "%s %s, force F_0 = %g N at the CG", ci->name,
                  phase ? "phase" : "amplitude", s->cfg.excitation.force);
-    stv_axes *ax = stv_fig_axes(
-        c->fig, 0, 0,
-        &(stv_axes_desc){ .title = title,
-                          .x = { .label = stv__freq_axis_label(s), .fixed = 1, .min = 0,
-                                 .max = s->wmax * stv__freq_scale(s) },
-                          .y = { .label = phase ? ci->phase_label : ci->amp_label },
-                          /* Phase: a legend explains the resonance lines. */
-                          .legend = phase ? STV_LEGEND_BEST : STV_LEGEND_NONE });
+    stv_axes *ax =
+        stv_fig_axes(c->fig, 0, 0,
+                     &(stv_axes_desc){.title = title,
+                                      .x = {.label = stv__freq_axis_label(s),
+                                            .fixed = 1,
+                                            .min = 0,
+                                            .max = s->wmax * stv__freq_scale(s)},
+                                      .y = {.label = phase ? ci->phase_label : ci->amp_label},
+                                      /* Phase: a legend explains the resonance lines. */
+                                      .legend = phase ? STV_LEGEND_BEST : STV_LEGEND_NONE});
     double *x = freq_axis(s, f);
     if (!x) return stv_error_set(c->err, STV_ERR_NOMEM, "out of memory");
     const double *y = phase ? f->phase_deg[j] : f->amp[j];
@@ -136,9 +145,11 @@ int stv__fig_frf_nominal(stv__figctx *c)
     char curve[96];
     snprintf(curve, sizeof curve, "%s, nominal vehicle", phase ? ci->phase_label : ci->amp_label);
     char *bracket = strstr(curve, " [");
-    if (bracket) memmove(bracket, bracket + strcspn(bracket, "]") + 1, strlen(bracket + strcspn(bracket, "]") + 1) + 1);
+    if (bracket)
+        memmove(bracket, bracket + strcspn(bracket, "]") + 1,
+                strlen(bracket + strcspn(bracket, "]") + 1) + 1);
     stv_fig_line(ax, x, y, f->points,
-                 &(stv_line_desc){ .label = curve, .color = ci->color, .width = 2.0f });
+                 &(stv_line_desc){.label = curve, .color = ci->color, .width = 2.0f});
     int unb = mark_unbounded(s, ax, f, j);
     if (phase) {
         /* Resonances as faint lines, so phase and amplitude figures read together. */
@@ -147,12 +158,14 @@ int stv__fig_frf_nominal(stv__figctx *c)
         for (int p = 0, first = 1; p < f->npeaks[j]; p++)
             if (isfinite(f->peaks[j][p].amplitude)) {
                 stv_fig_vline(ax, f->peaks[j][p].omega * stv__freq_scale(s),
-                              &(stv_line_desc){ .label = first ? lab : NULL, .color = STV_GRAY,
-                                                .width = 1.0f, .dash = STV_DASH_DOTTED });
+                              &(stv_line_desc){.label = first ? lab : NULL,
+                                               .color = STV_GRAY,
+                                               .width = 1.0f,
+                                               .dash = STV_DASH_DOTTED});
                 first = 0;
             }
     } else {
-        stv__ylimit l = { 0 };
+        stv__ylimit l = {0};
         stv__ylimit_add(&l, y, f->points);
         const double ytop = amplitude_ylim(ax, &l, unb);
         stv__ylimit_free(&l);
@@ -164,8 +177,7 @@ int stv__fig_frf_nominal(stv__figctx *c)
             /* Two or more peaks: labels of the lower ones to the left, so
              * neighbouring labels grow apart; one peak: to the right unless
              * it sits in the right third. */
-            int side = nfin > 1 ? (k < nfin - 1 ? -1 : 1)
-                                : (pk->omega > 0.7 * s->wmax ? -1 : 1);
+            int side = nfin > 1 ? (k < nfin - 1 ? -1 : 1) : (pk->omega > 0.7 * s->wmax ? -1 : 1);
             label_peak(s, ax, pk, ci->unit, side, 0.012 * ytop);
             k++;
         }
@@ -185,8 +197,8 @@ int stv__fig_frf_nominal(stv__figctx *c)
 /* Figures 15-26: m, kF, cF families; four figures each. */
 int stv__fig_frf_perturbation(stv__figctx *c)
 {
-    static const stv_sweep_kind kinds[3] = { STV_SWEEP_MASS, STV_SWEEP_FRONT_STIFFNESS,
-                                             STV_SWEEP_FRONT_DAMPING };
+    static const stv_sweep_kind kinds[3] = {STV_SWEEP_MASS, STV_SWEEP_FRONT_STIFFNESS,
+                                            STV_SWEEP_FRONT_DAMPING};
     const int k = (c->e->number - 15) / 4, which = (c->e->number - 15) % 4;
     return stv__fig_frf_family(c, &c->s->sweep[kinds[k]], which & 1, which >= 2, 0);
 }
@@ -194,10 +206,14 @@ int stv__fig_frf_perturbation(stv__figctx *c)
 static const char *family_legend_title(const stv_study *s, const stv_sweep *sw)
 {
     switch (sw->kind) {
-    case STV_SWEEP_MASS: return "mass m (I scaled with it)";
-    case STV_SWEEP_FRONT_STIFFNESS: return "front spring k_F";
-    case STV_SWEEP_FRONT_DAMPING: return "front damper c_F";
-    case STV_SWEEP_ABSORBER_STIFFNESS: return "absorber spring k_A";
+    case STV_SWEEP_MASS:
+        return "mass m (I scaled with it)";
+    case STV_SWEEP_FRONT_STIFFNESS:
+        return "front spring k_F";
+    case STV_SWEEP_FRONT_DAMPING:
+        return "front damper c_F";
+    case STV_SWEEP_ABSORBER_STIFFNESS:
+        return "absorber spring k_A";
     default:
         return s->cfg.perturbation.absorber_retune ? "absorber mass ratio μ (k_A re-tuned)"
                                                    : "absorber mass ratio μ (k_A held)";
@@ -209,15 +225,18 @@ int stv__fig_frf_family(stv__figctx *c, const stv_sweep *sw, int j, int phase, i
     const stv_study *s = c->s;
     const stv__coord_info *ci = stv__coord(j);
     const double kf = stv__freq_scale(s);
-    if (sw->nlevels < 1 || !sw->level) return stv__fig_empty(c, "no perturbation levels configured");
+    if (sw->nlevels < 1 || !sw->level)
+        return stv__fig_empty(c, "no perturbation levels configured");
     int rc = stv__fig_new(c, 1, 1);
     if (rc) return rc;
     for (int i = 0; i < sw->nlevels; i++)
         if (sw->level[i].frf.n <= j)
-            return stv_error_set(c->err, STV_ERR_INPUT, "sweep %s has no coordinate %d", sw->key, j);
+            return stv_error_set(c->err, STV_ERR_INPUT, "sweep %s has no coordinate %d", sw->key,
+                                 j);
 
     char title[160];
-    const int with_absorber = sw->kind == STV_SWEEP_ABSORBER_STIFFNESS || sw->kind == STV_SWEEP_ABSORBER_MASS;
+    const int with_absorber =
+        sw->kind == STV_SWEEP_ABSORBER_STIFFNESS || sw->kind == STV_SWEEP_ABSORBER_MASS;
     const char *who = !with_absorber ? ci->name
                       : j == STV__XA ? "secondary (absorber x_A)"
                       : j == STV__Y  ? "primary bounce"
@@ -226,12 +245,12 @@ int stv__fig_frf_family(stv__figctx *c, const stv_sweep *sw, int j, int phase, i
              sw->nlevels, sw->symbol);
     stv_axes *ax = stv_fig_axes(
         c->fig, 0, 0,
-        &(stv_axes_desc){ .title = title,
-                          .x = { .label = stv__freq_axis_label(s), .fixed = 1, .min = 0,
-                                 .max = s->wmax * kf },
-                          .y = { .label = phase ? ci->phase_label : ci->amp_label },
-                          .legend_title = family_legend_title(s, sw) });
-    stv__ylimit l = { 0 };
+        &(stv_axes_desc){
+            .title = title,
+            .x = {.label = stv__freq_axis_label(s), .fixed = 1, .min = 0, .max = s->wmax * kf},
+            .y = {.label = phase ? ci->phase_label : ci->amp_label},
+            .legend_title = family_legend_title(s, sw)});
+    stv__ylimit l = {0};
     int unb = 0;
     for (int i = 0; i < sw->nlevels; i++) {
         const stv_sweep_level *lv = &sw->level[i];
@@ -249,8 +268,10 @@ int stv__fig_frf_family(stv__figctx *c, const stv_sweep *sw, int j, int phase, i
         stv_fig_line(ax, x, y, f->points,
                      /* The nominal thick and underneath: where levels coincide
                       * it shows as a halo instead of hiding them. */
-                     &(stv_line_desc){ .label = label, .color = col, .width = nominal ? 3.2f : 1.5f,
-                                       .z = nominal ? 0 : 1 });
+                     &(stv_line_desc){.label = label,
+                                      .color = col,
+                                      .width = nominal ? 3.2f : 1.5f,
+                                      .z = nominal ? 0 : 1});
         if (!phase) {
             stv__ylimit_add(&l, y, f->points);
             /* Each level's refined peaks as small markers of its colour. */
@@ -259,8 +280,8 @@ int stv__fig_frf_family(stv__figctx *c, const stv_sweep *sw, int j, int phase, i
                 if (!isfinite(pk->amplitude)) continue;
                 double px = pk->omega * kf;
                 stv_fig_scatter(ax, &px, &pk->amplitude, 1,
-                                &(stv_scatter_desc){ .color = col, .marker = STV_MARKER_CIRCLE,
-                                                     .size = 5, .z = 3 });
+                                &(stv_scatter_desc){
+                                    .color = col, .marker = STV_MARKER_CIRCLE, .size = 5, .z = 3});
             }
         }
         /* Unbounded peaks counted, not lined: a line per level clutters. */
@@ -272,7 +293,7 @@ int stv__fig_frf_family(stv__figctx *c, const stv_sweep *sw, int j, int phase, i
     if (mark_excitation) stv__fig_mark_excitation(c, ax);
 
     /* CSV on the uniform grid every level's grid contains. */
-    const int nl = sw->nlevels < 64 ? sw->nlevels : 64;   /* cursors below */
+    const int nl = sw->nlevels < 64 ? sw->nlevels : 64; /* cursors below */
     stv__csv_text(c->csv, 0, stv__freq_csv_header(s));
     for (int i = 0; i < nl; i++) {
         char lab[128], head[192];
@@ -282,13 +303,14 @@ int stv__fig_frf_family(stv__figctx *c, const stv_sweep *sw, int j, int phase, i
     }
     stv__csv_end(c->csv);
     const int np = s->cfg.frequency.points > 1 ? s->cfg.frequency.points : 2;
-    size_t cursor[64] = { 0 };
+    size_t cursor[64] = {0};
     for (int k = 0; k < np; k++) {
         double w = s->wmax * (double)k / (double)(np - 1);
         stv__csv_num(c->csv, 0, w * kf);
         for (int i = 0; i < nl; i++) {
             const stv_frf *f = &sw->level[i].frf;
-            stv__csv_num(c->csv, 1 + i, value_near(f, phase ? f->phase_deg[j] : f->amp[j], w, &cursor[i]));
+            stv__csv_num(c->csv, 1 + i,
+                         value_near(f, phase ? f->phase_deg[j] : f->amp[j], w, &cursor[i]));
         }
         stv__csv_end(c->csv);
     }

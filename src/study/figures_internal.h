@@ -1,4 +1,5 @@
-/* figures_internal.h: what the figure builders (src/study/figures*.c) share: the build context, axis units, legend labels and CSV helpers. */
+/* figures_internal.h: what the figure builders (src/study/figures*.c) share: the build context,
+ * axis units, legend labels and CSV helpers. */
 #ifndef STV_STUDY_FIGURES_INTERNAL_H
 #define STV_STUDY_FIGURES_INTERNAL_H
 
@@ -15,7 +16,7 @@ typedef struct stv__figctx {
     const stv_study *s;
     const stv_figure_entry *e;
     const stv_figure_style *st;
-    stv_figure *fig;        /* created by stv__fig_new, handed to the caller */
+    stv_figure *fig; /* created by stv__fig_new, handed to the caller */
     stv_buf *csv;
     stv_error *err;
 } stv__figctx;
@@ -23,27 +24,27 @@ typedef struct stv__figctx {
 typedef int (*stv__fig_builder)(stv__figctx *c);
 
 /* Builders, one per figure group file. */
-int stv__fig_springs(stv__figctx *c);             /* 1 */
-int stv__fig_dampers(stv__figctx *c);             /* 2 */
-int stv__fig_absorber_resonance(stv__figctx *c);  /* 3 */
-int stv__fig_schematic(stv__figctx *c);           /* 4 */
-int stv__fig_time_response(stv__figctx *c);       /* 5 */
-int stv__fig_poles(stv__figctx *c);               /* 6 */
-int stv__fig_mode(stv__figctx *c);                /* 7..10 */
-int stv__fig_frf_nominal(stv__figctx *c);         /* 11..14 */
-int stv__fig_frf_perturbation(stv__figctx *c);    /* 15..26 */
+int stv__fig_springs(stv__figctx *c);                /* 1 */
+int stv__fig_dampers(stv__figctx *c);                /* 2 */
+int stv__fig_absorber_resonance(stv__figctx *c);     /* 3 */
+int stv__fig_schematic(stv__figctx *c);              /* 4 */
+int stv__fig_time_response(stv__figctx *c);          /* 5 */
+int stv__fig_poles(stv__figctx *c);                  /* 6 */
+int stv__fig_mode(stv__figctx *c);                   /* 7..10 */
+int stv__fig_frf_nominal(stv__figctx *c);            /* 11..14 */
+int stv__fig_frf_perturbation(stv__figctx *c);       /* 15..26 */
 int stv__fig_time_response_absorber(stv__figctx *c); /* 27 */
-int stv__fig_frf_absorber(stv__figctx *c);        /* 28..39 */
-int stv__fig_sensitivity(stv__figctx *c);         /* 40, 41 */
+int stv__fig_frf_absorber(stv__figctx *c);           /* 28..39 */
+int stv__fig_sensitivity(stv__figctx *c);            /* 40, 41 */
 /* Beyond the thesis (figures_ride.c). */
-int stv__fig_road_spectra(stv__figctx *c);        /* 42 */
-int stv__fig_road_frf(stv__figctx *c);            /* 43 */
-int stv__fig_response_spectra(stv__figctx *c);    /* 44 */
-int stv__fig_comfort_speed(stv__figctx *c);       /* 45 */
-int stv__fig_stroke_speed(stv__figctx *c);        /* 46 */
-int stv__fig_absorber_damped(stv__figctx *c);     /* 47 */
-int stv__fig_opt_responses(stv__figctx *c);       /* 48 */
-int stv__fig_opt_scans(stv__figctx *c);           /* 49 */
+int stv__fig_road_spectra(stv__figctx *c);     /* 42 */
+int stv__fig_road_frf(stv__figctx *c);         /* 43 */
+int stv__fig_response_spectra(stv__figctx *c); /* 44 */
+int stv__fig_comfort_speed(stv__figctx *c);    /* 45 */
+int stv__fig_stroke_speed(stv__figctx *c);     /* 46 */
+int stv__fig_absorber_damped(stv__figctx *c);  /* 47 */
+int stv__fig_opt_responses(stv__figctx *c);    /* 48 */
+int stv__fig_opt_scans(stv__figctx *c);        /* 49 */
 
 /* The figure with title "Figure N: caption", the vehicle's name as footer,
  * the style's size and source; rows x cols panels. Sets c->fig. */
@@ -68,7 +69,7 @@ int stv__fig_key(stv__figctx *c, const char *text);
 int stv__fig_empty(stv__figctx *c, const char *why);
 
 /* ---- frequency axis: SI rad/s inside, the configured unit at the edge */
-double stv__freq_scale(const stv_study *s);          /* 1 or 1/(2π) */
+double stv__freq_scale(const stv_study *s);           /* 1 or 1/(2π) */
 const char *stv__freq_axis_label(const stv_study *s); /* "ω [rad/s]" / "f [Hz]" */
 const char *stv__freq_unit(const stv_study *s);       /* "rad/s" / "Hz" */
 const char *stv__freq_csv_header(const stv_study *s); /* "frequency [rad/s]" ... */
@@ -133,7 +134,7 @@ typedef struct stv__ylimit {
     int failed;
 } stv__ylimit;
 void stv__ylimit_add(stv__ylimit *l, const double *y, size_t n);
-double stv__ylimit_top(stv__ylimit *l, int *clipped);  /* NaN if no finite data */
+double stv__ylimit_top(stv__ylimit *l, int *clipped); /* NaN if no finite data */
 void stv__ylimit_free(stv__ylimit *l);
 
 #endif

@@ -1,4 +1,5 @@
-/* figures_modal.c: time response (figure 5, and the panels of 27), poles in the s-plane (6) and the eigenvectors of poles 1-4 (7-10). */
+/* figures_modal.c: time response (figure 5, and the panels of 27), poles in the s-plane (6) and the
+ * eigenvectors of poles 1-4 (7-10). */
 #include "study/figures_internal.h"
 
 #include <complex.h>
@@ -11,16 +12,17 @@
 
 int stv__fig_time_panels(stv__figctx *c, const stv_timeseries *ts, const stv_timeseries *ref)
 {
-    static const char *const ylabel[3] = { "y [m]", "θ [rad]", "x_A [m]" };
-    static const char *const csvname[3] = { "y [m]", "θ [rad]", "x_A [m]" };
-    static const char *const csvref[3] = { "y without absorber [m]", "θ without absorber [rad]", "" };
+    static const char *const ylabel[3] = {"y [m]", "θ [rad]", "x_A [m]"};
+    static const char *const csvname[3] = {"y [m]", "θ [rad]", "x_A [m]"};
+    static const char *const csvref[3] = {"y without absorber [m]", "θ without absorber [rad]", ""};
     const stv_study *s = c->s;
     const stv_config *cfg = &s->cfg;
     const int n = ts->n < 3 ? ts->n : 3;
     if (ref && (ref->samples != ts->samples || !ref->t)) ref = NULL;
     int rc = stv__fig_new(c, n, 1);
     if (rc) return rc;
-    if (!ts->t || ts->samples == 0 || n < 1) return stv_error_set(c->err, STV_ERR_INPUT, "no time response");
+    if (!ts->t || ts->samples == 0 || n < 1)
+        return stv_error_set(c->err, STV_ERR_INPUT, "no time response");
 
     char w[32];
     stv__fmt_value(w, sizeof w, s->omega * stv__freq_scale(s));
@@ -46,26 +48,32 @@ int stv__fig_time_panels(stv__figctx *c, const stv_timeseries *ts, const stv_tim
                          cfg->time.pitch_rate0);
             snprintf(title, sizeof title, "pitch θ(t), nose-down positive, from %s%s", start, grey);
         } else {
-            snprintf(title, sizeof title, "absorber x_A(t), starting unstretched at rest (x_A(0) = %g m)",
-                     ts->x[j][0]);
+            snprintf(title, sizeof title,
+                     "absorber x_A(t), starting unstretched at rest (x_A(0) = %g m)", ts->x[j][0]);
         }
         snprintf(xlabel, sizeof xlabel, "t [s]   (force %g N sin ωt at the CG, %s = %s %s; %s)",
                  cfg->excitation.force, cfg->frequency.unit == STV_UNIT_HZ ? "f" : "ω", w,
-                 stv__freq_unit(s), ts->method == STV_TIME_ODE ? "numerical integration" : "closed form");
-        stv_axes *ax = stv_fig_axes(
-            c->fig, j, 0,
-            &(stv_axes_desc){ .title = title,
-                              .x = { .label = j == n - 1 ? xlabel : NULL, .fixed = 1, .min = ts->t[0],
-                                     .max = ts->t[ts->samples - 1] },
-                              .y = { .label = ylabel[j] },
-                              .legend = STV_LEGEND_NONE });
+                 stv__freq_unit(s),
+                 ts->method == STV_TIME_ODE ? "numerical integration" : "closed form");
+        stv_axes *ax = stv_fig_axes(c->fig, j, 0,
+                                    &(stv_axes_desc){.title = title,
+                                                     .x = {.label = j == n - 1 ? xlabel : NULL,
+                                                           .fixed = 1,
+                                                           .min = ts->t[0],
+                                                           .max = ts->t[ts->samples - 1]},
+                                                     .y = {.label = ylabel[j]},
+                                                     .legend = STV_LEGEND_NONE});
         if (ref && j < ref->n)
             stv_fig_line(ax, ref->t, ref->x[j], ref->samples,
-                         &(stv_line_desc){ .label = "without absorber", .color = STV_GRAY,
-                                           .width = 1.0f, .alpha = 0.8f, .z = 0 });
-        stv_fig_line(ax, ts->t, ts->x[j], ts->samples,
-                     &(stv_line_desc){ .label = ref ? "with absorber" : NULL, .color = ci->color,
-                                       .width = 1.6f, .z = 1 });
+                         &(stv_line_desc){.label = "without absorber",
+                                          .color = STV_GRAY,
+                                          .width = 1.0f,
+                                          .alpha = 0.8f,
+                                          .z = 0});
+        stv_fig_line(
+            ax, ts->t, ts->x[j], ts->samples,
+            &(stv_line_desc){
+                .label = ref ? "with absorber" : NULL, .color = ci->color, .width = 1.6f, .z = 1});
     }
 
     stv__csv_text(c->csv, 0, "t [s]");
@@ -110,13 +118,13 @@ static double ray_exit(const view *v, double dx, double dy)
 static double border_pos(const view *v, double x, double y)
 {
     double w = v->x1 - v->x0, h = v->y1 - v->y0;
-    if (fabs(y - v->y1) <= 1e-9 * h) return (v->x1 - x) / w;          /* top: 0..1 */
-    return 1 + (v->y1 - y) / h;                                       /* left: 1..2 */
+    if (fabs(y - v->y1) <= 1e-9 * h) return (v->x1 - x) / w; /* top: 0..1 */
+    return 1 + (v->y1 - y) / h;                              /* left: 1..2 */
 }
 
 static void guide_zeta(stv_axes *ax, const view *v)
 {
-    static const double zetas[] = { 0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7 };
+    static const double zetas[] = {0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7};
     double kept[16];
     int nk = 0;
     const stv_color guide = STV_RGB(0x999999);
@@ -132,18 +140,20 @@ static void guide_zeta(stv_axes *ax, const view *v)
         for (int k = 0; k < nk; k++) close |= fabs(pos - kept[k]) < 0.07;
         if (close || nk >= 16) continue;
         kept[nk++] = pos;
-        double xs[3] = { dx * t, 0, dx * t }, ys[3] = { dy * t, 0, -dy * t };
-        stv_fig_line(ax, xs, ys, 3, &(stv_line_desc){ .color = guide, .width = 0.8f,
-                                                     .dash = STV_DASH_DASHED, .z = -2 });
+        double xs[3] = {dx * t, 0, dx * t}, ys[3] = {dy * t, 0, -dy * t};
+        stv_fig_line(
+            ax, xs, ys, 3,
+            &(stv_line_desc){.color = guide, .width = 0.8f, .dash = STV_DASH_DASHED, .z = -2});
         char label[32];
         snprintf(label, sizeof label, "ζ = %g", z);
         /* Just inside the border, along the ray. */
         double lx = ex * 0.97, ly = ey * 0.97;
         int top = fabs(ey - v->y1) <= 1e-9 * (v->y1 - v->y0);
         stv_fig_text(ax, lx, ly, label,
-                     &(stv_text_desc){ .size = 7.5f, .color = STV_RGB(0x666666),
-                                       .halign = top ? STV_ALIGN_RIGHT : STV_ALIGN_LEFT,
-                                       .valign = top ? STV_ALIGN_TOP : STV_ALIGN_BOTTOM });
+                     &(stv_text_desc){.size = 7.5f,
+                                      .color = STV_RGB(0x666666),
+                                      .halign = top ? STV_ALIGN_RIGHT : STV_ALIGN_LEFT,
+                                      .valign = top ? STV_ALIGN_TOP : STV_ALIGN_BOTTOM});
     }
 }
 
@@ -172,22 +182,23 @@ static void guide_wn(const stv_study *s, stv_axes *ax, const view *v, double wn_
             ys[H + 1 + p] = -y >= v->y0 ? -y : NAN;
         }
         xs[H] = ys[H] = NAN;
-        stv_fig_line(ax, xs, ys, 2 * H + 1, &(stv_line_desc){ .color = guide, .width = 0.8f,
-                                                             .dash = STV_DASH_DOTTED, .z = -2 });
+        stv_fig_line(
+            ax, xs, ys, 2 * H + 1,
+            &(stv_line_desc){.color = guide, .width = 0.8f, .dash = STV_DASH_DOTTED, .z = -2});
         /* Labelled right of the imaginary axis, where a stable system's
          * view is empty (the ζ labels take the left and top borders). */
         double lx = 0.01 * (v->x1 - v->x0), ly = sqrt(fmax(r * r - lx * lx, 0));
-        if (ly > 0.92 * v->y1 || lx > v->x1) continue;   /* the text would cross the border */
+        if (ly > 0.92 * v->y1 || lx > v->x1) continue; /* the text would cross the border */
         char val[32], label[48];
         stv__fmt_value(val, sizeof val, t.v[i]);
         snprintf(label, sizeof label, "ω_n = %s %s", val, stv__freq_unit(s));
         if (s->cfg.frequency.unit == STV_UNIT_HZ) snprintf(label, sizeof label, "f_n = %s Hz", val);
-        stv_fig_text(ax, lx, ly, label,
-                     &(stv_text_desc){ .size = 7.5f, .color = STV_RGB(0x666666),
-                                       .valign = STV_ALIGN_BOTTOM });
-        stv_fig_text(ax, lx, -ly, label,
-                     &(stv_text_desc){ .size = 7.5f, .color = STV_RGB(0x666666),
-                                       .valign = STV_ALIGN_TOP });
+        stv_fig_text(
+            ax, lx, ly, label,
+            &(stv_text_desc){.size = 7.5f, .color = STV_RGB(0x666666), .valign = STV_ALIGN_BOTTOM});
+        stv_fig_text(
+            ax, lx, -ly, label,
+            &(stv_text_desc){.size = 7.5f, .color = STV_RGB(0x666666), .valign = STV_ALIGN_TOP});
     }
     free(xs);
 }
@@ -201,8 +212,12 @@ static void add_poles(stv_axes *ax, const stv_modal *md, const char *label, stv_
         y[k] = cimag(md->pole[k].s);
     }
     stv_fig_scatter(ax, x, y, (size_t)md->npoles,
-                    &(stv_scatter_desc){ .label = label, .color = col, .marker = STV_MARKER_CROSS,
-                                         .size = size, .edge_width = 2.0f, .z = 5 });
+                    &(stv_scatter_desc){.label = label,
+                                        .color = col,
+                                        .marker = STV_MARKER_CROSS,
+                                        .size = size,
+                                        .edge_width = 2.0f,
+                                        .z = 5});
 }
 
 static void label_poles(const stv_study *s, stv_axes *ax, const stv_modal *md, int upper,
@@ -218,7 +233,8 @@ static void label_poles(const stv_study *s, stv_axes *ax, const stv_modal *md, i
         const int real = fabs(cimag(p->s)) <= 1e-9 * cabs(p->s) || cabs(p->s) < 1e-6 * scale;
         if (real ? !upper : upper ? cimag(p->s) < 0 : cimag(p->s) > 0) continue;
         /* Poles crowded together (real poles near the origin) get one label. */
-        double u = (creal(p->s) - v->x0) / (v->x1 - v->x0), w0 = (cimag(p->s) - v->y0) / (v->y1 - v->y0);
+        double u = (creal(p->s) - v->x0) / (v->x1 - v->x0),
+               w0 = (cimag(p->s) - v->y0) / (v->y1 - v->y0);
         int crowded = 0;
         for (int d = 0; d < nd; d++)
             crowded |= fabs(u - done[d][0]) < 0.16 && fabs(w0 - done[d][1]) < 0.06;
@@ -228,17 +244,19 @@ static void label_poles(const stv_study *s, stv_axes *ax, const stv_modal *md, i
         char w[32], z[32], label[96];
         stv__fmt_value(w, sizeof w, p->wn * stv__freq_scale(s));
         stv__fmt_sig(z, sizeof z, fabs(p->zeta) < 1e-12 ? 0.0 : p->zeta, 3);
-        snprintf(label, sizeof label, "%s %s, ζ %s", w, stv__freq_unit(s), isfinite(p->zeta) ? z : "n/a");
-        stv_fig_text(ax, creal(p->s), cimag(p->s) - dy, label,
-                     &(stv_text_desc){ .size = 7.5f, .halign = STV_ALIGN_CENTER,
-                                       .valign = STV_ALIGN_TOP, .color = col });
+        snprintf(label, sizeof label, "%s %s, ζ %s", w, stv__freq_unit(s),
+                 isfinite(p->zeta) ? z : "n/a");
+        stv_fig_text(
+            ax, creal(p->s), cimag(p->s) - dy, label,
+            &(stv_text_desc){
+                .size = 7.5f, .halign = STV_ALIGN_CENTER, .valign = STV_ALIGN_TOP, .color = col});
     }
 }
 
 int stv__fig_poles(stv__figctx *c)
 {
     const stv_study *s = c->s;
-    const stv_modal *mds[2] = { &s->modal, s->model_abs.n == 3 ? &s->modal_abs : NULL };
+    const stv_modal *mds[2] = {&s->modal, s->model_abs.n == 3 ? &s->modal_abs : NULL};
     int rc = stv__fig_new(c, 1, 1);
     if (rc) return rc;
 
@@ -255,21 +273,22 @@ int stv__fig_poles(stv__figctx *c)
     if (!(span > 0)) span = 0.1 * fmax(im, 1.0);
     if (!(im > 0)) im = 0.6 * span;
     /* Room right of the axis for the ω_n labels. */
-    view v = { re0 - 0.3 * span, re1 + 0.3 * span, -1.18 * im, 1.18 * im };
+    view v = {re0 - 0.3 * span, re1 + 0.3 * span, -1.18 * im, 1.18 * im};
 
     stv_axes *ax = stv_fig_axes(
         c->fig, 0, 0,
-        &(stv_axes_desc){ .title = "poles s = −ζω_n ± iω_n√(1−ζ^2), with guides of constant ζ and ω_n",
-                          /* The guides replace the grid, which would read as ω_n arcs. */
-                          .x = { .label = "Re s [rad/s]", .fixed = 1, .min = v.x0, .max = v.x1,
-                                 .no_grid = 1 },
-                          .y = { .label = "Im s [rad/s]", .fixed = 1, .min = v.y0, .max = v.y1,
-                                 .no_grid = 1 },
-                          .legend = STV_LEGEND_OUTSIDE_BOTTOM });
+        &(stv_axes_desc){
+            .title = "poles s = −ζω_n ± iω_n√(1−ζ^2), with guides of constant ζ and ω_n",
+            /* The guides replace the grid, which would read as ω_n arcs. */
+            .x = {.label = "Re s [rad/s]", .fixed = 1, .min = v.x0, .max = v.x1, .no_grid = 1},
+            .y = {.label = "Im s [rad/s]", .fixed = 1, .min = v.y0, .max = v.y1, .no_grid = 1},
+            .legend = STV_LEGEND_OUTSIDE_BOTTOM});
     /* The axes as solid lines (reference lines are always dashed). */
-    const double ax_x[2] = { v.x0, v.x1 }, ax_y[2] = { v.y0, v.y1 }, zero[2] = { 0, 0 };
-    stv_fig_line(ax, ax_x, zero, 2, &(stv_line_desc){ .color = STV_RGB(0x444444), .width = 0.8f, .z = -1 });
-    stv_fig_line(ax, zero, ax_y, 2, &(stv_line_desc){ .color = STV_RGB(0x444444), .width = 0.8f, .z = -1 });
+    const double ax_x[2] = {v.x0, v.x1}, ax_y[2] = {v.y0, v.y1}, zero[2] = {0, 0};
+    stv_fig_line(ax, ax_x, zero, 2,
+                 &(stv_line_desc){.color = STV_RGB(0x444444), .width = 0.8f, .z = -1});
+    stv_fig_line(ax, zero, ax_y, 2,
+                 &(stv_line_desc){.color = STV_RGB(0x444444), .width = 0.8f, .z = -1});
     guide_zeta(ax, &v);
     guide_wn(s, ax, &v, wn_max * 1.15);
     add_poles(ax, &s->modal, "vehicle", STV_BLACK, 11);
@@ -284,7 +303,8 @@ int stv__fig_poles(stv__figctx *c)
     label_poles(s, ax, &s->modal, 1, STV_BLACK, &v);
     if (mds[1]) label_poles(s, ax, mds[1], 0, STV_ABSORBER, &v);
     if (s->modal.flags & STV_MODAL_UNSTABLE)
-        stv__fig_note(ax, 0.99, 0.98, STV_ALIGN_RIGHT, STV_ALIGN_TOP, "unstable: a pole with Re s > 0");
+        stv__fig_note(ax, 0.99, 0.98, STV_ALIGN_RIGHT, STV_ALIGN_TOP,
+                      "unstable: a pole with Re s > 0");
 
     stv__csv_text(c->csv, 0, "model (0 vehicle; 1 with absorber) [-]");
     stv__csv_text(c->csv, 1, "pole index [-]");
@@ -323,7 +343,7 @@ static void fmt_complex(char *buf, size_t size, double complex z)
 
 int stv__fig_mode(stv__figctx *c)
 {
-    static const char *const comp[4] = { "y", "θ", "dy/dt", "dθ/dt" };
+    static const char *const comp[4] = {"y", "θ", "dy/dt", "dθ/dt"};
     const stv_study *s = c->s;
     const stv_modal *md = &s->modal;
     const int k = c->e->number - 7;
@@ -366,25 +386,27 @@ int stv__fig_mode(stv__figctx *c)
             memcpy(r, t, sizeof r - 1);
             r[sizeof r - 1] = '\0';
         }
-        snprintf(xlabel, sizeof xlabel, "eigenvector component   (mode shape r_y/r_θ = %s m/rad)", r);
+        snprintf(xlabel, sizeof xlabel, "eigenvector component   (mode shape r_y/r_θ = %s m/rad)",
+                 r);
     }
     stv_axes *ax = stv_fig_axes(
         c->fig, 0, 0,
-        &(stv_axes_desc){ .title = title,
-                          .x = { .label = xlabel, .tick_labels = comp,
-                                 .n_tick_labels = (size_t)ncomp, .no_grid = 1 },
-                          .y = { .label = "component [-] (largest |Re|+|Im| = 1)",
-                                 .include_zero = 1 },
-                          .legend = STV_LEGEND_BEST });
+        &(stv_axes_desc){.title = title,
+                         .x = {.label = xlabel,
+                               .tick_labels = comp,
+                               .n_tick_labels = (size_t)ncomp,
+                               .no_grid = 1},
+                         .y = {.label = "component [-] (largest |Re|+|Im| = 1)", .include_zero = 1},
+                         .legend = STV_LEGEND_BEST});
     double re[4], im[4], ab[4];
     for (int i = 0; i < ncomp; i++) {
         re[i] = creal(md->v[k][i]);
         im[i] = cimag(md->v[k][i]);
         ab[i] = cabs(md->v[k][i]);
     }
-    stv_fig_bars(ax, re, (size_t)ncomp, &(stv_bar_desc){ .label = "real", .color = STV_PURPLE });
-    stv_fig_bars(ax, im, (size_t)ncomp, &(stv_bar_desc){ .label = "imaginary", .color = STV_ORANGE });
-    stv_fig_bars(ax, ab, (size_t)ncomp, &(stv_bar_desc){ .label = "absolute", .color = STV_GRAY });
+    stv_fig_bars(ax, re, (size_t)ncomp, &(stv_bar_desc){.label = "real", .color = STV_PURPLE});
+    stv_fig_bars(ax, im, (size_t)ncomp, &(stv_bar_desc){.label = "imaginary", .color = STV_ORANGE});
+    stv_fig_bars(ax, ab, (size_t)ncomp, &(stv_bar_desc){.label = "absolute", .color = STV_GRAY});
 
     stv__csv_text(c->csv, 0, "component (1 y; 2 θ; 3 dy/dt; 4 dθ/dt) [-]");
     stv__csv_text(c->csv, 1, "real part [-]");

@@ -1,4 +1,5 @@
-/* figures_ride.c: beyond the thesis (42-49): ISO 8608 road spectra, road FRFs, response spectra, comfort and stroke vs speed, the damped absorber, the optimization. */
+/* figures_ride.c: beyond the thesis (42-49): ISO 8608 road spectra, road FRFs, response spectra,
+ * comfort and stroke vs speed, the damped absorber, the optimization. */
 #include "study/figures_internal.h"
 
 #include <math.h>
@@ -11,14 +12,14 @@ static const struct {
     const char *name, *amp_label, *amp_csv, *psd_csv, *rms_unit;
     stv_color color;
 } outs[STV_ROAD_NOUT] = {
-    { "bounce", "|Y/U| [m/m]", "bounce |H| [m/m]", "bounce PSD [m^2/Hz]", "m", STV_BOUNCE },
-    { "pitch", "|Θ/U| [rad/m]", "pitch |H| [rad/m]", "pitch PSD [rad^2/Hz]", "rad", STV_PITCH },
-    { "rider acceleration", "|A/U| [(m/s²)/m]", "rider acceleration |H| [(m/s^2)/m]",
-      "rider acceleration PSD [(m/s^2)^2/Hz]", "m/s²", STV_PURPLE },
-    { "front stroke", "|s_F/U| [m/m]", "front stroke |H| [m/m]", "front stroke PSD [m^2/Hz]", "m",
-      STV_ORANGE },
-    { "rear stroke", "|s_R/U| [m/m]", "rear stroke |H| [m/m]", "rear stroke PSD [m^2/Hz]", "m",
-      STV_BROWN },
+    {"bounce", "|Y/U| [m/m]", "bounce |H| [m/m]", "bounce PSD [m^2/Hz]", "m", STV_BOUNCE},
+    {"pitch", "|Θ/U| [rad/m]", "pitch |H| [rad/m]", "pitch PSD [rad^2/Hz]", "rad", STV_PITCH},
+    {"rider acceleration", "|A/U| [(m/s²)/m]", "rider acceleration |H| [(m/s^2)/m]",
+     "rider acceleration PSD [(m/s^2)^2/Hz]", "m/s²", STV_PURPLE},
+    {"front stroke", "|s_F/U| [m/m]", "front stroke |H| [m/m]", "front stroke PSD [m^2/Hz]", "m",
+     STV_ORANGE},
+    {"rear stroke", "|s_R/U| [m/m]", "rear stroke |H| [m/m]", "rear stroke PSD [m^2/Hz]", "m",
+     STV_BROWN},
 };
 
 /* ISO 2631-1:1997 Annex C: likely reactions to a_w, with overlapping ranges. */
@@ -26,9 +27,9 @@ static const struct {
     double lo, hi;
     const char *label;
 } comfort_bands[] = {
-    { 0, 0.315, "not uncomfortable" },     { 0.315, 0.63, "a little uncomfortable" },
-    { 0.5, 1.0, "fairly uncomfortable" },  { 0.8, 1.6, "uncomfortable" },
-    { 1.25, 2.5, "very uncomfortable" },   { 2.0, INFINITY, "extremely uncomfortable" },
+    {0, 0.315, "not uncomfortable"},    {0.315, 0.63, "a little uncomfortable"},
+    {0.5, 1.0, "fairly uncomfortable"}, {0.8, 1.6, "uncomfortable"},
+    {1.25, 2.5, "very uncomfortable"},  {2.0, INFINITY, "extremely uncomfortable"},
 };
 #define NBANDS ((int)(sizeof comfort_bands / sizeof comfort_bands[0]))
 
@@ -91,10 +92,12 @@ int stv__fig_road_spectra(stv__figctx *c)
     if (rc) return rc;
     stv_axes *ax = stv_fig_axes(
         c->fig, 0, 0,
-        &(stv_axes_desc){ .title = "G_d(n) = G_d(n_0) (n/n_0)^{-2}, G_d(n_0) the geometric mean of each class",
-                          .x = { .label = "spatial frequency n [cycles/m]", .scale = STV_SCALE_LOG },
-                          .y = { .label = "G_d(n) [m³]", .scale = STV_SCALE_LOG },
-                          .legend = STV_LEGEND_OUTSIDE_RIGHT, .legend_title = "road class" });
+        &(stv_axes_desc){
+            .title = "G_d(n) = G_d(n_0) (n/n_0)^{-2}, G_d(n_0) the geometric mean of each class",
+            .x = {.label = "spatial frequency n [cycles/m]", .scale = STV_SCALE_LOG},
+            .y = {.label = "G_d(n) [m³]", .scale = STV_SCALE_LOG},
+            .legend = STV_LEGEND_OUTSIDE_RIGHT,
+            .legend_title = "road class"});
     double n[NN], gd[STV_ROAD_CLASSES][NN];
     for (int i = 0; i < NN; i++) n[i] = pow(10.0, -2.0 + 3.0 * i / (NN - 1)); /* 0.01 .. 10 */
     const int mine = s->cfg.road.road_class - 'A';
@@ -104,25 +107,35 @@ int stv__fig_road_spectra(stv__figctx *c)
         for (int i = 0; i < NN; i++) gd[k][i] = stv_iso8608_spatial_psd(gd0, n[i]);
         char lab[96], g0[32];
         stv__fmt_sig(g0, sizeof g0, gd0 * 1e6, 6);
-        snprintf(lab, sizeof lab, "%c: %s×10^{-6} m³%s", 'A' + k, g0, k == mine ? " (this study)" : "");
-        stv_fig_line(ax, n, gd[k], NN,
-                     &(stv_line_desc){ .label = lab, .color = stv_palette_color(STV_PALETTE_VIRIDIS, k, STV_ROAD_CLASSES),
-                                       .width = k == mine ? 3.5f : 1.3f, .z = k == mine });
+        snprintf(lab, sizeof lab, "%c: %s×10^{-6} m³%s", 'A' + k, g0,
+                 k == mine ? " (this study)" : "");
+        stv_fig_line(
+            ax, n, gd[k], NN,
+            &(stv_line_desc){.label = lab,
+                             .color = stv_palette_color(STV_PALETTE_VIRIDIS, k, STV_ROAD_CLASSES),
+                             .width = k == mine ? 3.5f : 1.3f,
+                             .z = k == mine});
     }
-    stv_fig_vline(ax, STV_ISO8608_N0, &(stv_line_desc){ .label = "n_0 = 0.1 cycles/m", .color = STV_GRAY,
-                                                        .width = 1.0f, .dash = STV_DASH_DOTTED });
+    stv_fig_vline(ax, STV_ISO8608_N0,
+                  &(stv_line_desc){.label = "n_0 = 0.1 cycles/m",
+                                   .color = STV_GRAY,
+                                   .width = 1.0f,
+                                   .dash = STV_DASH_DOTTED});
     if (s->ride.ok) {
         /* The spatial band the ride integration sees at the study's speed. */
         const double V = s->ride.road.speed;
         char lab[96], v[32];
         stv__fmt_value(v, sizeof v, V);
         snprintf(lab, sizeof lab, "band f_{min}/V … f_{max}/V at %s m/s", v);
-        stv_fig_vline(ax, s->ride.road.f_min / V,
-                      &(stv_line_desc){ .label = lab, .color = STV_BLACK, .width = 1.0f, .dash = STV_DASH_DASHED });
+        stv_fig_vline(
+            ax, s->ride.road.f_min / V,
+            &(stv_line_desc){
+                .label = lab, .color = STV_BLACK, .width = 1.0f, .dash = STV_DASH_DASHED});
         stv_fig_vline(ax, s->ride.road.f_max / V,
-                      &(stv_line_desc){ .color = STV_BLACK, .width = 1.0f, .dash = STV_DASH_DASHED });
+                      &(stv_line_desc){.color = STV_BLACK, .width = 1.0f, .dash = STV_DASH_DASHED});
     }
-    stv__fig_key(c, "G_d(n_0): geometric means of the classes; some tools use the class upper limits");
+    stv__fig_key(c,
+                 "G_d(n_0): geometric means of the classes; some tools use the class upper limits");
     char heads[STV_ROAD_CLASSES + 1][48];
     const char *head[STV_ROAD_CLASSES + 1];
     const double *col[STV_ROAD_CLASSES + 1];
@@ -144,17 +157,17 @@ static void road_curve(stv_axes *ax, const stv_road_response *r, const double *y
                        stv_color col, stv_dash dash)
 {
     stv_fig_line(ax, r->f, y, r->points,
-                 &(stv_line_desc){ .label = label, .color = col, .dash = dash, .width = 1.8f });
+                 &(stv_line_desc){.label = label, .color = col, .dash = dash, .width = 1.8f});
 }
 
 static stv_axes *log_panel(stv__figctx *c, int row, int col, const char *title, const char *ylabel,
                            stv_legend_pos legend)
 {
     return stv_fig_axes(c->fig, row, col,
-                        &(stv_axes_desc){ .title = title,
-                                          .x = { .label = "f [Hz]", .scale = STV_SCALE_LOG },
-                                          .y = { .label = ylabel, .scale = STV_SCALE_LOG },
-                                          .legend = legend });
+                        &(stv_axes_desc){.title = title,
+                                         .x = {.label = "f [Hz]", .scale = STV_SCALE_LOG},
+                                         .y = {.label = ylabel, .scale = STV_SCALE_LOG},
+                                         .legend = legend});
 }
 
 /* Wheelbase filtering: the rear wheel repeats the front input L/V later, so
@@ -167,8 +180,8 @@ static void mark_wheelbase(const stv_study *s, stv_axes *ax, int pitch)
         const double f = pitch ? (k + 1) * f1 : (k + 0.5) * f1;
         if (f > s->ride.road.f_max) break;
         if (f < s->ride.road.f_min) continue;
-        stv_fig_vline(ax, f, &(stv_line_desc){ .color = STV_GRAY,
-                                               .width = 0.9f, .dash = STV_DASH_DOTTED });
+        stv_fig_vline(ax, f,
+                      &(stv_line_desc){.color = STV_GRAY, .width = 0.9f, .dash = STV_DASH_DOTTED});
         shown++;
     }
 }
@@ -178,24 +191,27 @@ static void mark_wheelbase(const stv_study *s, stv_axes *ax, int pitch)
 static void frf_panels(stv__figctx *c, const stv_road_response *a, const stv_road_response *b,
                        const char *aname, const char *bname)
 {
-    static const int panel_out[3] = { STV_ROAD_BOUNCE, STV_ROAD_PITCH, STV_ROAD_ACCEL };
+    static const int panel_out[3] = {STV_ROAD_BOUNCE, STV_ROAD_PITCH, STV_ROAD_ACCEL};
     /* Solid and dashed are explained once, in the key; only the strokes
      * panel, with two outputs, needs a legend (its lower right is empty:
      * strokes tend to 1 above the resonances). */
-    static const char *const titles[4] = { "bounce (dotted: wheelbase filter f = (k+½)V/L)",
-                                           "pitch (dotted: wheelbase filter f = kV/L)",
-                                           "rider acceleration", "suspension strokes" };
+    static const char *const titles[4] = {"bounce (dotted: wheelbase filter f = (k+½)V/L)",
+                                          "pitch (dotted: wheelbase filter f = kV/L)",
+                                          "rider acceleration", "suspension strokes"};
     for (int p = 0; p < 4; p++) {
         const int k = p < 3 ? panel_out[p] : STV_ROAD_STROKE_FRONT;
-        stv_axes *ax = log_panel(c, p / 2, p % 2, titles[p], p < 3 ? outs[k].amp_label : "|s/U| [m/m]",
-                                 p < 3 ? STV_LEGEND_NONE : STV_LEGEND_LOWER_RIGHT);
+        stv_axes *ax =
+            log_panel(c, p / 2, p % 2, titles[p], p < 3 ? outs[k].amp_label : "|s/U| [m/m]",
+                      p < 3 ? STV_LEGEND_NONE : STV_LEGEND_LOWER_RIGHT);
         for (int q = 0; q < (p < 3 ? 1 : 2); q++) {
             const int o = k + q;
             char la[96], lb[96];
             snprintf(la, sizeof la, "%s%s%s", p < 3 ? "" : outs[o].name, p < 3 ? "" : ", ", aname);
             snprintf(lb, sizeof lb, "%s%s%s", p < 3 ? "" : outs[o].name, p < 3 ? "" : ", ", bname);
             road_curve(ax, a, a->amp[o], la, outs[o].color, STV_DASH_SOLID);
-            if (b && b->points) road_curve(ax, b, b->amp[o], lb, stv_color_mix(outs[o].color, STV_BLACK, 0.35f), STV_DASH_DASHED);
+            if (b && b->points)
+                road_curve(ax, b, b->amp[o], lb, stv_color_mix(outs[o].color, STV_BLACK, 0.35f),
+                           STV_DASH_DASHED);
         }
         if (p < 2) mark_wheelbase(c->s, ax, p == 1);
     }
@@ -232,8 +248,8 @@ int stv__fig_road_frf(stv__figctx *c)
     char key[256], V[32], L[32];
     stv__fmt_value(V, sizeof V, s->ride.road.speed);
     stv__fmt_value(L, sizeof L, wheelbase_of(s));
-    snprintf(key, sizeof key, "%sclass %c, V = %s m/s, L = %s m", tmd ? "dashed: with tuned mass damper; " : "",
-             s->ride.road.road_class, V, L);
+    snprintf(key, sizeof key, "%sclass %c, V = %s m/s, L = %s m",
+             tmd ? "dashed: with tuned mass damper; " : "", s->ride.road.road_class, V, L);
     stv__fig_key(c, key);
     frf_csv(c->csv, &s->ride.response, tmd, "vehicle alone", "with tuned mass damper");
     return 0;
@@ -245,17 +261,20 @@ int stv__fig_response_spectra(stv__figctx *c)
 {
     const stv_study *s = c->s;
     if (ride_missing(s)) return stv__fig_empty(c, ride_missing(s));
-    const stv_road_response *r = &s->ride.response, *t = s->ride.response_tmd.points ? &s->ride.response_tmd : NULL;
+    const stv_road_response *r = &s->ride.response,
+                            *t = s->ride.response_tmd.points ? &s->ride.response_tmd : NULL;
     int rc = stv__fig_new(c, 3, 1);
     if (rc) return rc;
     char title[160], road[96];
     road_case_text(s, road, sizeof road);
     snprintf(title, sizeof title, "rider vertical acceleration, %s", road);
-    stv_axes *ax = stv_fig_axes(c->fig, 0, 0,
-                                &(stv_axes_desc){ .title = title, .rowspan = 2,
-                                                  .x = { .label = "f [Hz]", .scale = STV_SCALE_LOG },
-                                                  .y = { .label = "PSD [(m/s²)²/Hz]", .scale = STV_SCALE_LOG },
-                                                  .legend = STV_LEGEND_LOWER_LEFT });
+    stv_axes *ax =
+        stv_fig_axes(c->fig, 0, 0,
+                     &(stv_axes_desc){.title = title,
+                                      .rowspan = 2,
+                                      .x = {.label = "f [Hz]", .scale = STV_SCALE_LOG},
+                                      .y = {.label = "PSD [(m/s²)²/Hz]", .scale = STV_SCALE_LOG},
+                                      .legend = STV_LEGEND_LOWER_LEFT});
     char lab[4][128], v[32];
     stv__fmt_sig(v, sizeof v, r->rms[STV_ROAD_ACCEL], 3);
     snprintf(lab[0], sizeof lab[0], "unweighted, vehicle alone: RMS %s m/s²", v);
@@ -271,18 +290,25 @@ int stv__fig_response_spectra(stv__figctx *c)
         road_curve(ax, t, t->psd[STV_ROAD_ACCEL], lab[2], STV_GRAY, STV_DASH_DASHED);
         road_curve(ax, t, t->psd_wk, lab[3], STV_PURPLE, STV_DASH_DASHED);
     }
-    stv_axes *wk = stv_fig_axes(c->fig, 2, 0,
-                                &(stv_axes_desc){ .title = "ISO 2631-1 frequency weighting W_k (vertical, seated)",
-                                                  .x = { .label = "f [Hz]", .scale = STV_SCALE_LOG },
-                                                  .y = { .label = "|W_k| [-]", .include_zero = 1 },
-                                                  .legend = STV_LEGEND_NONE });
+    stv_axes *wk = stv_fig_axes(
+        c->fig, 2, 0,
+        &(stv_axes_desc){.title = "ISO 2631-1 frequency weighting W_k (vertical, seated)",
+                         .x = {.label = "f [Hz]", .scale = STV_SCALE_LOG},
+                         .y = {.label = "|W_k| [-]", .include_zero = 1},
+                         .legend = STV_LEGEND_NONE});
     road_curve(wk, r, r->wk, "|W_k|", STV_BLACK, STV_DASH_SOLID);
-    const char *head[6] = { "frequency [Hz]", "rider acceleration PSD [(m/s^2)^2/Hz]",
-                            "Wk-weighted rider acceleration PSD [(m/s^2)^2/Hz]", "|Wk| [-]",
-                            "rider acceleration PSD with TMD [(m/s^2)^2/Hz]",
-                            "Wk-weighted rider acceleration PSD with TMD [(m/s^2)^2/Hz]" };
-    const double *col[6] = { r->f, r->psd[STV_ROAD_ACCEL], r->psd_wk, r->wk,
-                             t ? t->psd[STV_ROAD_ACCEL] : NULL, t ? t->psd_wk : NULL };
+    const char *head[6] = {"frequency [Hz]",
+                           "rider acceleration PSD [(m/s^2)^2/Hz]",
+                           "Wk-weighted rider acceleration PSD [(m/s^2)^2/Hz]",
+                           "|Wk| [-]",
+                           "rider acceleration PSD with TMD [(m/s^2)^2/Hz]",
+                           "Wk-weighted rider acceleration PSD with TMD [(m/s^2)^2/Hz]"};
+    const double *col[6] = {r->f,
+                            r->psd[STV_ROAD_ACCEL],
+                            r->psd_wk,
+                            r->wk,
+                            t ? t->psd[STV_ROAD_ACCEL] : NULL,
+                            t ? t->psd_wk : NULL};
     csv_columns(c->csv, r->points, t ? 6 : 4, head, col);
     return 0;
 }
@@ -297,16 +323,21 @@ static void class_curves(const stv_study *s, stv_axes *ax, double *const *y, int
     for (int k = 0; k < STV_ROAD_CLASSES; k++) {
         char lab[32];
         snprintf(lab, sizeof lab, "%c%s", 'A' + k, k == mine ? " (this study)" : "");
-        stv_fig_line(ax, s->ride.sweep.speed, y[k], s->ride.sweep.nspeeds,
-                     &(stv_line_desc){ .label = labels ? lab : NULL,
-                                       .color = stv_palette_color(STV_PALETTE_VIRIDIS, k, STV_ROAD_CLASSES),
-                                       .width = k == mine ? 3.2f : 1.4f, .z = 2 });
+        stv_fig_line(
+            ax, s->ride.sweep.speed, y[k], s->ride.sweep.nspeeds,
+            &(stv_line_desc){.label = labels ? lab : NULL,
+                             .color = stv_palette_color(STV_PALETTE_VIRIDIS, k, STV_ROAD_CLASSES),
+                             .width = k == mine ? 3.2f : 1.4f,
+                             .z = 2});
     }
     char v[32], lab[48];
     stv__fmt_value(v, sizeof v, s->ride.road.speed);
     snprintf(lab, sizeof lab, "V = %s m/s (study)", v);
-    stv_fig_vline(ax, s->ride.road.speed, &(stv_line_desc){ .label = labels ? lab : NULL, .color = STV_BLACK,
-                                                            .width = 1.0f, .dash = STV_DASH_DASHED });
+    stv_fig_vline(ax, s->ride.road.speed,
+                  &(stv_line_desc){.label = labels ? lab : NULL,
+                                   .color = STV_BLACK,
+                                   .width = 1.0f,
+                                   .dash = STV_DASH_DASHED});
 }
 
 /* CSV: speed, then y[class] for each class, named "class X <what>". */
@@ -336,38 +367,55 @@ int stv__fig_comfort_speed(stv__figctx *c)
     if (rc) return rc;
     char title[160], rp[32];
     stv__fmt_value(rp, sizeof rp, s->ride.road.rider_position);
-    snprintf(title, sizeof title, "W_k-weighted RMS acceleration at the rider, %s m from the CG", rp);
-    stv_axes *ax = stv_fig_axes(c->fig, 0, 0,
-                                &(stv_axes_desc){ .title = title,
-                                                  .x = { .label = "speed V [m/s]", .fixed = 1, .min = 0,
-                                                         .max = s->ride.sweep.speed[s->ride.sweep.nspeeds - 1] },
-                                                  .y = { .label = "a_w [m/s²]", .scale = STV_SCALE_LOG },
-                                                  .legend = STV_LEGEND_OUTSIDE_RIGHT, .legend_title = "road class" });
+    snprintf(title, sizeof title, "W_k-weighted RMS acceleration at the rider, %s m from the CG",
+             rp);
+    stv_axes *ax =
+        stv_fig_axes(c->fig, 0, 0,
+                     &(stv_axes_desc){.title = title,
+                                      .x = {.label = "speed V [m/s]",
+                                            .fixed = 1,
+                                            .min = 0,
+                                            .max = s->ride.sweep.speed[s->ride.sweep.nspeeds - 1]},
+                                      .y = {.label = "a_w [m/s²]", .scale = STV_SCALE_LOG},
+                                      .legend = STV_LEGEND_OUTSIDE_RIGHT,
+                                      .legend_title = "road class"});
     double *const *y = s->ride.sweep.rms_wk;
     class_curves(s, ax, y, 1);
     /* Comfort reactions: each band's lower limit solid, its upper limit
      * dotted (the ranges overlap), the name just above the lower limit. */
     const double xr = 0.985 * s->ride.sweep.speed[s->ride.sweep.nspeeds - 1];
     for (int k = 1; k < NBANDS; k++) {
-        stv_fig_hline(ax, comfort_bands[k].lo, &(stv_line_desc){ .color = STV_RGB(0x555555), .width = 0.9f, .z = 1 });
-        if (isfinite(comfort_bands[k].hi) && k < NBANDS - 1 && comfort_bands[k].hi != comfort_bands[k + 1].lo)
-            stv_fig_hline(ax, comfort_bands[k].hi, &(stv_line_desc){ .color = STV_RGB(0x999999), .width = 0.8f,
-                                                                    .dash = STV_DASH_DOTTED, .z = 1 });
+        stv_fig_hline(ax, comfort_bands[k].lo,
+                      &(stv_line_desc){.color = STV_RGB(0x555555), .width = 0.9f, .z = 1});
+        if (isfinite(comfort_bands[k].hi) && k < NBANDS - 1 &&
+            comfort_bands[k].hi != comfort_bands[k + 1].lo)
+            stv_fig_hline(
+                ax, comfort_bands[k].hi,
+                &(stv_line_desc){
+                    .color = STV_RGB(0x999999), .width = 0.8f, .dash = STV_DASH_DOTTED, .z = 1});
         char lab[80];
         snprintf(lab, sizeof lab, isfinite(comfort_bands[k].hi) ? "%s (%g–%g)" : "%s (> %g)",
                  comfort_bands[k].label, comfort_bands[k].lo, comfort_bands[k].hi);
         /* Boxed: the class curves cross the labels. */
         stv_fig_text(ax, xr, comfort_bands[k].lo * 1.04, lab,
-                     &(stv_text_desc){ .size = 7.0f, .halign = STV_ALIGN_RIGHT, .valign = STV_ALIGN_BOTTOM,
-                                       .color = STV_RGB(0x333333), .clip = 1, .box = 1 });
+                     &(stv_text_desc){.size = 7.0f,
+                                      .halign = STV_ALIGN_RIGHT,
+                                      .valign = STV_ALIGN_BOTTOM,
+                                      .color = STV_RGB(0x333333),
+                                      .clip = 1,
+                                      .box = 1});
     }
     stv_fig_text(ax, xr, 0.315 / 1.04, "not uncomfortable (< 0.315)",
-                 &(stv_text_desc){ .size = 7.0f, .halign = STV_ALIGN_RIGHT, .valign = STV_ALIGN_TOP,
-                                   .color = STV_RGB(0x333333), .clip = 1, .box = 1 });
+                 &(stv_text_desc){.size = 7.0f,
+                                  .halign = STV_ALIGN_RIGHT,
+                                  .valign = STV_ALIGN_TOP,
+                                  .color = STV_RGB(0x333333),
+                                  .clip = 1,
+                                  .box = 1});
     stv__fig_key(c, "comfort reactions: ISO 2631-1:1997 Annex C, a_w in m/s² (ranges overlap)");
     double *sets[1][STV_ROAD_CLASSES];
     for (int k = 0; k < STV_ROAD_CLASSES; k++) sets[0][k] = y[k];
-    static const char *const what[1] = { "a_w [m/s^2]" };
+    static const char *const what[1] = {"a_w [m/s^2]"};
     class_csv(s, c->csv, sets, 1, what);
     return 0;
 }
@@ -384,15 +432,18 @@ int stv__fig_stroke_speed(stv__figctx *c)
         for (int k = 0; k < STV_ROAD_CLASSES; k++) sets[q][k] = s->ride.sweep.rms[k][o];
         char title[64];
         snprintf(title, sizeof title, "RMS %s", outs[o].name);
-        stv_axes *ax = stv_fig_axes(c->fig, 0, q,
-                                    &(stv_axes_desc){ .title = title,
-                                                      .x = { .label = "speed V [m/s]", .fixed = 1, .min = 0,
-                                                             .max = s->ride.sweep.speed[s->ride.sweep.nspeeds - 1] },
-                                                      .y = { .label = q ? "s_R RMS [m]" : "s_F RMS [m]",
-                                                             .scale = STV_SCALE_LOG },
-                                                      .legend = q ? STV_LEGEND_NONE : STV_LEGEND_UPPER_LEFT,
-                                                      .legend_title = "road class",
-                                                      .legend_columns = 2 });
+        stv_axes *ax = stv_fig_axes(
+            c->fig, 0, q,
+            &(stv_axes_desc){
+                .title = title,
+                .x = {.label = "speed V [m/s]",
+                      .fixed = 1,
+                      .min = 0,
+                      .max = s->ride.sweep.speed[s->ride.sweep.nspeeds - 1]},
+                .y = {.label = q ? "s_R RMS [m]" : "s_F RMS [m]", .scale = STV_SCALE_LOG},
+                .legend = q ? STV_LEGEND_NONE : STV_LEGEND_UPPER_LEFT,
+                .legend_title = "road class",
+                .legend_columns = 2});
         class_curves(s, ax, sets[q], q == 0);
         /* The same headroom on both panels, for the legend's five rows. */
         double top = 0;
@@ -405,11 +456,14 @@ int stv__fig_stroke_speed(stv__figctx *c)
         stv__fmt_value(v, sizeof v, s->cfg.optimize.stroke_limit);
         snprintf(lab, sizeof lab, "limit %s m", v);
         stv_fig_hline(ax, s->cfg.optimize.stroke_limit,
-                      &(stv_line_desc){ .label = q == 0 ? lab : NULL, .color = STV_RED, .width = 1.6f,
-                                        .dash = STV_DASH_DASHED, .z = 3 });
+                      &(stv_line_desc){.label = q == 0 ? lab : NULL,
+                                       .color = STV_RED,
+                                       .width = 1.6f,
+                                       .dash = STV_DASH_DASHED,
+                                       .z = 3});
     }
     stv__fig_key(c, "stroke: deflection relative to the road; limit: [optimize] stroke\\_limit");
-    static const char *const what[2] = { "front stroke RMS [m]", "rear stroke RMS [m]" };
+    static const char *const what[2] = {"front stroke RMS [m]", "rear stroke RMS [m]"};
     class_csv(s, c->csv, sets, 2, what);
     return 0;
 }
@@ -431,52 +485,62 @@ int stv__fig_absorber_damped(stv__figctx *c)
     stv__fmt_sig(z, sizeof z, t->zeta, 3);
     stv__fmt_sig(ka, sizeof ka, t->absorber.stiffness, 3);
     stv__fmt_sig(ca, sizeof ca, t->absorber.damping, 3);
-    snprintf(title, sizeof title, "Den Hartog on mode 1: μ = %s, f = %s, ζ = %s; k_A = %s N/m, c_A = %s N s/m",
-             mu, f, z, ka, ca);
+    snprintf(title, sizeof title,
+             "Den Hartog on mode 1: μ = %s, f = %s, ζ = %s; k_A = %s N/m, c_A = %s N s/m", mu, f, z,
+             ka, ca);
     const double kf = stv__freq_scale(s);
     stv_axes *ax = stv_fig_axes(c->fig, 0, 0,
-                                &(stv_axes_desc){ .title = title,
-                                                  .x = { .label = stv__freq_axis_label(s), .fixed = 1,
-                                                         .min = a->omega[0] * kf, .max = a->omega[a->points - 1] * kf },
-                                                  .y = { .label = "|y| [m]", .include_zero = 1 },
-                                                  .legend = STV_LEGEND_UPPER_RIGHT });
+                                &(stv_axes_desc){.title = title,
+                                                 .x = {.label = stv__freq_axis_label(s),
+                                                       .fixed = 1,
+                                                       .min = a->omega[0] * kf,
+                                                       .max = a->omega[a->points - 1] * kf},
+                                                 .y = {.label = "|y| [m]", .include_zero = 1},
+                                                 .legend = STV_LEGEND_UPPER_RIGHT});
     double *x = malloc(a->points * sizeof *x);
     if (!x) return stv_error_set(c->err, STV_ERR_NOMEM, "out of memory");
     for (size_t i = 0; i < a->points; i++) x[i] = a->omega[i] * kf;
-    const double *amp[3] = { a->amp_none, a->amp_undamped, a->amp_tuned };
-    const stv_band_stats *st[3] = { &a->none_stats, &a->undamped_stats, &a->tuned_stats };
-    static const char *const name[3] = { "no absorber", "undamped absorber (thesis), k_A = m_A ω²",
-                                         "tuned mass damper (Den Hartog)" };
-    const stv_color col[3] = { STV_GRAY, STV_BLUE, STV_RED };
-    static const stv_dash dash[3] = { STV_DASH_DASHED, STV_DASH_SOLID, STV_DASH_SOLID };
-    stv__ylimit l = { 0 };
+    const double *amp[3] = {a->amp_none, a->amp_undamped, a->amp_tuned};
+    const stv_band_stats *st[3] = {&a->none_stats, &a->undamped_stats, &a->tuned_stats};
+    static const char *const name[3] = {"no absorber", "undamped absorber (thesis), k_A = m_A ω²",
+                                        "tuned mass damper (Den Hartog)"};
+    const stv_color col[3] = {STV_GRAY, STV_BLUE, STV_RED};
+    static const stv_dash dash[3] = {STV_DASH_DASHED, STV_DASH_SOLID, STV_DASH_SOLID};
+    stv__ylimit l = {0};
     for (int k = 0; k < 3; k++) {
         char lab[160], pk[32], pw[32], rms[32];
         stv__fmt_sig(pk, sizeof pk, st[k]->peak, 3);
         stv__fmt_value(pw, sizeof pw, st[k]->peak_omega * kf);
         stv__fmt_sig(rms, sizeof rms, st[k]->rms, 3);
-        snprintf(lab, sizeof lab, "%s: peak %s m at %s %s, band RMS %s m", name[k], pk, pw, stv__freq_unit(s), rms);
-        stv_fig_line(ax, x, amp[k], a->points, &(stv_line_desc){ .label = lab, .color = col[k], .dash = dash[k],
-                                                                 .width = k == 2 ? 2.4f : 1.8f });
+        snprintf(lab, sizeof lab, "%s: peak %s m at %s %s, band RMS %s m", name[k], pk, pw,
+                 stv__freq_unit(s), rms);
+        stv_fig_line(
+            ax, x, amp[k], a->points,
+            &(stv_line_desc){
+                .label = lab, .color = col[k], .dash = dash[k], .width = k == 2 ? 2.4f : 1.8f});
         const double px = st[k]->peak_omega * kf;
-        stv_fig_scatter(ax, &px, &st[k]->peak, 1, &(stv_scatter_desc){ .color = col[k], .marker = STV_MARKER_CIRCLE,
-                                                                        .size = 8, .hollow = 1, .z = 5 });
+        stv_fig_scatter(
+            ax, &px, &st[k]->peak, 1,
+            &(stv_scatter_desc){
+                .color = col[k], .marker = STV_MARKER_CIRCLE, .size = 8, .hollow = 1, .z = 5});
         stv__ylimit_add(&l, amp[k], a->points);
     }
     int clipped;
     const double top = stv__ylimit_top(&l, &clipped);
     stv__ylimit_free(&l);
-    if (isfinite(top) && top > 0) stv_axes_ylim(ax, 0, top * 1.5);   /* headroom for the legend */
+    if (isfinite(top) && top > 0) stv_axes_ylim(ax, 0, top * 1.5); /* headroom for the legend */
     stv__fig_mark_excitation(c, ax);
     char key[160], F0[32];
     stv__fmt_value(F0, sizeof F0, s->cfg.excitation.force);
-    snprintf(key, sizeof key, "bounce under F_0 = %s N at the CG; μ = m_A/m_1 (modal mass), ζ referred to ω_1", F0);
+    snprintf(key, sizeof key,
+             "bounce under F_0 = %s N at the CG; μ = m_A/m_1 (modal mass), ζ referred to ω_1", F0);
     stv__fig_key(c, key);
     char h0[48];
     snprintf(h0, sizeof h0, "%s", stv__freq_csv_header(s));
-    const char *head[4] = { h0, "bounce amplitude, no absorber [m]", "bounce amplitude, undamped absorber [m]",
-                            "bounce amplitude, tuned mass damper [m]" };
-    const double *cols[4] = { x, a->amp_none, a->amp_undamped, a->amp_tuned };
+    const char *head[4] = {h0, "bounce amplitude, no absorber [m]",
+                           "bounce amplitude, undamped absorber [m]",
+                           "bounce amplitude, tuned mass damper [m]"};
+    const double *cols[4] = {x, a->amp_none, a->amp_undamped, a->amp_tuned};
     csv_columns(c->csv, a->points, 4, head, cols);
     free(x);
     return 0;
@@ -509,21 +573,22 @@ int stv__fig_opt_responses(stv__figctx *c)
 enum { SC_J, SC_FAIL, SC_STROKE, SC_LIMIT, SC_NOMINAL, SC_NLINES };
 static stv_line_desc scan_style(int k, int with_label)
 {
-    static const char *const label[SC_NLINES] = { "objective J (left axis)", "J where the stroke limit fails",
-                                                  "worst RMS stroke (right axis)", "stroke limit (right axis)",
-                                                  "nominal value" };
+    static const char *const label[SC_NLINES] = {
+        "objective J (left axis)", "J where the stroke limit fails",
+        "worst RMS stroke (right axis)", "stroke limit (right axis)", "nominal value"};
     stv_line_desc d[SC_NLINES] = {
-        { .color = STV_PURPLE, .width = 2.0f, .z = 2 },
-        { .color = STV_RED, .width = 5.0f, .alpha = 0.45f, .z = 1 },
-        { .color = STV_ORANGE, .width = 1.4f },
-        { .color = STV_ORANGE, .dash = STV_DASH_DASHED, .width = 1.2f },
-        { .color = STV_GRAY, .dash = STV_DASH_DOTTED, .width = 1.2f },
+        {.color = STV_PURPLE, .width = 2.0f, .z = 2},
+        {.color = STV_RED, .width = 5.0f, .alpha = 0.45f, .z = 1},
+        {.color = STV_ORANGE, .width = 1.4f},
+        {.color = STV_ORANGE, .dash = STV_DASH_DASHED, .width = 1.2f},
+        {.color = STV_GRAY, .dash = STV_DASH_DOTTED, .width = 1.2f},
     };
     d[k].label = with_label ? label[k] : NULL;
     return d[k];
 }
 
-static const stv_scatter_desc optimum_style = { .color = STV_BLACK, .marker = STV_MARKER_DIAMOND, .size = 9, .z = 5 };
+static const stv_scatter_desc optimum_style = {
+    .color = STV_BLACK, .marker = STV_MARKER_DIAMOND, .size = 9, .z = 5};
 
 int stv__fig_opt_scans(stv__figctx *c)
 {
@@ -536,9 +601,9 @@ int stv__fig_opt_scans(stv__figctx *c)
     const int cols = o->nscans > 1 ? 2 : 1, rows = (o->nscans + 1) / 2;
     int rc = stv__fig_new(c, rows, cols + 1);
     if (rc) return rc;
-    static const char *const sym[STV_OPT_NPARAM] = { "k_F", "k_R", "c_F", "c_R" };
-    static const char *const unit[STV_OPT_NPARAM] = { "N/m", "N/m", "N s/m", "N s/m" };
-    static const char *const csvsym[STV_OPT_NPARAM] = { "kF", "kR", "cF", "cR" };
+    static const char *const sym[STV_OPT_NPARAM] = {"k_F", "k_R", "c_F", "c_R"};
+    static const char *const unit[STV_OPT_NPARAM] = {"N/m", "N/m", "N s/m", "N s/m"};
+    static const char *const csvsym[STV_OPT_NPARAM] = {"kF", "kR", "cF", "cR"};
     const double lim = o->problem.stroke_limit;
     size_t nmax = 0;
     for (int q = 0; q < o->nscans; q++) nmax = nmax > o->scan[q].points ? nmax : o->scan[q].points;
@@ -556,11 +621,11 @@ int stv__fig_opt_scans(stv__figctx *c)
         snprintf(title, sizeof title, "%s (others at the optimum)", sym[i]);
         snprintf(xl, sizeof xl, "%s [%s]", sym[i], unit[i]);
         stv_axes *ax = stv_fig_axes(c->fig, q / cols, q % cols,
-                                    &(stv_axes_desc){ .title = title,
-                                                      .x = { .label = xl, .scale = STV_SCALE_LOG },
-                                                      .y = { .label = "J [m/s²]" },
-                                                      .y2 = { .label = "RMS stroke [m]" },
-                                                      .legend = STV_LEGEND_NONE });
+                                    &(stv_axes_desc){.title = title,
+                                                     .x = {.label = xl, .scale = STV_SCALE_LOG},
+                                                     .y = {.label = "J [m/s²]"},
+                                                     .y2 = {.label = "RMS stroke [m]"},
+                                                     .legend = STV_LEGEND_NONE});
         stv_line_desc d;
         stv_fig_line(ax, sc->value, sc->objective, sc->points, (d = scan_style(SC_J, 0), &d));
         stv_fig_line(ax, sc->value, infeas, sc->points, (d = scan_style(SC_FAIL, 0), &d));
@@ -575,8 +640,9 @@ int stv__fig_opt_scans(stv__figctx *c)
         stv_fig_vline(ax, o->result.params0[i], (d = scan_style(SC_NOMINAL, 0), &d));
     }
     /* The legend panel: the same styles on no data. */
-    stv_axes *lg = stv_fig_axes(c->fig, 0, cols,
-                                &(stv_axes_desc){ .frameless = 1, .rowspan = rows, .legend = STV_LEGEND_UPPER_LEFT });
+    stv_axes *lg = stv_fig_axes(
+        c->fig, 0, cols,
+        &(stv_axes_desc){.frameless = 1, .rowspan = rows, .legend = STV_LEGEND_UPPER_LEFT});
     const double none = NAN;
     for (int k = 0; k < SC_NLINES; k++) {
         stv_line_desc d = scan_style(k, 1);

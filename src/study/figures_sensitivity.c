@@ -1,4 +1,5 @@
-/* figures_sensitivity.c: sensitivity results swept over k_F (figure 40) and m (41), each with its tangent at nominal whose slope is the analytic θ_i. */
+/* figures_sensitivity.c: sensitivity results swept over k_F (figure 40) and m (41), each with its
+ * tangent at nominal whose slope is the analytic θ_i. */
 #include "study/figures_internal.h"
 
 #include <math.h>
@@ -10,14 +11,16 @@
  * and bounce left, mode 2 and pitch right. -1 if the key is not one of them. */
 static int slot_of(const char *key)
 {
-    static const char *const keys[6] = { "wn1", "wn2", "zeta1", "zeta2", "peak_bounce", "peak_pitch" };
+    static const char *const keys[6] = {"wn1",   "wn2",         "zeta1",
+                                        "zeta2", "peak_bounce", "peak_pitch"};
     for (int i = 0; i < 6; i++)
         if (!strcmp(key, keys[i])) return i;
     return -1;
 }
 
-static const char *const slot_name[6] = { "ω_n mode 1", "ω_n mode 2", "ζ mode 1", "ζ mode 2",
-                                          "peak bounce amplitude", "peak pitch amplitude" };
+static const char *const slot_name[6] = {
+    "ω_n mode 1",          "ω_n mode 2", "ζ mode 1", "ζ mode 2", "peak bounce amplitude",
+    "peak pitch amplitude"};
 
 /* Display scale and unit of a result: ω_n in the configured frequency unit. */
 static double result_scale(const stv_study *s, int slot)
@@ -57,7 +60,7 @@ int stv__fig_sensitivity(stv__figctx *c)
     char xlabel[64];
     snprintf(xlabel, sizeof xlabel, "%s [%s]", stv_param_symbol(param), stv_param_unit(param));
 
-    int placed[6] = { -1, -1, -1, -1, -1, -1 };   /* slot -> result index */
+    int placed[6] = {-1, -1, -1, -1, -1, -1}; /* slot -> result index */
     for (int i = 0; i < s->sens.nresults; i++) {
         int sl = slot_of(s->sens.r[i].key);
         if (sl >= 0) placed[sl] = i;
@@ -66,16 +69,22 @@ int stv__fig_sensitivity(stv__figctx *c)
         const int row = sl / 2, col = sl % 2, i = placed[sl];
         if (i < 0 || !ps->x || !ps->R[i]) {
             stv_axes *ax = stv_fig_axes(c->fig, row, col,
-                                        &(stv_axes_desc){ .title = slot_name[sl], .frameless = 1 });
+                                        &(stv_axes_desc){.title = slot_name[sl], .frameless = 1});
             stv__fig_note(ax, 0.5, 0.5, STV_ALIGN_CENTER, STV_ALIGN_MIDDLE,
-                          sl < 4 ? "no such mode (over-damped or rigid-body)" : "no finite peak in range");
+                          sl < 4 ? "no such mode (over-damped or rigid-body)"
+                                 : "no finite peak in range");
             continue;
         }
         const stv_sens_result *r = &s->sens.r[i];
         const double k = result_scale(s, sl);
         const char *unit = result_unit(s, r, sl);
         char ylabel[96], title[192];
-        snprintf(ylabel, sizeof ylabel, "%s [%s]", sl <= 1 ? "ω_n" : sl <= 3 ? "ζ" : sl == 4 ? "|y|_{max}" : "|θ|_{max}", unit);
+        snprintf(ylabel, sizeof ylabel, "%s [%s]",
+                 sl <= 1   ? "ω_n"
+                 : sl <= 3 ? "ζ"
+                 : sl == 4 ? "|y|_{max}"
+                           : "|θ|_{max}",
+                 unit);
         /* S in the title: a box inside these short panels hides data, and
          * a longer title runs into the neighbour's (θ is in the CSV). */
         char sv[32];
@@ -83,10 +92,11 @@ int stv__fig_sensitivity(stv__figctx *c)
         snprintf(title, sizeof title, "%s:  S = %s", slot_name[sl], sv);
         stv_axes *ax = stv_fig_axes(
             c->fig, row, col,
-            &(stv_axes_desc){ .title = title,
-                              .x = { .label = xlabel, .fixed = 1, .min = ps->x[0], .max = ps->x[ps->points - 1] },
-                              .y = { .label = ylabel },
-                              .legend = STV_LEGEND_NONE });
+            &(stv_axes_desc){
+                .title = title,
+                .x = {.label = xlabel, .fixed = 1, .min = ps->x[0], .max = ps->x[ps->points - 1]},
+                .y = {.label = ylabel},
+                .legend = STV_LEGEND_NONE});
         double *y = malloc(2 * (size_t)ps->points * sizeof *y);
         if (!y) return stv_error_set(c->err, STV_ERR_NOMEM, "out of memory");
         double *tan = y + ps->points;
@@ -96,12 +106,16 @@ int stv__fig_sensitivity(stv__figctx *c)
             tan[p] = R0 + th * (ps->x[p] - x0);
         }
         stv_fig_line(ax, ps->x, y, (size_t)ps->points,
-                     &(stv_line_desc){ .label = "result", .color = result_color(sl), .width = 2.0f });
+                     &(stv_line_desc){.label = "result", .color = result_color(sl), .width = 2.0f});
         stv_fig_line(ax, ps->x, tan, (size_t)ps->points,
-                     &(stv_line_desc){ .label = "tangent, slope θ (analytic)", .color = STV_ORANGE,
-                                       .width = 1.4f, .dash = STV_DASH_DASHED, .z = 1 });
-        stv_fig_scatter(ax, &x0, &R0, 1,
-                        &(stv_scatter_desc){ .label = "nominal", .color = STV_BLACK, .size = 7, .z = 2 });
+                     &(stv_line_desc){.label = "tangent, slope θ (analytic)",
+                                      .color = STV_ORANGE,
+                                      .width = 1.4f,
+                                      .dash = STV_DASH_DASHED,
+                                      .z = 1});
+        stv_fig_scatter(
+            ax, &x0, &R0, 1,
+            &(stv_scatter_desc){.label = "nominal", .color = STV_BLACK, .size = 7, .z = 2});
         int finite = 0;
         double ymax = 0;
         for (int p = 0; p < ps->points; p++) {
@@ -127,7 +141,8 @@ int stv__fig_sensitivity(stv__figctx *c)
     int col = 1;
     for (int i = 0; i < s->sens.nresults; i++) {
         int sl = slot_of(s->sens.r[i].key);
-        snprintf(head, sizeof head, "%s [%s]", s->sens.r[i].name, result_unit(s, &s->sens.r[i], sl));
+        snprintf(head, sizeof head, "%s [%s]", s->sens.r[i].name,
+                 result_unit(s, &s->sens.r[i], sl));
         stv__csv_text(c->csv, col++, head);
     }
     for (int i = 0; i < s->sens.nresults; i++) {
@@ -141,7 +156,8 @@ int stv__fig_sensitivity(stv__figctx *c)
         stv__csv_num(c->csv, 0, ps->x[p]);
         col = 1;
         for (int i = 0; i < s->sens.nresults; i++)
-            stv__csv_num(c->csv, col++, ps->R[i] ? ps->R[i][p] * result_scale(s, slot_of(s->sens.r[i].key)) : NAN);
+            stv__csv_num(c->csv, col++,
+                         ps->R[i] ? ps->R[i][p] * result_scale(s, slot_of(s->sens.r[i].key)) : NAN);
         for (int i = 0; i < s->sens.nresults; i++) {
             const stv_sens_result *r = &s->sens.r[i];
             double k = result_scale(s, slot_of(r->key));

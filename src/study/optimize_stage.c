@@ -1,4 +1,5 @@
-/* optimize_stage.c: the suspension optimization as the study's last stage: result, scans through the optimum, road response of the optimum. */
+/* optimize_stage.c: the suspension optimization as the study's last stage: result, scans through
+ * the optimum, road response of the optimum. */
 #include "study/optimize_stage.h"
 
 #include <stdio.h>
@@ -13,8 +14,9 @@ int stv__optimize_run(stv_study *s, stv_error *err)
     stv_opt_study *o = &s->opt;
     memset(o, 0, sizeof *o);
     if (!s->cfg.optimize.in_report) {
-        snprintf(o->note, sizeof o->note,
-                 "optimization not run: set [optimize] in_report = true or use stv report --optimize");
+        snprintf(
+            o->note, sizeof o->note,
+            "optimization not run: set [optimize] in_report = true or use stv report --optimize");
         return 0;
     }
     if (!s->ride.ok) {
@@ -27,7 +29,8 @@ int stv__optimize_run(stv_study *s, stv_error *err)
     int rc = stv_optimize(&o->problem, &o->result, &e);
     for (int i = 0; !rc && i < STV_OPT_NPARAM; i++) {
         if (!(o->problem.free_mask & (1u << i))) continue;
-        rc = stv_opt_scan_param(&o->problem, &o->result.best, i, SCAN_POINTS, &o->scan[o->nscans], &e);
+        rc = stv_opt_scan_param(&o->problem, &o->result.best, i, SCAN_POINTS, &o->scan[o->nscans],
+                                &e);
         if (!rc) o->nscans++;
     }
     if (!rc) rc = stv_road_response_compute(&o->result.best, NULL, &s->ride.road, &o->after, &e);

@@ -1,4 +1,5 @@
-/* optimize_stage.h: the optimization as a study stage (internal to src/study), opt-in by [optimize] in_report. */
+/* optimize_stage.h: the optimization as a study stage (internal to src/study), opt-in by [optimize]
+ * in_report. */
 #ifndef STV_STUDY_OPTIMIZE_STAGE_H
 #define STV_STUDY_OPTIMIZE_STAGE_H
 

@@ -8,9 +8,12 @@
 /* Why a linear random-vibration analysis does not apply, or NULL if it does. */
 static const char *ride_obstacle(const stv_modal *md)
 {
-    if (md->flags & STV_MODAL_UNSTABLE) return "the vehicle is unstable: no stationary response to a road";
-    if (md->flags & STV_MODAL_UNDAMPED) return "an undamped mode makes the RMS response to a road unbounded";
-    if (md->flags & STV_MODAL_RIGID) return "a rigid-body mode: the body has no static position on the road";
+    if (md->flags & STV_MODAL_UNSTABLE)
+        return "the vehicle is unstable: no stationary response to a road";
+    if (md->flags & STV_MODAL_UNDAMPED)
+        return "an undamped mode makes the RMS response to a road unbounded";
+    if (md->flags & STV_MODAL_RIGID)
+        return "a rigid-body mode: the body has no static position on the road";
     return NULL;
 }
 
@@ -34,16 +37,18 @@ int stv__ride_run(stv_study *s, stv_error *err)
     };
     for (int i = 0; i < STV_RIDE_SPEEDS; i++) r->speeds[i] = i + 1.0;
     int rc = stv_road_response_compute(&c->vehicle, NULL, &r->road, &r->response, err);
-    if (!rc) rc = stv_road_sweep_compute(&c->vehicle, NULL, &r->road, r->speeds, STV_RIDE_SPEEDS,
-                                         &r->sweep, err);
+    if (!rc)
+        rc = stv_road_sweep_compute(&c->vehicle, NULL, &r->road, r->speeds, STV_RIDE_SPEEDS,
+                                    &r->sweep, err);
     /* The damped absorber of the thesis's conclusion: the study's absorber mass
      * and position, Den Hartog's tuning on the first mode. */
     if (!rc && s->absorber.mass > 0) {
         rc = stv_absorber_compare(&c->vehicle, c->excitation.force, s->absorber.mass,
                                   s->absorber.position, s->omega, 0, s->wmax,
                                   (size_t)c->frequency.points, &r->absorber_cmp, err);
-        if (!rc) rc = stv_road_response_compute(&c->vehicle, &r->absorber_cmp.tuned.absorber,
-                                                &r->road, &r->response_tmd, err);
+        if (!rc)
+            rc = stv_road_response_compute(&c->vehicle, &r->absorber_cmp.tuned.absorber, &r->road,
+                                           &r->response_tmd, err);
     }
     if (rc) {
         stv_error_wrap(err, "ride analysis");
@@ -69,13 +74,15 @@ extern const size_t stv__vehicles_count;
 
 static int same_vehicle(const stv_vehicle *a, const stv_vehicle *b)
 {
-    return !strcmp(a->name, b->name) && a->mass == b->mass && a->pitch_inertia == b->pitch_inertia &&
-           a->front_stiffness == b->front_stiffness && a->rear_stiffness == b->rear_stiffness;
+    return !strcmp(a->name, b->name) && a->mass == b->mass &&
+           a->pitch_inertia == b->pitch_inertia && a->front_stiffness == b->front_stiffness &&
+           a->rear_stiffness == b->rear_stiffness;
 }
 
 static int add_reference(stv_study *s, const char *file, const stv_config *rc_cfg, stv_error *err)
 {
-    if (s->nreferences >= STV_MAX_REFERENCES || same_vehicle(&rc_cfg->vehicle, &s->cfg.vehicle)) return 0;
+    if (s->nreferences >= STV_MAX_REFERENCES || same_vehicle(&rc_cfg->vehicle, &s->cfg.vehicle))
+        return 0;
     stv_reference *ref = &s->reference[s->nreferences];
     memset(ref, 0, sizeof *ref);
     snprintf(ref->file, sizeof ref->file, "%s", file);

@@ -127,7 +127,8 @@ static int param_sweep(const stv_study *s, stv_param p, stv_param_sweep *ps, stv
     ps->points = POINTS;
     ps->x = malloc(POINTS * sizeof(double));
     int ok = ps->x != NULL;
-    for (int i = 0; i < s->sens.nresults && ok; i++) ok = (ps->R[i] = malloc(POINTS * sizeof(double))) != NULL;
+    for (int i = 0; i < s->sens.nresults && ok; i++)
+        ok = (ps->R[i] = malloc(POINTS * sizeof(double))) != NULL;
     if (!ok) return stv_error_set(err, STV_ERR_NOMEM, "out of memory for the sensitivity sweep");
     const double x0 = stv_param_get(&s->cfg.vehicle, p);
     for (int k = 0; k < POINTS; k++) {
@@ -174,7 +175,8 @@ int stv_study_run(const stv_config *cfg, stv_study *out, stv_error *err)
     if ((rc = stv_modal_analyze(&out->model_abs, &out->modal_abs, err))) goto fail;
     resolve_axis(out);
 
-    if ((rc = stv_study_frf(&out->model, &out->modal, out->wmax, c->frequency.points, &out->frf, err)) ||
+    if ((rc = stv_study_frf(&out->model, &out->modal, out->wmax, c->frequency.points, &out->frf,
+                            err)) ||
         (rc = stv_study_frf(&out->model_abs, &out->modal_abs, out->wmax, c->frequency.points,
                             &out->frf_abs, err)))
         goto fail;

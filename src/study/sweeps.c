@@ -72,13 +72,16 @@ int stv_sweep_run(const stv_study *s, stv_sweep_kind kind, stv_sweep *out, stv_e
     out->unit = kinds[kind].unit;
     const int L = s->cfg.perturbation.levels;
     out->level = calloc((size_t)L, sizeof *out->level);
-    if (!out->level) return stv_error_set(err, STV_ERR_NOMEM, "out of memory for sweep %s", out->key);
+    if (!out->level)
+        return stv_error_set(err, STV_ERR_NOMEM, "out of memory for sweep %s", out->key);
     out->nlevels = L;
     for (int i = 0; i < L; i++) {
         stv_sweep_level *lv = &out->level[i];
         build_level(s, kind, i, lv);
         int rc = stv_modal_analyze(&lv->model, &lv->modal, err);
-        if (!rc) rc = stv_study_frf(&lv->model, &lv->modal, s->wmax, s->cfg.frequency.points, &lv->frf, err);
+        if (!rc)
+            rc = stv_study_frf(&lv->model, &lv->modal, s->wmax, s->cfg.frequency.points, &lv->frf,
+                               err);
         if (rc) {
             stv_error_wrap(err, "%s sweep, level %d", out->key, i + 1);
             stv_sweep_free(out);

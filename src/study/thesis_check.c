@@ -30,9 +30,9 @@ static void finish(stv_check *c, stv_check_item *it, double dev, double tol, con
 static const char *entry_unit(char matrix, int i, int j)
 {
     static const char *units[3][3] = {
-        {"kg", "kg m", "kg m²"},          /* M: N/(m/s²), N/(rad/s²) = N m/(m/s²), N m/(rad/s²) */
-        {"N s/m", "N s", "N m s"},        /* C */
-        {"N/m", "N", "N m"},              /* K: N/m, N/rad = N m/m, N m/rad */
+        {"kg", "kg m", "kg m²"},   /* M: N/(m/s²), N/(rad/s²) = N m/(m/s²), N m/(rad/s²) */
+        {"N s/m", "N s", "N m s"}, /* C */
+        {"N/m", "N", "N m"},       /* K: N/m, N/rad = N m/m, N m/rad */
     };
     int row = matrix == 'M' ? 0 : matrix == 'C' ? 1 : 2;
     return units[row][i + j];
@@ -51,7 +51,7 @@ static void matrix(stv_check *c, const char *name, const double printed[2][2],
             stv_check_item *it = add(c, q, entry_unit(name[0], i, j));
             snprintf(it->printed, sizeof it->printed, "%.1f", printed[i][j]);
             snprintf(it->computed, sizeof it->computed, "%.4f", computed[i][j]);
-            finish(c, it, fabs(computed[i][j] - printed[i][j]) / scale, 1e-3, "rel. to max"); 
+            finish(c, it, fabs(computed[i][j] - printed[i][j]) / scale, 1e-3, "rel. to max");
         }
 }
 
@@ -65,8 +65,8 @@ void stv_thesis_check(const stv_study *s, stv_check *out)
     matrix(out, "C", C, s->model.C);
     matrix(out, "K", K, s->model.K);
 
-    static const double poles[4][2] = {{-0.0888, 2.0464}, {-0.0888, -2.0464},
-                                       {-0.1608, 2.7512}, {-0.1608, -2.7512}};
+    static const double poles[4][2] = {
+        {-0.0888, 2.0464}, {-0.0888, -2.0464}, {-0.1608, 2.7512}, {-0.1608, -2.7512}};
     for (int k = 0; k < 4; k++) {
         char q[48];
         snprintf(q, sizeof q, "pole %d", k + 1);

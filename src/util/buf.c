@@ -12,11 +12,17 @@ static int reserve(stv_buf *b, size_t extra)
     if (b->len + extra + 1 <= b->cap) return 1;
     size_t cap = b->cap ? b->cap : 256;
     while (cap < b->len + extra + 1) {
-        if (cap > ((size_t)-1) / 2) { b->failed = 1; return 0; }
+        if (cap > ((size_t)-1) / 2) {
+            b->failed = 1;
+            return 0;
+        }
         cap *= 2;
     }
     char *p = realloc(b->data, cap);
-    if (!p) { b->failed = 1; return 0; }
+    if (!p) {
+        b->failed = 1;
+        return 0;
+    }
     b->data = p;
     b->cap = cap;
     return 1;
@@ -46,7 +52,10 @@ void stv_buf_vprintf(stv_buf *b, const char *fmt, va_list ap)
     va_copy(ap2, ap);
     int n = vsnprintf(NULL, 0, fmt, ap2);
     va_end(ap2);
-    if (n < 0) { b->failed = 1; return; }
+    if (n < 0) {
+        b->failed = 1;
+        return;
+    }
     if (!reserve(b, (size_t)n)) return;
     vsnprintf(b->data + b->len, (size_t)n + 1, fmt, ap);
     b->len += (size_t)n;
@@ -64,19 +73,33 @@ void stv_buf_add_html(stv_buf *b, const char *s)
 {
     for (; *s; s++) {
         switch (*s) {
-        case '&': stv_buf_adds(b, "&amp;"); break;
-        case '<': stv_buf_adds(b, "&lt;"); break;
-        case '>': stv_buf_adds(b, "&gt;"); break;
-        case '"': stv_buf_adds(b, "&quot;"); break;
-        case '\'': stv_buf_adds(b, "&#39;"); break;
-        default: stv_buf_addc(b, *s);
+        case '&':
+            stv_buf_adds(b, "&amp;");
+            break;
+        case '<':
+            stv_buf_adds(b, "&lt;");
+            break;
+        case '>':
+            stv_buf_adds(b, "&gt;");
+            break;
+        case '"':
+            stv_buf_adds(b, "&quot;");
+            break;
+        case '\'':
+            stv_buf_adds(b, "&#39;");
+            break;
+        default:
+            stv_buf_addc(b, *s);
         }
     }
 }
 
 void stv_buf_add_csv(stv_buf *b, const char *s)
 {
-    if (!strpbrk(s, ",\"\r\n")) { stv_buf_adds(b, s); return; }
+    if (!strpbrk(s, ",\"\r\n")) {
+        stv_buf_adds(b, s);
+        return;
+    }
     stv_buf_addc(b, '"');
     for (; *s; s++) {
         if (*s == '"') stv_buf_addc(b, '"');
@@ -87,8 +110,14 @@ void stv_buf_add_csv(stv_buf *b, const char *s)
 
 void stv_buf_add_double(stv_buf *b, double x)
 {
-    if (isnan(x)) { stv_buf_adds(b, "nan"); return; }
-    if (isinf(x)) { stv_buf_adds(b, x > 0 ? "inf" : "-inf"); return; }
+    if (isnan(x)) {
+        stv_buf_adds(b, "nan");
+        return;
+    }
+    if (isinf(x)) {
+        stv_buf_adds(b, x > 0 ? "inf" : "-inf");
+        return;
+    }
     /* 15 significant digits read back exactly for every "short" number (0.1,
      * 570, 2.5e-3); anything else gets 17, which always round-trips. Two tries
      * at most: the figures' CSVs hold ~10⁵ numbers and a digit-by-digit

@@ -1,5 +1,5 @@
 /* outdir.c: atomic output folder (temp beside DIR, renamed into place), checked file writes. */
-#define _GNU_SOURCE   /* syscall(SYS_getdents64) for the signal-safe tree removal */
+#define _GNU_SOURCE /* syscall(SYS_getdents64) for the signal-safe tree removal */
 #include "stv/outdir.h"
 
 #include <dirent.h>
@@ -17,7 +17,7 @@
 #include <sys/syscall.h>
 #endif
 
-enum { TREE_DEPTH = 64 };   /* deeper than any report; bounds the stack in a handler */
+enum { TREE_DEPTH = 64 }; /* deeper than any report; bounds the stack in a handler */
 
 /* ---- Recursive removal without allocation ------------------------------
  * Only openat/unlinkat/getdents64/close, so it may run in a signal handler.
@@ -37,7 +37,10 @@ struct dent64 {
 
 static void empty_dir(int fd, int depth)
 {
-    union { char b[2048]; uint64_t align; } buf;
+    union {
+        char b[2048];
+        uint64_t align;
+    } buf;
     /* Deleting while reading may skip entries, so rescan until a pass finds
      * nothing or removes nothing (a stubborn entry must not loop forever). */
     for (;;) {
@@ -57,11 +60,14 @@ static void empty_dir(int fd, int depth)
     }
 }
 #else
-static void empty_dir(int fd, int depth)   /* portable, but not async-signal-safe */
+static void empty_dir(int fd, int depth) /* portable, but not async-signal-safe */
 {
     int dup_fd = dup(fd);
     DIR *d = dup_fd >= 0 ? fdopendir(dup_fd) : NULL;
-    if (!d) { if (dup_fd >= 0) close(dup_fd); return; }
+    if (!d) {
+        if (dup_fd >= 0) close(dup_fd);
+        return;
+    }
     struct dirent *e;
     while ((e = readdir(d)) != NULL) {
         if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) continue;
@@ -74,7 +80,7 @@ static void empty_dir(int fd, int depth)   /* portable, but not async-signal-saf
 static int remove_entry(int parent, const char *name, int depth)
 {
     if (unlinkat(parent, name, 0) == 0) return 0;
-    if (errno != EISDIR && errno != EPERM) return -1;   /* EPERM: POSIX's "is a dir" */
+    if (errno != EISDIR && errno != EPERM) return -1; /* EPERM: POSIX's "is a dir" */
     if (depth <= 0) return -1;
     int fd = openat(parent, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
     if (fd < 0) return -1;
@@ -144,7 +150,7 @@ static void split_dir(const char *dir, char *parent, char *base)
         strcpy(parent, ".");
         strcpy(base, dir);
     } else {
-        size_t pn = slash == dir ? 1 : (size_t)(slash - dir);   /* "/x": parent "/" */
+        size_t pn = slash == dir ? 1 : (size_t)(slash - dir); /* "/x": parent "/" */
         memcpy(parent, dir, pn);
         parent[pn] = '\0';
         strcpy(base, slash + 1);
@@ -156,15 +162,15 @@ static int make_sibling(const char *dir, const char *tag, char *out, stv_error *
 {
     char parent[STV_PATH_MAX], base[STV_PATH_MAX];
     split_dir(dir, parent, base);
-    const char *sep = parent[strlen(parent) - 1] == '/' ? "" : "/";   /* parent "/" */
+    const char *sep = parent[strlen(parent) - 1] == '/' ? "" : "/"; /* parent "/" */
     int n = snprintf(out, STV_PATH_MAX, "%s%s.%s.%s-XXXXXX", parent, sep, base, tag);
     if (n < 0 || n >= STV_PATH_MAX)
         return stv_error_set(err, STV_ERR_INPUT, "%.64s...: path too long", dir);
     if (!mkdtemp(out)) {
         int e = errno;
         out[0] = '\0';
-        return stv_error_set(err, STV_ERR_IO, "cannot create a temporary folder in %s: %s",
-                             parent, strerror(e));
+        return stv_error_set(err, STV_ERR_IO, "cannot create a temporary folder in %s: %s", parent,
+                             strerror(e));
     }
     return 0;
 }
@@ -190,8 +196,8 @@ static int resolve_dir(stv_outdir *o, const char *dir, stv_error *err)
     if (S_ISLNK(st.st_mode)) {
         char *real = realpath(o->dir, NULL);
         if (!real)
-            return stv_error_set(err, STV_ERR_INPUT, "%s: symbolic link to nowhere (%s)",
-                                 o->dir, strerror(errno));
+            return stv_error_set(err, STV_ERR_INPUT, "%s: symbolic link to nowhere (%s)", o->dir,
+                                 strerror(errno));
         size_t rn = strlen(real);
         if (rn < sizeof o->dir) memcpy(o->dir, real, rn + 1);
         free(real);
@@ -201,8 +207,8 @@ static int resolve_dir(stv_outdir *o, const char *dir, stv_error *err)
             return stv_error_set(err, STV_ERR_IO, "%s: %s", o->dir, strerror(errno));
     }
     if (!S_ISDIR(st.st_mode))
-        return stv_error_set(err, STV_ERR_INPUT,
-                             "%s: exists and is not a folder; not replacing it", o->dir);
+        return stv_error_set(err, STV_ERR_INPUT, "%s: exists and is not a folder; not replacing it",
+                             o->dir);
     return 0;
 }
 
@@ -224,7 +230,7 @@ int stv_outdir_begin(stv_outdir *o, const char *dir, stv_error *err)
     }
     if ((rc = make_sibling(o->dir, "tmp", o->tmp, err)) != 0) return rc;
 
-    static const char *const subdirs[] = { "figures", "data" };
+    static const char *const subdirs[] = {"figures", "data"};
     for (size_t i = 0; i < sizeof subdirs / sizeof *subdirs; i++) {
         char p[STV_PATH_MAX];
         if ((rc = stv_outdir_path(o, subdirs[i], p, sizeof p, err)) != 0 ||
@@ -241,8 +247,7 @@ const char *stv_outdir_tmp(const stv_outdir *o)
     return o->tmp;
 }
 
-int stv_outdir_path(const stv_outdir *o, const char *rel, char *path, size_t cap,
-                    stv_error *err)
+int stv_outdir_path(const stv_outdir *o, const char *rel, char *path, size_t cap, stv_error *err)
 {
     if (!o->tmp[0]) return stv_error_set(err, STV_ERR_INPUT, "output folder not begun");
     int n = snprintf(path, cap, "%s/%s", o->tmp, rel);
@@ -266,8 +271,7 @@ int stv_outdir_commit(stv_outdir *o, stv_error *err)
         if (rename(o->dir, old) != 0) {
             int e = errno;
             rmdir(old);
-            return stv_error_set(err, STV_ERR_IO, "cannot move %s aside: %s", o->dir,
-                                 strerror(e));
+            return stv_error_set(err, STV_ERR_IO, "cannot move %s aside: %s", o->dir, strerror(e));
         }
     }
     if (rename(o->tmp, o->dir) != 0) {
@@ -275,12 +279,13 @@ int stv_outdir_commit(stv_outdir *o, stv_error *err)
         if (old[0] && rename(old, o->dir) != 0)
             return stv_error_set(err, STV_ERR_IO,
                                  "cannot move %s to %s (%s), and the previous report "
-                                 "is left in %s", o->tmp, o->dir, strerror(e), old);
+                                 "is left in %s",
+                                 o->tmp, o->dir, strerror(e), old);
         return stv_error_set(err, STV_ERR_IO, "cannot move %s to %s: %s", o->tmp, o->dir,
                              strerror(e));
     }
     o->tmp[0] = '\0';
-    if (old[0]) remove_tree(old);   /* best effort: the new report is already in place */
+    if (old[0]) remove_tree(old); /* best effort: the new report is already in place */
     return 0;
 }
 
@@ -303,7 +308,7 @@ static volatile sig_atomic_t interrupted_;
 
 static void on_signal(int sig)
 {
-    if (interrupted_) {   /* second signal: the pipeline did not stop in time */
+    if (interrupted_) { /* second signal: the pipeline did not stop in time */
         stv_outdir_remove_tmp_now(watched_);
         _exit(128 + sig);
     }
@@ -316,7 +321,7 @@ int stv_outdir_watch_signals(const stv_outdir *o, stv_error *err)
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESTART;   /* writes in progress finish; the pipeline polls the flag */
+    sa.sa_flags = SA_RESTART; /* writes in progress finish; the pipeline polls the flag */
     watched_ = o;
     if (sigaction(SIGINT, &sa, NULL) != 0 || sigaction(SIGTERM, &sa, NULL) != 0)
         return stv_error_set(err, STV_ERR_IO, "cannot install signal handlers: %s",
