@@ -1,4 +1,4 @@
-/* bench_report.c: times the full `stv report` (thesis case) N times and prints the median
+/* bench_report.c: times the full `stv report` (thesis case, every figure) N times and prints the median
  * with its split: numerics, figures (wall), rendering and encoding (summed over threads), HTML. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -28,6 +28,7 @@ int main(int argc, char **argv)
     stv_config cfg;
     stv_config_default(&cfg);
     double total[1000], num[1000], fig[1000], ren[1000], enc[1000], html[1000];
+    int figures = 0;
     for (int i = 0; i < runs; i++) {
         stv_report_stats st;
         stv_error err = {0};
@@ -36,6 +37,7 @@ int main(int argc, char **argv)
             fprintf(stderr, "bench_report: %s\n", err.msg);
             return 1;
         }
+        figures = st.figures;
         total[i] = st.total_ms;
         num[i] = st.numerics_ms;
         fig[i] = st.figures_ms;
@@ -43,7 +45,7 @@ int main(int argc, char **argv)
         enc[i] = st.encode_ms;
         html[i] = st.html_ms;
     }
-    printf("stv report, thesis case, 41 figures %dx%d, -j%d, %d runs (median ms):\n",
+    printf("stv report, thesis case, %d figures %dx%d, -j%d, %d runs (median ms):\n", figures,
            cfg.report.width, cfg.report.height, jobs, runs);
     printf(
         "  total %.1f  numerics %.1f  figures(wall) %.1f  [render %.1f + encode %.1f summed over "

@@ -22,6 +22,7 @@ for _ in $(seq "$runs"); do
     mpl+=($(/usr/bin/python3 "$(dirname "$0")/matplotlib_figures.py" "$out/cli/data" "$out/mpl" 1600 1000))
 done
 m=$(printf '%s\n' "${mpl[@]}" | sort -n | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}')
-echo "matplotlib (Agg, one process, 41 figures 1600x1000, import included): median ${m} ms of ${runs}"
+n=$(ls "$out/cli/data" | wc -l)
+echo "matplotlib (Agg, one process, the same $n figures from their CSVs, 1600x1000, import included): median ${m} ms of ${runs}"
 awk -v a="$cli" -v b="$m" 'BEGIN { printf "ratio matplotlib / stv: %.1fx\n", b / a }'
 rm -rf "$out"
