@@ -24,6 +24,11 @@ typedef struct stv_figure_entry {
 int stv_figures_count(void);
 const stv_figure_entry *stv_figures_entry(int i); /* i in 0..count-1 */
 
+/* 1 if figure i belongs in this study's report; 0 for the figures of a stage
+ * the study file did not ask for (the optimization without [optimize]
+ * in_report), which the report leaves out instead of showing empty boxes. */
+int stv_figures_applies(const stv_study *s, int i);
+
 /* "figNN-slug" into buf (no extension). */
 void stv_figures_basename(const stv_figure_entry *e, char *buf, size_t size);
 

@@ -178,6 +178,33 @@ typedef struct axis_work {
     float exp_w, exp_h;   /* exponent note */
 } axis_work;
 
+/* Screen extent [a0, a1) of tick i's label along the axis, in px from the start. */
+static void label_span(const ctx *c, const stv_axis_layout *o, size_t i, int horizontal,
+                       float length, float tick_px, float *a0, float *a1)
+{
+    stv__text_ext e = measure(c, o->ticks[i].label, tick_px, 0);
+    float pos = (float)stv_axis_to_px(
+        &(stv_axes_layout){.plot = {0, 0, length, length}, .x = *o, .y = *o},
+        horizontal ? 'x' : 'y', o->ticks[i].value);
+    float half = horizontal ? e.w * 0.5f : (e.ascent + e.descent) * 0.5f;
+    *a0 = horizontal ? pos - half : length - pos - half;
+    *a1 = *a0 + 2 * half;
+}
+
+static void thin_labels(const ctx *c, stv_axis_layout *o, int horizontal, float length,
+                        float tick_px)
+{
+    float gap = tick_px * (horizontal ? 0.6f : 0.25f), prev_end = -INFINITY;
+    int rev = o->lo > o->hi;
+    for (size_t j = 0; j < o->n_ticks; j++) {
+        size_t i = rev ? o->n_ticks - 1 - j : j;
+        float a0, a1;
+        label_span(c, o, i, horizontal, length, tick_px, &a0, &a1);
+        if (a0 < prev_end + gap) o->ticks[i].label[0] = '\0'; /* tick stays, unlabelled */
+        else prev_end = a1;
+    }
+}
+
 static void fill_ticks(const ctx *c, axis_work *w, float length, float tick_px)
 {
     stv_axis_layout *o = w->out;
@@ -203,7 +230,8 @@ static void fill_ticks(const ctx *c, axis_work *w, float length, float tick_px)
         int max = (int)(length / (per * tick_px));
         if (max > 10) max = 10;
         if (max < 2) max = 2;
-        for (; max >= 2; max--) {
+        int fits = 0;
+        for (; max >= 2 && !fits; max--) {
             if (o->log)
                 stv_ticks_log(lo, hi, max, &t);
             else
@@ -223,13 +251,17 @@ static void fill_ticks(const ctx *c, axis_work *w, float length, float tick_px)
                 if (a0 < prev_end + tick_px * (horizontal ? 0.6f : 0.25f)) ok = 0;
                 prev_end = a0 + 2 * half;
             }
-            if (ok) break;
+            fits = ok;
         }
         for (size_t i = 0; i < t.n; i++) {
             stv_tick_layout *tl = &o->ticks[o->n_ticks++];
             tl->value = t.v[i];
             stv_tick_label(&t, o->log, t.v[i], tl->label, sizeof tl->label);
         }
+        /* Even the fewest ticks collide (a short log axis keeps 1-2-5 ticks
+         * within a decade; a narrow panel): keep the ticks, but label only
+         * those that clear the last labelled one, in screen order. */
+        if (!fits) thin_labels(c, o, horizontal, length, tick_px);
         if (o->log) {
             for (size_t i = 0; i < t.n_minor && o->n_minor < STV_MAX_TICKS * 2; i++)
                 o->minor_pos[o->n_minor++] = (float)t.minor[i]; /* values; converted below */

@@ -29,6 +29,7 @@ static double now_ms(void)
 
 /* One figure's output, filled by whichever thread rendered it. */
 typedef struct figure_job {
+    int figure;              /* index into the figure catalogue */
     char base[96];           /* figNN-slug */
     char src[128], csv[128]; /* paths relative to the report */
     stv_buf png;             /* kept only with --embed */
@@ -57,7 +58,7 @@ static int render_one(render_pool *p, stv_renderer *r, int i, stv_buf *csv)
     stv_figure *fig = NULL;
     char path[STV_PATH_MAX];
     stv_buf_reset(csv);
-    int rc = stv_figures_build(p->study, i, &p->style, &fig, csv, &j->err);
+    int rc = stv_figures_build(p->study, j->figure, &p->style, &fig, csv, &j->err);
     if (!rc) rc = stv_figure_status(fig, &j->err);
     if (!rc) rc = stv_render_png_buf(r, fig, &j->png, &j->err);
     if (!rc) rc = stv_outdir_path(p->od, j->src, path, sizeof path, &j->err);
@@ -213,16 +214,17 @@ int stv_report_run(const stv_config *cfg, const stv_report_options *opt, stv_rep
     pool.style = (stv_figure_style){.width = opt->width ? opt->width : cfg->report.width,
                                     .height = opt->height ? opt->height : cfg->report.height,
                                     .source = digest};
-    pool.njobs = stv_figures_count();
-    pool.jobs = calloc((size_t)pool.njobs, sizeof *pool.jobs);
-    rf = calloc((size_t)pool.njobs, sizeof *rf);
+    pool.jobs = calloc((size_t)stv_figures_count(), sizeof *pool.jobs);
+    rf = calloc((size_t)stv_figures_count(), sizeof *rf);
     if (!pool.jobs || !rf) {
         rc = stv_error_set(err, STV_ERR_NOMEM, "out of memory");
         goto done;
     }
     pthread_mutex_init(&pool.lock, NULL);
-    for (int i = 0; i < pool.njobs; i++) {
-        figure_job *j = &pool.jobs[i];
+    for (int i = 0; i < stv_figures_count(); i++) {
+        if (!stv_figures_applies(&study, i)) continue;
+        figure_job *j = &pool.jobs[pool.njobs++];
+        j->figure = i;
         stv_figures_basename(stv_figures_entry(i), j->base, sizeof j->base);
         snprintf(j->src, sizeof j->src, "figures/%s.png", j->base);
         snprintf(j->csv, sizeof j->csv, "data/%s.csv", j->base);
@@ -242,7 +244,7 @@ int stv_report_run(const stv_config *cfg, const stv_report_options *opt, stv_rep
             rc = stv_error_set(err, STV_ERR_NOMEM, "out of memory embedding %s", j->base);
             goto done;
         }
-        rf[i] = (stv_report_figure){.entry = stv_figures_entry(i),
+        rf[i] = (stv_report_figure){.entry = stv_figures_entry(j->figure),
                                     .src = opt->embed ? j->data_uri : j->src,
                                     .csv = j->csv,
                                     .width = pool.style.width,

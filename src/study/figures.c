@@ -140,6 +140,17 @@ const stv_figure_entry *stv_figures_entry(int i)
     return i >= 0 && i < NFIGS ? &catalogue[i].e : NULL;
 }
 
+int stv_figures_applies(const stv_study *s, int i)
+{
+    const stv_figure_entry *e = stv_figures_entry(i);
+    if (!e) return 0;
+    /* The optimization is opt-in: without [optimize] in_report its figures
+     * would be empty boxes, so they are left out. Asked for but refused, they
+     * stay and say why. */
+    if (!strncmp(e->slug, "optimization-", 13)) return s->cfg.optimize.in_report;
+    return 1;
+}
+
 void stv_figures_basename(const stv_figure_entry *e, char *buf, size_t size)
 {
     if (!buf || !size) return;

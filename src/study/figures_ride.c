@@ -42,7 +42,7 @@ const char *stv_comfort_reaction(double aw)
 }
 
 static const char not_run_hint[] =
-    "optimization not run: set [optimize] in_report = true or use stv report --optimize";
+    "optimization not run: set [optimize] in\\_report = true or use stv report --optimize";
 
 /* The reason the ride figures are empty, or NULL. */
 static const char *ride_missing(const stv_study *s)
