@@ -188,13 +188,12 @@ static void mark_wheelbase(const stv_study *s, stv_axes *ax, int pitch)
 
 /* Panels of |H| for a and (if b has points) b, in a 2 x 2 grid: bounce,
  * pitch, rider acceleration, both strokes. */
-static void frf_panels(stv__figctx *c, const stv_road_response *a, const stv_road_response *b,
-                       const char *aname, const char *bname)
+static void frf_panels(stv__figctx *c, const stv_road_response *a, const stv_road_response *b)
 {
     static const int panel_out[3] = {STV_ROAD_BOUNCE, STV_ROAD_PITCH, STV_ROAD_ACCEL};
     /* Solid and dashed are explained once, in the key; only the strokes
-     * panel, with two outputs, needs a legend (its lower right is empty:
-     * strokes tend to 1 above the resonances). */
+     * panel, with two outputs, needs a legend, and only for its two colours:
+     * a small box that "best" can place clear of the curves. */
     static const char *const titles[4] = {"bounce (dotted: wheelbase filter f = (k+½)V/L)",
                                           "pitch (dotted: wheelbase filter f = kV/L)",
                                           "rider acceleration", "suspension strokes"};
@@ -202,15 +201,12 @@ static void frf_panels(stv__figctx *c, const stv_road_response *a, const stv_roa
         const int k = p < 3 ? panel_out[p] : STV_ROAD_STROKE_FRONT;
         stv_axes *ax =
             log_panel(c, p / 2, p % 2, titles[p], p < 3 ? outs[k].amp_label : "|s/U| [m/m]",
-                      p < 3 ? STV_LEGEND_NONE : STV_LEGEND_LOWER_RIGHT);
+                      p < 3 ? STV_LEGEND_NONE : STV_LEGEND_BEST);
         for (int q = 0; q < (p < 3 ? 1 : 2); q++) {
             const int o = k + q;
-            char la[96], lb[96];
-            snprintf(la, sizeof la, "%s%s%s", p < 3 ? "" : outs[o].name, p < 3 ? "" : ", ", aname);
-            snprintf(lb, sizeof lb, "%s%s%s", p < 3 ? "" : outs[o].name, p < 3 ? "" : ", ", bname);
-            road_curve(ax, a, a->amp[o], la, outs[o].color, STV_DASH_SOLID);
+            road_curve(ax, a, a->amp[o], p < 3 ? NULL : outs[o].name, outs[o].color, STV_DASH_SOLID);
             if (b && b->points)
-                road_curve(ax, b, b->amp[o], lb, stv_color_mix(outs[o].color, STV_BLACK, 0.35f),
+                road_curve(ax, b, b->amp[o], NULL, stv_color_mix(outs[o].color, STV_BLACK, 0.35f),
                            STV_DASH_DASHED);
         }
         if (p < 2) mark_wheelbase(c->s, ax, p == 1);
@@ -244,7 +240,7 @@ int stv__fig_road_frf(stv__figctx *c)
     int rc = stv__fig_new(c, 2, 2);
     if (rc) return rc;
     const stv_road_response *tmd = s->ride.response_tmd.points ? &s->ride.response_tmd : NULL;
-    frf_panels(c, &s->ride.response, tmd, "vehicle alone", "with tuned mass damper");
+    frf_panels(c, &s->ride.response, tmd);
     char key[256], V[32], L[32];
     stv__fmt_value(V, sizeof V, s->ride.road.speed);
     stv__fmt_value(L, sizeof L, wheelbase_of(s));
@@ -555,7 +551,7 @@ int stv__fig_opt_responses(stv__figctx *c)
     const stv_road_response *b = &s->ride.response, *a = &s->opt.after;
     int rc = stv__fig_new(c, 2, 2);
     if (rc) return rc;
-    frf_panels(c, b, a, "nominal", "optimum");
+    frf_panels(c, b, a);
     char key[256], V[32], jb[32], ja[32];
     stv__fmt_value(V, sizeof V, s->ride.road.speed);
     stv__fmt_sig(jb, sizeof jb, b->rms_wk, 3);
