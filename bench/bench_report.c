@@ -1,5 +1,6 @@
-/* bench_report.c: times the full `stv report` (thesis case, every figure) N times and prints the median
- * with its split: numerics, figures (wall), rendering and encoding (summed over threads), HTML. */
+/* bench_report.c: times the full `stv report` (thesis case, every figure) N times and prints the
+ * median with its split: numerics, figures (wall), rendering and encoding (summed over threads),
+ * HTML. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>

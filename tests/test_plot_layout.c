@@ -99,12 +99,14 @@ static void short_log_axes_in_narrow_panels_should_drop_labels_not_overlap(void)
     /* Less than a decade on log x in a quarter-width panel: 1-2-5 ticks whose
      * labels cannot all fit (figure 49's parameter scans). */
     static const double ranges[][2] = {{265, 4250}, {425, 6800}, {11, 180}, {18, 290}};
-    stv_figure *f = stv_figure_new(&(stv_figure_desc){.width = 1600, .height = 1000, .rows = 2,
-                                                      .cols = 3});
+    stv_figure *f =
+        stv_figure_new(&(stv_figure_desc){.width = 1600, .height = 1000, .rows = 2, .cols = 3});
     for (int k = 0; k < 4; k++) {
-        stv_axes *ax = stv_fig_axes(f, k / 2, k % 2,
-                                    &(stv_axes_desc){.x = {.label = "k [N/m]", .scale = STV_SCALE_LOG},
-                                                     .y = {.label = "J"}, .y2 = {.label = "s [m]"}});
+        stv_axes *ax =
+            stv_fig_axes(f, k / 2, k % 2,
+                         &(stv_axes_desc){.x = {.label = "k [N/m]", .scale = STV_SCALE_LOG},
+                                          .y = {.label = "J"},
+                                          .y2 = {.label = "s [m]"}});
         double x[2] = {ranges[k][0], ranges[k][1]}, y[2] = {0.02, 0.25};
         stv_fig_line(ax, x, y, 2, NULL);
         stv_fig_line(ax, x, y, 2, &(stv_line_desc){.y2 = 1});
@@ -115,7 +117,8 @@ static void short_log_axes_in_narrow_panels_should_drop_labels_not_overlap(void)
         CHECK(!stv_figure_layout_has_overlap(l));
         for (size_t i = 0; i < l->n_axes; i++) {
             int labelled = 0;
-            for (size_t t = 0; t < l->axes[i].x.n_ticks; t++) labelled += l->axes[i].x.ticks[t].label[0] != 0;
+            for (size_t t = 0; t < l->axes[i].x.n_ticks; t++)
+                labelled += l->axes[i].x.ticks[t].label[0] != 0;
             CHECK(labelled >= 1);
         }
     }

@@ -183,9 +183,9 @@ static void label_span(const ctx *c, const stv_axis_layout *o, size_t i, int hor
                        float length, float tick_px, float *a0, float *a1)
 {
     stv__text_ext e = measure(c, o->ticks[i].label, tick_px, 0);
-    float pos = (float)stv_axis_to_px(
-        &(stv_axes_layout){.plot = {0, 0, length, length}, .x = *o, .y = *o},
-        horizontal ? 'x' : 'y', o->ticks[i].value);
+    float pos =
+        (float)stv_axis_to_px(&(stv_axes_layout){.plot = {0, 0, length, length}, .x = *o, .y = *o},
+                              horizontal ? 'x' : 'y', o->ticks[i].value);
     float half = horizontal ? e.w * 0.5f : (e.ascent + e.descent) * 0.5f;
     *a0 = horizontal ? pos - half : length - pos - half;
     *a1 = *a0 + 2 * half;
@@ -200,8 +200,10 @@ static void thin_labels(const ctx *c, stv_axis_layout *o, int horizontal, float 
         size_t i = rev ? o->n_ticks - 1 - j : j;
         float a0, a1;
         label_span(c, o, i, horizontal, length, tick_px, &a0, &a1);
-        if (a0 < prev_end + gap) o->ticks[i].label[0] = '\0'; /* tick stays, unlabelled */
-        else prev_end = a1;
+        if (a0 < prev_end + gap)
+            o->ticks[i].label[0] = '\0'; /* tick stays, unlabelled */
+        else
+            prev_end = a1;
     }
 }
 

@@ -204,7 +204,8 @@ static void frf_panels(stv__figctx *c, const stv_road_response *a, const stv_roa
                       p < 3 ? STV_LEGEND_NONE : STV_LEGEND_BEST);
         for (int q = 0; q < (p < 3 ? 1 : 2); q++) {
             const int o = k + q;
-            road_curve(ax, a, a->amp[o], p < 3 ? NULL : outs[o].name, outs[o].color, STV_DASH_SOLID);
+            road_curve(ax, a, a->amp[o], p < 3 ? NULL : outs[o].name, outs[o].color,
+                       STV_DASH_SOLID);
             if (b && b->points)
                 road_curve(ax, b, b->amp[o], NULL, stv_color_mix(outs[o].color, STV_BLACK, 0.35f),
                            STV_DASH_DASHED);
