@@ -79,8 +79,10 @@ static void phase_should_start_in_phase_and_be_continuous(void)
 {
     stv_model m = thesis_model();
     stv_frf f = compute(&m, 8.3, 2001);
-    /* Quasi-static bounce follows the force: phase 0 at ω = 0. */
+    /* Quasi-static bounce follows the force: phase 0 at ω = 0; every curve
+     * starts in (−180°, 180°] (a negative static pitch is +180°, not −180°). */
     CHECK_NEAR(f.phase_deg[0][0], 0, 1e-9);
+    for (int j = 0; j < 2; j++) CHECK(f.phase_deg[j][0] > -180 && f.phase_deg[j][0] <= 180);
     for (int j = 0; j < 2; j++)
         for (size_t k = 1; k < f.points; k++)
             CHECK(fabs(f.phase_deg[j][k] - f.phase_deg[j][k - 1]) < 90);

@@ -50,7 +50,9 @@ int stv_frf_compute(const stv_model *m, const double *omega, size_t points, stv_
 void stv_frf_free(stv_frf *f);
 
 /* Refines a maximum of |X_j(ω)| bracketed by [lo, hi] around `guess` with
- * Brent's method to ~1e-13 relative in ω (a grid only gives its spacing).
+ * Brent's method, stopping at 1e-10 relative in ω; a smooth maximum is only
+ * located to ~sqrt(ε) ≈ 1e-8 relative (|X| is flat to rounding there), far
+ * inside the 1e-6 the study asks for (a grid only gives its spacing).
  * *omega = guess if the bracket holds no interior maximum. */
 int stv_frf_refine_peak(const stv_model *m, int j, double lo, double guess, double hi,
                         double *omega);

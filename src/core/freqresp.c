@@ -154,18 +154,22 @@ int stv_frf_refine_peak(const stv_model *m, int j, double lo, double guess, doub
     for (int it = 0; !rc && it < 200; it++) {
         if (gsl_min_fminimizer_iterate(s)) break;
         double a = gsl_min_fminimizer_x_lower(s), b = gsl_min_fminimizer_x_upper(s);
-        if (gsl_min_test_interval(a, b, 0.0, 1e-13) == GSL_SUCCESS) break;
+        if (gsl_min_test_interval(a, b, 0.0, 1e-10) == GSL_SUCCESS) break;
     }
     if (!rc) *omega = gsl_min_fminimizer_x_minimum(s);
     gsl_min_fminimizer_free(s);
     return rc;
 }
 
+/* Unwraps along the grid from a first value in (−180°, 180°]: carg gives
+ * −180° for a negative real X whose zero imaginary part came out as −0, which
+ * would shift a whole curve by 360°. */
 static void unwrap_degrees(double *ph, size_t n)
 {
     double prev = NAN, offset = 0;
     for (size_t i = 0; i < n; i++) {
         if (!isfinite(ph[i])) continue;
+        if (!isfinite(prev) && ph[i] <= -180) offset = 360;
         if (isfinite(prev)) {
             double d = ph[i] + offset - prev;
             while (d > 180) {
