@@ -18,9 +18,20 @@ grep -q "file" "$work/err" || bad "message does not name the file: $(cat "$work/
 [ "$(cat "$work/file")" = precious ] || bad "the file was changed"
 no_temps "$work" || bad "temporary folder left behind"
 
+say "-o naming a folder stv did not write: exit 2, the folder untouched"
+mkdir -p "$work/docs"
+echo "thesis" > "$work/docs/thesis.tex"
+before_docs=$(digest "$work/docs")
+"$STV" report -q -o "$work/docs" 2> "$work/err"; rc=$?
+[ $rc -eq 2 ] || bad "exit $rc, expected 2"
+grep -q "not written by stv" "$work/err" || bad "unclear message: $(cat "$work/err")"
+[ "$(digest "$work/docs")" = "$before_docs" ] || bad "the folder was changed"
+
 say "a previous report to protect"
 "$STV" report -q -j2 --size 400x250 -o "$work/out" || bad "first report failed"
 before=$(digest "$work/out")
+mode=$(stat -c %a "$work/out")
+[ "$mode" = "$(printf '%o' $((0777 & ~$(umask))))" ] || bad "report folder has mode $mode, not 0777 & ~umask"
 
 say "bad baseline: exit 2, nothing touched"
 echo "{ not json" > "$work/baseline.json"
@@ -40,7 +51,8 @@ for sig in INT TERM; do
     sleep 0.1
     kill -"$sig" $pid
     wait $pid; rc=$?
-    [ $rc -ne 0 ] || bad "SIG$sig: exit 0, expected a failure"
+    want=$((128 + $(kill -l "$sig")))
+    [ $rc -eq $want ] || bad "SIG$sig: exit $rc, expected $want"
     [ "$(digest "$work/out")" = "$before" ] || bad "SIG$sig: previous report changed"
     no_temps "$work" || bad "SIG$sig: temporary folder left behind: $(ls -a "$work")"
     grep -qi "interrupt\|signal" "$work/err" || bad "SIG$sig: no clear message: $(cat "$work/err")"

@@ -63,6 +63,7 @@ static void snapshot_into(const char *dir, const char *prefix, char *out, size_t
     struct dirent *e;
     while ((e = readdir(d)) != NULL && n < 64) {
         if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) continue;
+        if (strcmp(e->d_name, STV_OUTDIR_MARKER) == 0) continue; /* checked on its own */
         snprintf(names[n++], 256, "%s", e->d_name);
     }
     closedir(d);
@@ -161,6 +162,7 @@ static void commit_should_replace_an_existing_folder(void)
 {
     scratch_begin();
     put_dir("out");
+    put("out/" STV_OUTDIR_MARKER, "");
     put_dir("out/figures");
     put("out/stale.txt", "old");
     put("out/figures/fig01.png", "old png");
@@ -183,6 +185,7 @@ static void abort_should_leave_the_old_folder_byte_for_byte(void)
 {
     scratch_begin();
     put_dir("out");
+    put("out/" STV_OUTDIR_MARKER, "");
     put_dir("out/data");
     put("out/report.html", "<p>previous</p>");
     put("out/data/fig01.csv", "f,amp\n1,2\n");
@@ -198,6 +201,30 @@ static void abort_should_leave_the_old_folder_byte_for_byte(void)
     stv_outdir_abort(&o); /* twice is harmless */
     snapshot("out", after, sizeof after);
     CHECK_MSG(strcmp(before, after) == 0, "before %s\nafter %s", before, after);
+    CHECK(leftovers() == 0);
+    scratch_end();
+}
+
+static void a_foreign_folder_should_be_refused_and_an_empty_one_taken(void)
+{
+    scratch_begin();
+    put_dir("docs");
+    put("docs/thesis.tex", "precious");
+    put_dir("empty");
+    char dir[STV_PATH_MAX], before[4096], after[4096], marker[STV_PATH_MAX];
+    snapshot("docs", before, sizeof before);
+    path_in(dir, "docs");
+    stv_outdir o;
+    stv_error e = {0};
+    CHECK(stv_outdir_begin(&o, dir, &e) == STV_ERR_INPUT);
+    CHECK_STR_CONTAINS(e.msg, "not written by stv");
+    snapshot("docs", after, sizeof after);
+    CHECK(strcmp(before, after) == 0);
+    path_in(dir, "empty");
+    CHECK_MSG(stv_outdir_begin(&o, dir, &e) == 0, "%s", e.msg);
+    CHECK(stv_outdir_commit(&o, &e) == 0);
+    path_in(marker, "empty/" STV_OUTDIR_MARKER);
+    CHECK(access(marker, F_OK) == 0); /* the next run may replace it */
     CHECK(leftovers() == 0);
     scratch_end();
 }
@@ -267,6 +294,7 @@ static void a_full_disk_mid_report_should_keep_the_old_report(void)
 {
     scratch_begin();
     put_dir("out");
+    put("out/" STV_OUTDIR_MARKER, "");
     put("out/report.html", "previous");
     char dir[STV_PATH_MAX], fig[STV_PATH_MAX], before[4096], after[4096];
     snapshot("out", before, sizeof before);
@@ -292,6 +320,7 @@ static void a_failed_final_rename_should_put_the_old_folder_back(void)
 {
     scratch_begin();
     put_dir("out");
+    put("out/" STV_OUTDIR_MARKER, "");
     put("out/report.html", "previous");
     char dir[STV_PATH_MAX], before[4096], after[4096];
     snapshot("out", before, sizeof before);
@@ -313,6 +342,7 @@ static void a_symlinked_output_folder_should_be_replaced_behind_the_link(void)
 {
     scratch_begin();
     put_dir("real");
+    put("real/" STV_OUTDIR_MARKER, "");
     put("real/old.txt", "old");
     char dir[STV_PATH_MAX], target[STV_PATH_MAX], snap[4096];
     path_in(dir, "link");
@@ -395,6 +425,7 @@ int main(void)
     RUN(commit_should_create_a_new_folder_with_figures_and_data);
     RUN(commit_should_replace_an_existing_folder);
     RUN(abort_should_leave_the_old_folder_byte_for_byte);
+    RUN(a_foreign_folder_should_be_refused_and_an_empty_one_taken);
     RUN(a_regular_file_as_the_output_folder_should_be_refused_untouched);
     RUN(an_unwritable_parent_should_be_a_clear_error);
     RUN(a_full_disk_should_surface_the_file_name);

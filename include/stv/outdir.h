@@ -8,6 +8,10 @@
 
 #define STV_PATH_MAX 4096
 
+/* Every folder stv_outdir writes holds this file; an existing non-empty folder
+ * without it is never replaced (so `-o ~` or `-o docs` is refused). */
+#define STV_OUTDIR_MARKER ".stv-report"
+
 /* Usage:
  *
  *     stv_outdir od;
@@ -63,7 +67,10 @@ void stv_outdir_remove_tmp_now(const stv_outdir *o);
  * o may be NULL (flag only) and must outlive the handlers. This is the only
  * global state in the module: a signal handler can reach nothing else. */
 int stv_outdir_watch_signals(const stv_outdir *o, stv_error *err);
-int stv_interrupted(void); /* the signal number received, 0 if none */
+int stv_interrupted(void);
+/* Puts back the handlers stv_outdir_watch_signals replaced and forgets o:
+ * call before o goes out of scope. Harmless when not watching. */
+void stv_outdir_unwatch_signals(void); /* the signal number received, 0 if none */
 
 /* Writes n bytes to path (created or truncated), checking every write and
  * the close, so a full disk is reported: "PATH: No space left on device". */

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include "cli/commands.h"
+#include "stv/outdir.h"
 #include "stv/report.h"
 
 int stv_cmd_report(int argc, char **argv)
@@ -27,6 +28,8 @@ int stv_cmd_report(int argc, char **argv)
     if (rc) {
         fprintf(stderr, "stv report: %s\n", err.msg);
         fprintf(stderr, "stv report: %s left as it was\n", opt.outdir);
+        /* Killed by a signal, as the shell expects (130 for Ctrl-C). */
+        if (stv_interrupted()) return 128 + stv_interrupted();
         return rc == STV_ERR_INPUT ? 2 : 1;
     }
     if (!o.quiet)

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include "cli/commands.h"
+#include "stv/error.h"
 
 static void usage(FILE *f)
 {
@@ -34,6 +35,8 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
+    /* GSL's default handler calls abort(): every return code is checked instead. */
+    stv_gsl_quiet();
     if (argc < 2) {
         usage(stderr);
         return 2;

@@ -117,6 +117,7 @@ static int cores(void)
 
 static int render_figures(render_pool *p, stv_error *err)
 {
+    if (p->njobs == 0) return 0;
     int nthreads = p->opt->jobs > 0 ? p->opt->jobs : cores();
     if (nthreads > p->njobs) nthreads = p->njobs;
     pthread_t th[256];
@@ -203,9 +204,12 @@ int stv_report_run(const stv_config *cfg, const stv_report_options *opt, stv_rep
         (rc = stv_drift_load(&drift, opt->baseline, cfg->report.drift_tolerance, err)))
         goto done;
 
-    if ((rc = stv_outdir_begin(&od, opt->outdir ? opt->outdir : "out", err))) goto done;
-    have_outdir = 1;
+    /* Handlers first, so a signal during begin is not lost; od is zeroed, so a
+     * second signal before begin finishes has no folder to remove. */
+    memset(&od, 0, sizeof od);
     stv_outdir_watch_signals(&od, NULL);
+    have_outdir = 1;
+    if ((rc = stv_outdir_begin(&od, opt->outdir ? opt->outdir : "out", err))) goto done;
 
     const double t1 = now_ms();
     pool.study = &study;
@@ -270,7 +274,10 @@ int stv_report_run(const stv_config *cfg, const stv_report_options *opt, stv_rep
     rc = stv_outdir_commit(&od, err);
     stats->html_ms = now_ms() - t2;
 done:
-    if (have_outdir) stv_outdir_abort(&od);
+    if (have_outdir) {
+        stv_outdir_abort(&od);
+        stv_outdir_unwatch_signals();
+    }
     if (pool.jobs)
         for (int i = 0; i < pool.njobs; i++) {
             stv_buf_free(&pool.jobs[i].png);

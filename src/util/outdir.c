@@ -5,6 +5,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -172,7 +173,28 @@ static int make_sibling(const char *dir, const char *tag, char *out, stv_error *
         return stv_error_set(err, STV_ERR_IO, "cannot create a temporary folder in %s: %s", parent,
                              strerror(e));
     }
+    /* mkdtemp makes it 0700; the report replaces a folder others may read. */
+    mode_t mask = umask(0);
+    umask(mask);
+    chmod(out, 0777 & ~mask);
     return 0;
+}
+
+/* 1 if the folder holds nothing, or the marker of a folder stv wrote. */
+static int replaceable(const char *dir)
+{
+    char marker[STV_PATH_MAX];
+    if (snprintf(marker, sizeof marker, "%s/%s", dir, STV_OUTDIR_MARKER) >= (int)sizeof marker)
+        return 0;
+    if (access(marker, F_OK) == 0) return 1;
+    DIR *d = opendir(dir);
+    if (!d) return 0;
+    struct dirent *e;
+    int empty = 1;
+    while (empty && (e = readdir(d)))
+        if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) empty = 0;
+    closedir(d);
+    return empty;
 }
 
 /* Fills o->dir from the user's spelling: trailing slashes dropped, a symlink
@@ -224,6 +246,14 @@ int stv_outdir_begin(stv_outdir *o, const char *dir, stv_error *err)
     if (strcmp(base, ".") == 0 || strcmp(base, "..") == 0 || base[0] == '\0')
         return stv_error_set(err, STV_ERR_INPUT,
                              "%s: name the output folder itself, not '.' or '..'", dir);
+    /* The folder is replaced whole: only ever one stv wrote (or an empty one),
+     * so `-o ~` or `-o docs` cannot wipe a folder of the user's. */
+    struct stat st;
+    if (stat(o->dir, &st) == 0 && !replaceable(o->dir))
+        return stv_error_set(err, STV_ERR_INPUT,
+                             "%s: exists, is not empty and was not written by stv (no %s in "
+                             "it); not replacing it",
+                             o->dir, STV_OUTDIR_MARKER);
     if ((rc = stv_mkdir_p(parent, err)) != 0) {
         stv_error_wrap(err, "output folder %s", o->dir);
         return rc;
@@ -238,6 +268,13 @@ int stv_outdir_begin(stv_outdir *o, const char *dir, stv_error *err)
             stv_outdir_abort(o);
             return rc;
         }
+    }
+    static const char note[] = "This folder was written by stv; each `stv report -o` run replaces it whole.\n";
+    char p[STV_PATH_MAX];
+    if ((rc = stv_outdir_path(o, STV_OUTDIR_MARKER, p, sizeof p, err)) != 0 ||
+        (rc = stv_write_file(p, note, sizeof note - 1, err)) != 0) {
+        stv_outdir_abort(o);
+        return rc;
     }
     return 0;
 }
@@ -256,9 +293,25 @@ int stv_outdir_path(const stv_outdir *o, const char *rel, char *path, size_t cap
     return 0;
 }
 
+static int commit_renames(stv_outdir *o, stv_error *err);
+
 int stv_outdir_commit(stv_outdir *o, stv_error *err)
 {
     if (!o->tmp[0]) return stv_error_set(err, STV_ERR_INPUT, "output folder not begun");
+    /* No signal between the two renames: a handler removing the temporary
+     * folder then would leave only the .old copy. Delivered after. */
+    sigset_t block, saved;
+    sigemptyset(&block);
+    sigaddset(&block, SIGINT);
+    sigaddset(&block, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &block, &saved);
+    int rc = commit_renames(o, err);
+    pthread_sigmask(SIG_SETMASK, &saved, NULL);
+    return rc;
+}
+
+static int commit_renames(stv_outdir *o, stv_error *err)
+{
     char old[STV_PATH_MAX] = "";
     struct stat st;
     if (lstat(o->dir, &st) == 0) {
@@ -305,6 +358,8 @@ void stv_outdir_remove_tmp_now(const stv_outdir *o)
 
 static const stv_outdir *volatile watched_;
 static volatile sig_atomic_t interrupted_;
+static struct sigaction saved_int_, saved_term_;
+static int watching_;
 
 static void on_signal(int sig)
 {
@@ -323,10 +378,22 @@ int stv_outdir_watch_signals(const stv_outdir *o, stv_error *err)
     sigemptyset(&sa.sa_mask);
     sa.sa_flags = SA_RESTART; /* writes in progress finish; the pipeline polls the flag */
     watched_ = o;
-    if (sigaction(SIGINT, &sa, NULL) != 0 || sigaction(SIGTERM, &sa, NULL) != 0)
+    interrupted_ = 0;
+    if (sigaction(SIGINT, &sa, watching_ ? NULL : &saved_int_) != 0 ||
+        sigaction(SIGTERM, &sa, watching_ ? NULL : &saved_term_) != 0)
         return stv_error_set(err, STV_ERR_IO, "cannot install signal handlers: %s",
                              strerror(errno));
+    watching_ = 1;
     return 0;
+}
+
+void stv_outdir_unwatch_signals(void)
+{
+    if (!watching_) return;
+    sigaction(SIGINT, &saved_int_, NULL);
+    sigaction(SIGTERM, &saved_term_, NULL);
+    watched_ = NULL;
+    watching_ = 0;
 }
 
 int stv_interrupted(void)
