@@ -152,6 +152,7 @@ void stv__fill_convex(stv__geom *g, const float *xy, size_t n, stv__rgba8 c)
 
 static void disc(stv__geom *g, float cx, float cy, float r, stv__rgba8 c)
 {
+    if (!(r > 0) || !(r < 1e6f)) return; /* NaN, inf or empty: nothing to draw */
     int n = (int)(r * 2.5f) + 8;
     if (n > 64) n = 64;
     float xy[128];
@@ -346,6 +347,7 @@ void stv__marker(stv__geom *g, stv_marker m, float x, float y, float size, stv__
     float r = size * 0.5f;
     float xy[16];
     size_t n = 0;
+    if (!(r > 0) || !(r < 1e6f)) return; /* a (int) of NaN is undefined */
     switch (m) {
     case STV_MARKER_CIRCLE: {
         int k = (int)(r * 2.5f) + 10;

@@ -39,13 +39,13 @@ static int egl_create(void **out, stv_error *err)
     EGLConfig cfg;
     EGLint n = 0;
     if (!eglChooseConfig(e->dpy, cfg_attr, &cfg, 1, &n) || n < 1 || !eglBindAPI(EGL_OPENGL_API)) {
-        eglTerminate(e->dpy);
+        /* no eglTerminate: the display is shared (see egl_destroy) */
         free(e);
         return stv_error_set(err, STV_ERR_GL, "gl: no EGL config for desktop OpenGL");
     }
     e->ctx = eglCreateContext(e->dpy, cfg, EGL_NO_CONTEXT, NULL);
     if (e->ctx == EGL_NO_CONTEXT) {
-        eglTerminate(e->dpy);
+        /* no eglTerminate: the display is shared (see egl_destroy) */
         free(e);
         return stv_error_set(err, STV_ERR_GL, "gl: eglCreateContext failed (0x%x)",
                              (unsigned)eglGetError());

@@ -590,7 +590,7 @@ static void paint_shape(pctx *c, const stv_axes_layout *al, const stv__shape *s)
         double a0 = s->p[3] * PI / 180, a1 = s->p[4] * PI / 180;
         float head = d->head * c->ppt;
         double arc_len = fabs(a1 - a0) * R;
-        if (R <= 0 || arc_len <= 0) break;
+        if (!(R > 0) || !(arc_len > 0) || !isfinite(arc_len)) break; /* NaN too */
         if (head > arc_len * 0.6) head = (float)(arc_len * 0.6);
         double dir = a1 > a0 ? 1 : -1, a_end = a1 - dir * (head * 0.7) / R;
         int n = (int)(fabs(a_end - a0) * R / 3) + 8;
