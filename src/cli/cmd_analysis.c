@@ -144,17 +144,18 @@ int stv_cmd_results(int argc, char **argv)
     stv_buf json = {0};
     stv_error err = {0};
     char path[STV_PATH_MAX], tmp[STV_PATH_MAX];
-    snprintf(path, sizeof path, "%s/results.json", dir);
-    snprintf(tmp, sizeof tmp, "%s/.results.json.tmp-%ld", dir, (long)getpid());
+    int n1 = snprintf(path, sizeof path, "%s/results.json", dir);
+    int n2 = snprintf(tmp, sizeof tmp, "%s/.results.json.tmp-%ld", dir, (long)getpid());
     /* Written beside its final name and renamed: a reader never sees half a file. */
-    rc = stv_results_json(&s, &c, &json, &err);
+    rc = n1 < 0 || n2 < 0 || (size_t)n2 >= sizeof tmp
+             ? stv_error_set(&err, STV_ERR_INPUT, "%.64s...: path too long", dir)
+             : stv_results_json(&s, &c, &json, &err);
     if (!rc) rc = stv_mkdir_p(dir, &err);
     if (!rc) rc = stv_write_file(tmp, json.data, json.len, &err);
-    if (!rc && rename(tmp, path) != 0) {
+    if (!rc && rename(tmp, path) != 0)
         rc = stv_error_set(&err, STV_ERR_IO, "%s: cannot rename into place: %s", path,
                            strerror(errno));
-        remove(tmp);
-    }
+    if (rc) remove(tmp); /* a failed write leaves no half file behind */
     stv_buf_free(&json);
     stv_study_free(&s);
     if (rc) {
