@@ -71,6 +71,7 @@ typedef struct stv_ride {
     double speeds[STV_RIDE_SPEEDS];       /* 1..40 m/s */
     stv_road_sweep sweep;                 /* RMS and a_w against speed, classes A..H */
     stv_absorber_comparison absorber_cmp; /* force input: none, undamped (thesis), tuned */
+    char tmd_note[200];                   /* why there is no tuned damper despite an absorber */
 } stv_ride;
 
 /* A reference vehicle (a study file compiled in, e.g. a present-day motorcycle)

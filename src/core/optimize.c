@@ -154,7 +154,6 @@ struct search {
     double j_nom;            /* objective scale */
     double lambda[2], rho;   /* multipliers (front, rear stroke) and penalty weight */
     long evals;
-    int failed; /* an evaluation failed (singular): value = huge */
 };
 
 /* z_k is the position between the bounds in log space (0 = lo, 1 = hi); the
@@ -214,10 +213,7 @@ static double search_fn(const gsl_vector *z, void *p_)
     stv_opt_eval e;
     z_to_vehicle(s, z, &v);
     s->evals++;
-    if (evaluate(s->p, s->g, s->gd0, &v, &e, NULL)) {
-        s->failed = 1;
-        return 1e30;
-    }
+    if (evaluate(s->p, s->g, s->gd0, &v, &e, NULL)) return 1e30; /* singular: steer away */
     return penalized(s, &e) + outside(s, z);
 }
 
@@ -348,11 +344,8 @@ int stv_optimize(const stv_opt_problem *p, stv_opt_result *out, stv_error *err)
         }
         out->starts = k + 1;
     }
-    if (s.failed) {
-        st = stv_error_set(err, STV_ERR_NUMERIC,
-                           "optimize: a candidate had a singular dynamic stiffness");
-        goto done;
-    }
+    /* A singular trial point scored 1e30 and the simplex moved away from it;
+     * only the optimum itself must evaluate, which the call below checks. */
     z_to_vehicle(&s, zbest, &out->best);
     if ((st = evaluate(p, &g, s.gd0, &out->best, &out->after, err))) goto done;
     for (int i = 0; i < STV_OPT_NPARAM; i++) out->params[i] = stv_opt_param_get(&out->best, i);

@@ -46,7 +46,14 @@ int stv__ride_run(stv_study *s, stv_error *err)
         rc = stv_absorber_compare(&c->vehicle, c->excitation.force, s->absorber.mass,
                                   s->absorber.position, s->omega, 0, s->wmax,
                                   (size_t)c->frequency.points, &r->absorber_cmp, err);
-        if (!rc)
+        /* No tuning exists (the absorber sits at a node of mode 1, say): the
+         * rest of the ride analysis stands; the report says why. */
+        if (rc == STV_ERR_NUMERIC) {
+            snprintf(r->tmd_note, sizeof r->tmd_note, "no tuned mass damper: %.170s", err ? err->msg : "");
+            stv_absorber_comparison_free(&r->absorber_cmp);
+            if (err) memset(err, 0, sizeof *err);
+            rc = 0;
+        } else if (!rc)
             rc = stv_road_response_compute(&c->vehicle, &r->absorber_cmp.tuned.absorber, &r->road,
                                            &r->response_tmd, err);
     }
