@@ -68,7 +68,8 @@ int stv_sensitivity_compute(const stv_vehicle *v, double force, const double *gr
 
 /* The results R of `nominal` (same order) evaluated for another vehicle v:
  * ωn and ζ of the same mode number, the highest finite peak of the same
- * coordinate located on `grid` and refined. A result v does not have (a mode
+ * coordinate located on a uniform grid over [0, grid[npts−1]] of npts points
+ * merged with v's own pole frequencies, and refined. A result v does not have (a mode
  * turned over-damped, no finite peak) is NaN. Figures 40 and 41 sweep with it. */
 void stv_sensitivity_evaluate(const stv_sensitivity *nominal, const stv_vehicle *v, double force,
                               const double *grid, size_t npts, double *values);

@@ -2,6 +2,7 @@
 #include "stv/sensitivity.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -230,6 +231,16 @@ void stv_sensitivity_evaluate(const stv_sensitivity *nominal, const stv_vehicle 
     stv_modal md;
     stv_model_vehicle(&m, v, force);
     int modal_ok = stv_modal_analyze(&m, &md, NULL) == 0;
+    /* The peaks are bracketed on `grid` merged with v's own |s| and ωd, as
+     * for the nominal: a plain grid may straddle a sharp peak entirely. */
+    double extra[2 * STV_MAX_STATE], *own = NULL;
+    size_t ne = 0, nown = 0;
+    for (int k = 0; modal_ok && k < md.npoles; k++) {
+        extra[ne++] = md.pole[k].wn;
+        extra[ne++] = md.pole[k].wd;
+    }
+    if (npts >= 2 && stv_frf_grid(grid[npts - 1], npts, extra, ne, &own, &nown, NULL) != 0)
+        own = NULL;
     for (int i = 0; i < nominal->nresults; i++) {
         const stv_sens_result *r = &nominal->r[i];
         const stv_pole *p = modal_ok ? stv_modal_mode(&md, r->index) : NULL;
@@ -242,10 +253,12 @@ void stv_sensitivity_evaluate(const stv_sensitivity *nominal, const stv_vehicle 
             values[i] = p ? p->zeta : NAN;
             break;
         default:
-            values[i] =
-                highest_peak(&m, grid, npts, r->index, &w, &a) == 0 && isfinite(a) ? a : NAN;
+            values[i] = own && highest_peak(&m, own, nown, r->index, &w, &a) == 0 && isfinite(a)
+                            ? a
+                            : NAN;
         }
     }
+    free(own);
 }
 
 int stv_sensitivity_compute(const stv_vehicle *v, double force, const double *grid, size_t npts,

@@ -116,9 +116,8 @@ static int time_response(const stv_model *m, const stv_modal *md, const stv_time
 
 static int param_sweep(const stv_study *s, stv_param p, stv_param_sweep *ps, stv_error *err)
 {
-    /* 41 parameter values; each locates its peaks on a 401-point grid (then
-     * refines them to 1e-12), a fifth of the figure grid: plenty to bracket
-     * peaks whose half-power width is ~2ζω ≈ 50 grid steps here. */
+    /* 41 parameter values; each locates its peaks on a 401-point grid plus its
+     * own pole frequencies (then refines them), a fifth of the figure grid. */
     enum { POINTS = 41, GRID = 401 };
     double grid[GRID];
     for (int k = 0; k < GRID; k++) grid[k] = s->wmax * k / (GRID - 1);
@@ -194,8 +193,8 @@ int stv_study_run(const stv_config *cfg, stv_study *out, stv_error *err)
     for (int k = 0; k < STV_NSWEEPS; k++)
         if ((rc = stv_sweep_run(out, (stv_sweep_kind)k, &out->sweep[k], err))) goto fail;
 
-    /* Sensitivity peaks are located on a plain grid (no pole frequencies), so
-     * perturbed and nominal systems see the same sampling. */
+    /* The nominal peaks are located on the figure grid (which carries the
+     * nominal poles); the central differences track them from there. */
     if ((rc = stv_sensitivity_compute(&c->vehicle, F0, out->frf.omega, out->frf.points,
                                       c->sensitivity.uncertainty, &out->sens, err)))
         goto fail;
