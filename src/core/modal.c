@@ -142,7 +142,8 @@ int stv_modal_analyze(const stv_model *m, stv_modal *out, stv_error *err)
             normalize_vector(out->v[k], nn);
         }
         double complex ry = out->v[k][STV_DOF_BOUNCE], rt = out->v[k][STV_DOF_PITCH];
-        p->shape = cabs(rt) > 1e-14 * cabs(ry) ? ry / rt : INFINITY;
+        /* r_θ = 0: pure bounce (inf); both 0 (only the absorber moves): undefined. */
+        p->shape = cabs(rt) > 1e-14 * cabs(ry) ? ry / rt : cabs(ry) > 0 ? INFINITY : NAN;
         if (re > 0) out->flags |= STV_MODAL_UNSTABLE;
         if (p->wn == 0)
             out->flags |= STV_MODAL_RIGID;

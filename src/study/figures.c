@@ -82,10 +82,14 @@ static const fig_row catalogue[] = {
     ROW(32, "absorber-spring-phase-pitch",
         "Absorber Spring Perturbation for Phase in Primary Pitch Mode", "absorber",
         stv__fig_frf_absorber),
-    /* The thesis drops "Spring" from this one caption of the series. */
-    ROW(33, "absorber-spring-phase-secondary",
-        "Absorber Spring Perturbation for Phase in Secondary Bounce Mode", "absorber",
-        stv__fig_frf_absorber),
+    /* The thesis drops "Spring" from this one caption of the series; the
+     * caption says it is restored, as figure 13's says it is corrected. */
+    {{33, "absorber-spring-phase-secondary",
+      "Absorber Spring Perturbation for Phase in Secondary Bounce Mode (corrected: the thesis "
+      "drops \"Spring\" here)",
+      "absorber"},
+     "Absorber Spring Perturbation for Phase in Secondary Bounce Mode",
+     stv__fig_frf_absorber},
     ROW(34, "absorber-mass-amplitude-bounce",
         "Absorber Mass Perturbation for Amp in Primary Bounce Mode", "absorber",
         stv__fig_frf_absorber),

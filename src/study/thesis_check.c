@@ -23,8 +23,6 @@ static void finish(stv_check *c, stv_check_item *it, double dev, double tol, con
     c->failures += !it->pass;
 }
 
-/* One matrix entry, relative to the matrix's largest entry so a printed 0
- * (M's off-diagonal) is comparable too. */
 /* Units of entry (i, j) with coordinates (y [m], θ [rad]): row force or moment
  * per column displacement, velocity or acceleration. */
 static const char *entry_unit(char matrix, int i, int j)
@@ -38,6 +36,8 @@ static const char *entry_unit(char matrix, int i, int j)
     return units[row][i + j];
 }
 
+/* One matrix entry, relative to the matrix's largest entry so a printed 0
+ * (M's off-diagonal) is comparable too. */
 static void matrix(stv_check *c, const char *name, const double printed[2][2],
                    const double (*computed)[STV_MAX_DOF])
 {
@@ -89,8 +89,9 @@ void stv_thesis_check(const stv_study *s, stv_check *out)
      * unrounded matrices; the printed one-decimal matrices themselves imply
      * −3.888 and 0.9255, 1.3e-3 and 1.0e-3 away. A relative test would fail
      * the thesis against itself, so the check compares the mode-shape
-     * direction atan(r_y/r_θ) (rad, ratio in m/rad), which the thesis's own
-     * rounding moves by < 5e-4; the relative deviation is still shown. */
+     * direction atan(r_y/r_θ) (rad, ratio in m/rad): the gap the rounding of
+     * the printed matrices makes is 3.1e-4 and 5.0e-4 rad, inside a 1e-3 rad
+     * tolerance; the relative deviation is still shown. */
     static const double shapes[2] = {-3.893, 0.9246};
     for (int k = 0; k < 2; k++) {
         char q[48];
