@@ -16,7 +16,8 @@ typedef struct leaf {
 typedef struct leaves {
     leaf *v;
     size_t n, cap;
-    int failed;
+    int failed;    /* out of memory */
+    int truncated; /* a key path longer than leaf.path: pairing would be wrong */
 } leaves;
 
 static void push(leaves *L, const char *path, double value)
@@ -32,7 +33,8 @@ static void push(leaves *L, const char *path, double value)
         L->v = v;
         L->cap = cap;
     }
-    snprintf(L->v[L->n].path, sizeof L->v[L->n].path, "%s", path);
+    if (snprintf(L->v[L->n].path, sizeof L->v[L->n].path, "%s", path) >= (int)sizeof L->v[L->n].path)
+        L->truncated = 1;
     L->v[L->n++].value = value;
 }
 
@@ -49,12 +51,14 @@ static void flatten(const cJSON *j, const char *path, leaves *L)
     else if (cJSON_IsArray(j)) {
         int i = 0;
         for (const cJSON *c = j->child; c; c = c->next, i++) {
-            snprintf(sub, sizeof sub, "%s[%d]", path, i);
+            if (snprintf(sub, sizeof sub, "%s[%d]", path, i) >= (int)sizeof sub) L->truncated = 1;
             flatten(c, sub, L);
         }
     } else if (cJSON_IsObject(j)) {
         for (const cJSON *c = j->child; c; c = c->next) {
-            snprintf(sub, sizeof sub, "%s%s%s", path, *path ? "." : "", c->string);
+            if (snprintf(sub, sizeof sub, "%s%s%s", path, *path ? "." : "", c->string) >=
+                (int)sizeof sub)
+                L->truncated = 1;
             flatten(c, sub, L);
         }
     }
@@ -128,6 +132,11 @@ int stv_drift_compare(stv_drift *d, const char *current_json, stv_error *err)
     int rc = 0;
     if (B.failed || C.failed) {
         rc = stv_error_set(err, STV_ERR_NOMEM, "out of memory comparing with the baseline");
+        goto out;
+    }
+    if (B.truncated || C.truncated) {
+        rc = stv_error_set(err, STV_ERR_INPUT, "%s: a key path is longer than %zu bytes",
+                           d->baseline_path, sizeof B.v[0].path - 1);
         goto out;
     }
     qsort(B.v, B.n, sizeof *B.v, by_path);

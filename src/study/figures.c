@@ -336,7 +336,9 @@ void stv__level_label(const stv_study *s, const stv_sweep *sw, int i, char *buf,
     char v[32], k[32];
     const char *nominal =
         stv__level_is_nominal(s, sw, i)
-            ? (sw->kind == STV_SWEEP_ABSORBER_STIFFNESS ? " (tuned)" : " (nominal)")
+            ? (sw->kind == STV_SWEEP_ABSORBER_STIFFNESS && s->cfg.absorber.stiffness_auto
+                   ? " (tuned)"
+                   : " (nominal)")
             : "";
     if (sw->kind == STV_SWEEP_ABSORBER_MASS) {
         snprintf(v, sizeof v, "%.3g", lv->factor);
