@@ -253,9 +253,8 @@ void stv_sensitivity_evaluate(const stv_sensitivity *nominal, const stv_vehicle 
             values[i] = p ? p->zeta : NAN;
             break;
         default:
-            values[i] = own && highest_peak(&m, own, nown, r->index, &w, &a) == 0 && isfinite(a)
-                            ? a
-                            : NAN;
+            values[i] =
+                own && highest_peak(&m, own, nown, r->index, &w, &a) == 0 && isfinite(a) ? a : NAN;
         }
     }
     free(own);

@@ -33,7 +33,8 @@ static void push(leaves *L, const char *path, double value)
         L->v = v;
         L->cap = cap;
     }
-    if (snprintf(L->v[L->n].path, sizeof L->v[L->n].path, "%s", path) >= (int)sizeof L->v[L->n].path)
+    if (snprintf(L->v[L->n].path, sizeof L->v[L->n].path, "%s", path) >=
+        (int)sizeof L->v[L->n].path)
         L->truncated = 1;
     L->v[L->n++].value = value;
 }

@@ -473,8 +473,9 @@ int stv__fig_absorber_damped(stv__figctx *c)
     if (ride_missing(s)) return stv__fig_empty(c, ride_missing(s));
     const stv_absorber_comparison *a = &s->ride.absorber_cmp;
     if (!a->points)
-        return stv__fig_empty(c, s->ride.tmd_note[0] ? s->ride.tmd_note
-                                                     : "no absorber configured (absorber mass ratio μ = 0)");
+        return stv__fig_empty(c, s->ride.tmd_note[0]
+                                     ? s->ride.tmd_note
+                                     : "no absorber configured (absorber mass ratio μ = 0)");
     int rc = stv__fig_new(c, 1, 1);
     if (rc) return rc;
     const stv_absorber_tuning *t = &a->tuned;

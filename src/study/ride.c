@@ -49,7 +49,8 @@ int stv__ride_run(stv_study *s, stv_error *err)
         /* No tuning exists (the absorber sits at a node of mode 1, say): the
          * rest of the ride analysis stands; the report says why. */
         if (rc == STV_ERR_NUMERIC) {
-            snprintf(r->tmd_note, sizeof r->tmd_note, "no tuned mass damper: %.170s", err ? err->msg : "");
+            snprintf(r->tmd_note, sizeof r->tmd_note, "no tuned mass damper: %.170s",
+                     err ? err->msg : "");
             stv_absorber_comparison_free(&r->absorber_cmp);
             if (err) memset(err, 0, sizeof *err);
             rc = 0;

@@ -269,7 +269,8 @@ int stv_outdir_begin(stv_outdir *o, const char *dir, stv_error *err)
             return rc;
         }
     }
-    static const char note[] = "This folder was written by stv; each `stv report -o` run replaces it whole.\n";
+    static const char note[] =
+        "This folder was written by stv; each `stv report -o` run replaces it whole.\n";
     char p[STV_PATH_MAX];
     if ((rc = stv_outdir_path(o, STV_OUTDIR_MARKER, p, sizeof p, err)) != 0 ||
         (rc = stv_write_file(p, note, sizeof note - 1, err)) != 0) {
