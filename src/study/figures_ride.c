@@ -271,7 +271,7 @@ int stv__fig_response_spectra(stv__figctx *c)
                                       .rowspan = 2,
                                       .x = {.label = "f [Hz]", .scale = STV_SCALE_LOG},
                                       .y = {.label = "PSD [(m/s²)²/Hz]", .scale = STV_SCALE_LOG},
-                                      .legend = STV_LEGEND_LOWER_LEFT});
+                                      .legend = STV_LEGEND_BEST});
     char lab[4][128], v[32];
     stv__fmt_sig(v, sizeof v, r->rms[STV_ROAD_ACCEL], 3);
     snprintf(lab[0], sizeof lab[0], "unweighted, vehicle alone: RMS %s m/s²", v);
