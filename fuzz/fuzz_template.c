@@ -60,8 +60,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
 
     /* Small limits keep each run fast: exponential templates must hit them. */
-    stv_template_opts opts = {
-        .name = "fuzz", .max_output = 1 << 20, .max_steps = 1 << 18, .strict = size & 1};
+    /* The template is also a partial of itself ({{>self}}), so nesting and
+     * recursion of partials are fuzzed; "row" is a small fixed one. */
+    const stv_template_partial partials[] = {{"self", t, tlen},
+                                             {"row", "<{{#poles}}{{re}}{{/poles}}>", 28}};
+    stv_template_opts opts = {.name = "fuzz",
+                              .max_output = 1 << 20,
+                              .max_steps = 1 << 18,
+                              .strict = size & 1,
+                              .partials = partials,
+                              .npartials = 2};
     stv_buf out = {0};
     stv_error err = {0};
     int rc = stv_template_render_opts(t, tlen, ctx, &opts, &out, &err);

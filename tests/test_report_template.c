@@ -314,8 +314,59 @@ static void bad_names_partials_and_delimiters_should_be_errors(void)
     CHECK_FAILS("{{a..b}}", "bad tag name 'a..b'");
     CHECK_FAILS("{{.a}}", "bad tag name '.a'");
     CHECK_FAILS("{{a.}}", "bad tag name 'a.'");
-    CHECK_FAILS("{{>header}}", "partials");
+    CHECK_FAILS("{{>header}}", "report.html:1: no partial named 'header'");
     CHECK_FAILS("{{=<% %>=}}", "delimiter");
+}
+
+static char *render_with_partials(const char *tmpl, const stv_tval *ctx, int with_broken,
+                                  stv_error *e)
+{
+    static const char row[] = "<tr>{{#cells}}<td>{{.}}</td>{{/cells}}</tr>";
+    static const char table[] = "<table>\n{{#rows}}\n{{>row}}\n{{/rows}}\n</table>";
+    static const char loop[] = "{{>loop}}";
+    static const char broken[] = "ok\n{{#a}}";
+    const stv_template_partial parts[] = {{"row", row, sizeof row - 1},
+                                          {"table", table, sizeof table - 1},
+                                          {"loop", loop, sizeof loop - 1},
+                                          {"broken", broken, sizeof broken - 1}};
+    stv_template_opts o = {
+        .name = "report.html", .partials = parts, .npartials = 3 + !!with_broken};
+    return render_opts(tmpl, ctx, &o, e);
+}
+
+static void partials_should_render_in_place_with_the_current_context(void)
+{
+    stv_tval *o = stv_tval_object();
+    stv_tval *rows = stv_tval_set_list(o, "rows");
+    for (int i = 0; i < 2; i++) {
+        stv_tval *r = stv_tval_list_push_object(rows);
+        stv_tval *c = stv_tval_set_list(r, "cells");
+        stv_tval_list_push_fmt(c, "%d<", i);
+        stv_tval_list_push_str(c, "x");
+    }
+    stv_error e = {0};
+    char *got = render_with_partials("{{#t}}{{/t}}{{>table}}", o, 0, &e);
+    /* Partials use the caller's context (rows), nest (row in table), escape,
+     * and a line holding only a partial tag is dropped like a section tag. */
+    CHECK_MSG(got && !strcmp(got, "<table>\n<tr><td>0&lt;</td><td>x</td></tr><tr><td>1&lt;</td>"
+                                  "<td>x</td></tr></table>"),
+              "got %s (%s)", got ? got : "(error)", e.msg);
+    free(got);
+    stv_tval_free(o);
+}
+
+static void bad_partials_should_be_errors_naming_the_partial(void)
+{
+    stv_error e = {0};
+    char *got = render_with_partials("{{>loop}}", NULL, 0, &e);
+    CHECK(!got && e.code == STV_ERR_INPUT);
+    CHECK_STR_CONTAINS(e.msg, "partials nested deeper than 8");
+    free(got);
+    /* A broken partial is found before anything renders, even if unused. */
+    got = render_with_partials("fine", NULL, 1, &e);
+    CHECK(!got);
+    CHECK_STR_CONTAINS(e.msg, "broken:2: section '{{#a}}' is never closed");
+    free(got);
 }
 
 static void errors_without_a_template_name_should_say_line(void)
@@ -535,6 +586,8 @@ static void every_allocation_failure_should_be_reported_and_leak_nothing(void)
 int main(void)
 {
     RUN(variables_should_escape_html_special_characters_by_default);
+    RUN(partials_should_render_in_place_with_the_current_context);
+    RUN(bad_partials_should_be_errors_naming_the_partial);
     RUN(a_hostile_string_should_come_out_escaped);
     RUN(triple_braces_and_ampersand_should_insert_raw_text);
     RUN(numbers_and_booleans_should_render_as_the_builder_formatted_them);

@@ -106,22 +106,34 @@ int stv_tval_bool(const stv_tval *v);
  *                         (pushed) or true; skipped for missing, false, "" and []
  *   {{^name}}..{{/name}}  inverted: once exactly when the section would be skipped
  *   {{! comment }}        dropped; may span lines
+ *   {{>name}}             partial: the template opts.partials names `name`,
+ *                         rendered in place with the current context stack
+ *                         (partials may use partials, 8 deep at most)
  *
  * Names are looked up from the innermost context outwards. A missing
  * variable renders as nothing (or is an error with .strict). Booleans
  * render as "true"/"false", lists and objects as nothing (error if strict).
- * A line holding only a section, inverted, closing or comment tag (and
- * blanks) is dropped entirely, so templates can put tags on their own lines.
- * Partials ({{>x}}) and delimiter changes ({{=<% %>=}}) are not supported
- * and are reported as errors.
+ * A line holding only a section, inverted, closing, comment or partial tag
+ * (and blanks) is dropped entirely, so templates can put tags on their own
+ * lines. Delimiter changes ({{=<% %>=}}) are not supported and are reported
+ * as errors; so is a partial name opts.partials does not hold.
  *
  * The whole template is checked before anything is rendered: unterminated
  * tags, bad names, unclosed sections, mismatched or stray closing tags and
  * nesting deeper than max_depth are errors of kind STV_ERR_INPUT naming the
  * line, "NAME:LINE: ..." (or "line LINE: ..." without .name). */
 
+/* A named template that {{>name}} renders in place. */
+typedef struct stv_template_partial {
+    const char *name; /* as written after {{> */
+    const char *text; /* need not be NUL-terminated */
+    size_t len;
+} stv_template_partial;
+
 typedef struct stv_template_opts {
-    const char *name;  /* template file name for messages; NULL: none */
+    const char *name;                     /* template file name for messages; NULL: none */
+    const stv_template_partial *partials; /* checked whole before rendering, like the template */
+    size_t npartials;
     int max_depth;     /* section nesting limit; 0: 64 */
     size_t max_output; /* bytes one render may append; 0: 256 MiB */
     size_t max_steps;  /* tags and texts one render may visit; 0: 64 M */

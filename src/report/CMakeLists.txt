@@ -11,4 +11,6 @@ target_sources(libstv PRIVATE report_html.c report_html_text.c report_tables.c
   report_tables_sweeps.c report_tables_ride.c)
 stv_embed(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/report_assets.c
   SYMBOLS stv__report_html ${PROJECT_SOURCE_DIR}/templates/report.html
-          stv__report_css ${PROJECT_SOURCE_DIR}/templates/report.css)
+          stv__report_css ${PROJECT_SOURCE_DIR}/templates/report.css
+          stv__report_tables ${PROJECT_SOURCE_DIR}/templates/report_tables.html
+          stv__report_figures ${PROJECT_SOURCE_DIR}/templates/report_figures.html)

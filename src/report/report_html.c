@@ -9,8 +9,10 @@
 #include "stv/template.h"
 
 /* templates/report.html and report.css, compiled in (report_assets.c). */
-extern const char stv__report_html[], stv__report_css[];
-extern const size_t stv__report_html_len, stv__report_css_len;
+extern const char stv__report_html[], stv__report_css[], stv__report_tables[],
+    stv__report_figures[];
+extern const size_t stv__report_html_len, stv__report_css_len, stv__report_tables_len,
+    stv__report_figures_len;
 
 /* The report's sections in the template context, in page order. The
  * catalogue's section keys ("background", "model", ...) name where each
@@ -188,7 +190,15 @@ int stv_report_html(const stv_report_input *in, stv_buf *out, stv_error *err)
         return stv_error_set(err, STV_ERR_NOMEM, "report.html: out of memory building the page");
     }
     /* Strict: a name the template asks for and the context lacks is our bug. */
-    const stv_template_opts opts = {.name = "report.html", .strict = 1};
+    /* Every section lays out its tables and figures alike: one partial each. */
+    const stv_template_partial partials[] = {
+        {"tables", stv__report_tables, stv__report_tables_len},
+        {"figures", stv__report_figures, stv__report_figures_len},
+    };
+    const stv_template_opts opts = {.name = "report.html",
+                                    .strict = 1,
+                                    .partials = partials,
+                                    .npartials = sizeof partials / sizeof partials[0]};
     int rc = stv_template_render_opts(stv__report_html, stv__report_html_len, ctx, &opts, out, err);
     stv_tval_free(ctx);
     return rc;

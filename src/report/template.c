@@ -8,19 +8,21 @@
 
 enum {
     DEFAULT_MAX_DEPTH = 64,
-    NAME_SHOWN = 40, /* longest name quoted in an error message */
+    NAME_SHOWN = 40,      /* longest name quoted in an error message */
+    MAX_PARTIAL_NEST = 8, /* {{>a}} inside a inside ...: also stops a partial using itself */
 };
 #define DEFAULT_MAX_OUTPUT ((size_t)256 << 20)
 #define DEFAULT_MAX_STEPS  ((size_t)64 << 20)
 
-typedef enum tok_kind { T_TEXT, T_VAR, T_RAW, T_SECTION, T_INVERTED, T_CLOSE } tok_kind;
+typedef enum tok_kind { T_TEXT, T_VAR, T_RAW, T_SECTION, T_INVERTED, T_CLOSE, T_PARTIAL } tok_kind;
 
 typedef struct tok {
     tok_kind kind;
     const char *s; /* text, or the tag's name (trimmed); points into the template */
     size_t n;      /* bytes at s */
     int line;      /* line of the tag's "{{" (of the text's first byte for T_TEXT) */
-    size_t close;  /* T_SECTION, T_INVERTED: index of the matching T_CLOSE */
+    size_t close;  /* T_SECTION, T_INVERTED: index of the matching T_CLOSE;
+                      T_PARTIAL: index into opts.partials */
 } tok;
 
 /* Everything the parser needs; the token list is the result. */
@@ -212,8 +214,8 @@ static int parse_tag(parser *p, size_t at, int line, size_t text_start, size_t *
             comment = 1;
             break;
         case '>':
-            return fail_at(p->opts, p->err, STV_ERR_INPUT, line,
-                           "partials '{{>name}}' are not supported");
+            kind = T_PARTIAL;
+            break;
         case '=':
             return fail_at(p->opts, p->err, STV_ERR_INPUT, line,
                            "delimiter changes '{{=...=}}' are not supported");
@@ -230,7 +232,7 @@ static int parse_tag(parser *p, size_t at, int line, size_t text_start, size_t *
 
     *resume = tag_end;
     *text_end = at;
-    if (comment || kind == T_SECTION || kind == T_INVERTED || kind == T_CLOSE)
+    if (comment || kind == T_SECTION || kind == T_INVERTED || kind == T_CLOSE || kind == T_PARTIAL)
         standalone(t, p->len, text_start, at, tag_end, text_end, resume);
     if (*text_end > text_start &&
         push_tok(p, T_TEXT, t + text_start, *text_end - text_start, 0) != 0)
@@ -247,6 +249,20 @@ static int parse_tag(parser *p, size_t at, int line, size_t text_start, size_t *
     int rc = check_name(p, s, n, line);
     if (rc) return rc;
     if (push_tok(p, kind, s, n, line) != 0) return STV_ERR_NOMEM;
+    if (kind == T_PARTIAL) {
+        size_t k = 0;
+        while (k < p->opts->npartials && (strlen(p->opts->partials[k].name) != n ||
+                                          memcmp(p->opts->partials[k].name, s, n) != 0))
+            k++;
+        if (k == p->opts->npartials) {
+            char shown[NAME_SHOWN + 16], msg[160];
+            describe_name(shown, sizeof shown, s, n);
+            snprintf(msg, sizeof msg, "no partial named '%s'", shown);
+            return fail_at(p->opts, p->err, STV_ERR_INPUT, line, msg);
+        }
+        p->toks[p->n - 1].close = k;
+        return 0;
+    }
     if (kind == T_SECTION || kind == T_INVERTED) return open_section(p, line);
     if (kind == T_CLOSE) return close_section(p, s, n, line);
     return 0;
@@ -283,8 +299,17 @@ static int parse(parser *p)
 
 /* ---- Rendering ---------------------------------------------------------- */
 
+/* A template parsed and checked: the main one, or a partial. */
+typedef struct parsed {
+    tok *toks;
+    size_t n;
+    int deepest;
+} parsed;
+
 typedef struct renderer {
     const tok *toks;
+    const parsed *partials; /* opts.partials, parsed */
+    int nest;               /* partials being rendered inside each other */
     const stv_tval **stack; /* context stack, innermost last */
     int sp;                 /* entries in stack */
     stv_buf *out;
@@ -420,6 +445,21 @@ static int render_range(renderer *r, size_t i, size_t end)
             break;
         case T_CLOSE:
             break; /* not reached: ranges end before their close */
+        case T_PARTIAL:
+            if (r->nest >= MAX_PARTIAL_NEST) {
+                snprintf(msg, sizeof msg, "partials nested deeper than %d (one uses itself?)",
+                         MAX_PARTIAL_NEST);
+                rc = render_fail(r, k, STV_ERR_INPUT, msg);
+                break;
+            }
+            const parsed *pt = &r->partials[k->close];
+            const tok *saved = r->toks;
+            r->toks = pt->toks;
+            r->nest++;
+            rc = render_range(r, 0, pt->n);
+            r->nest--;
+            r->toks = saved;
+            break;
         }
         if (rc) return rc;
         if (stv_buf_failed(r->out))
@@ -430,6 +470,27 @@ static int render_range(renderer *r, size_t i, size_t end)
         }
         i++;
     }
+    return 0;
+}
+
+/* Parses and checks one template into out (tokens owned by the caller). */
+static int parse_one(const char *t, size_t len, const stv_template_opts *o, parsed *out,
+                     stv_error *err)
+{
+    if (!t && len) return stv_error_set(err, STV_ERR_INPUT, "template text is NULL");
+    parser p = {.t = t, .len = len, .opts = o, .err = err, .max_depth = o->max_depth};
+    /* The open-section stack can't be deeper than there are tags. */
+    size_t open_cap = (size_t)o->max_depth < len / 5 + 1 ? (size_t)o->max_depth : len / 5 + 1;
+    p.open = malloc(open_cap * sizeof *p.open);
+    if (!p.open) return stv_error_set(err, STV_ERR_NOMEM, "out of memory parsing a template");
+    if (p.max_depth > (int)open_cap) p.max_depth = (int)open_cap;
+    int rc = parse(&p);
+    free(p.open);
+    if (rc) {
+        free(p.toks);
+        return rc;
+    }
+    *out = (parsed){p.toks, p.n, p.deepest};
     return 0;
 }
 
@@ -447,31 +508,40 @@ int stv_template_render_opts(const char *tmpl, size_t len, const stv_tval *ctx,
     if (stv_buf_failed(out))
         return stv_error_set(err, STV_ERR_NOMEM, "output buffer already failed");
 
-    parser p = {.t = tmpl, .len = len, .opts = &o, .err = err, .max_depth = o.max_depth};
-    /* The open-section stack can't be deeper than there are tags. */
-    size_t open_cap = (size_t)o.max_depth < len / 5 + 1 ? (size_t)o.max_depth : len / 5 + 1;
-    p.open = malloc(open_cap * sizeof *p.open);
-    if (!p.open) return stv_error_set(err, STV_ERR_NOMEM, "out of memory parsing a template");
-    if (p.max_depth > (int)open_cap) p.max_depth = (int)open_cap;
-    int rc = parse(&p);
-    free(p.open);
+    parsed main = {0}, *parts = o.npartials ? calloc(o.npartials, sizeof *parts) : NULL;
+    int rc = o.npartials && !parts ? stv_error_set(err, STV_ERR_NOMEM, "out of memory") : 0;
+    if (!rc) rc = parse_one(tmpl, len, &o, &main, err);
+    for (size_t k = 0; !rc && k < o.npartials; k++) {
+        stv_template_opts po = o;
+        po.name = o.partials[k].name; /* messages name the partial */
+        rc = parse_one(o.partials[k].text, o.partials[k].len, &po, &parts[k], err);
+    }
+    /* The context stack holds the main template's sections and those of up
+     * to MAX_PARTIAL_NEST partials opened inside each other. */
+    int deepest = main.deepest, pdeep = 0;
+    for (size_t k = 0; k < o.npartials; k++)
+        if (parts[k].deepest > pdeep) pdeep = parts[k].deepest;
+    const stv_tval **stack =
+        rc ? NULL
+           : malloc(((size_t)deepest + 1 + (size_t)MAX_PARTIAL_NEST * (size_t)pdeep) *
+                    sizeof *stack);
+    if (!rc && !stack) rc = stv_error_set(err, STV_ERR_NOMEM, "out of memory rendering a template");
     if (rc) {
-        free(p.toks);
+        free(main.toks);
+        for (size_t k = 0; parts && k < o.npartials; k++) free(parts[k].toks);
+        free(parts);
         return rc;
     }
-
+    parser p = {.toks = main.toks, .n = main.n};
     renderer r = {.toks = p.toks,
+                  .partials = parts,
                   .out = out,
                   .start = out->len,
                   .opts = &o,
                   .max_output = o.max_output,
                   .max_steps = o.max_steps,
                   .err = err};
-    r.stack = malloc(((size_t)p.deepest + 1) * sizeof *r.stack);
-    if (!r.stack) {
-        free(p.toks);
-        return stv_error_set(err, STV_ERR_NOMEM, "out of memory rendering a template");
-    }
+    r.stack = stack;
     r.stack[r.sp++] = ctx;
     rc = render_range(&r, 0, p.n);
     if (rc) { /* leave out as it was: what came before this call is intact */
@@ -484,6 +554,8 @@ int stv_template_render_opts(const char *tmpl, size_t len, const stv_tval *ctx,
     }
     free(r.stack);
     free(p.toks);
+    for (size_t k = 0; k < o.npartials; k++) free(parts[k].toks);
+    free(parts);
     return rc;
 }
 
