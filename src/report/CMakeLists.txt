@@ -12,5 +12,6 @@ target_sources(libstv PRIVATE report_html.c report_html_text.c report_tables.c
 stv_embed(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/report_assets.c
   SYMBOLS stv__report_html ${PROJECT_SOURCE_DIR}/templates/report.html
           stv__report_css ${PROJECT_SOURCE_DIR}/templates/report.css
+          stv__report_body ${PROJECT_SOURCE_DIR}/templates/report_body.html
           stv__report_tables ${PROJECT_SOURCE_DIR}/templates/report_tables.html
           stv__report_figures ${PROJECT_SOURCE_DIR}/templates/report_figures.html)

@@ -9,10 +9,10 @@
 #include "stv/template.h"
 
 /* templates/report.html and report.css, compiled in (report_assets.c). */
-extern const char stv__report_html[], stv__report_css[], stv__report_tables[],
-    stv__report_figures[];
-extern const size_t stv__report_html_len, stv__report_css_len, stv__report_tables_len,
-    stv__report_figures_len;
+extern const char stv__report_html[], stv__report_css[], stv__report_body[],
+    stv__report_tables[], stv__report_figures[];
+extern const size_t stv__report_html_len, stv__report_css_len, stv__report_body_len,
+    stv__report_tables_len, stv__report_figures_len;
 
 /* The report's sections in the template context, in page order. The
  * catalogue's section keys ("background", "model", ...) name where each
@@ -190,8 +190,9 @@ int stv_report_html(const stv_report_input *in, stv_buf *out, stv_error *err)
         return stv_error_set(err, STV_ERR_NOMEM, "report.html: out of memory building the page");
     }
     /* Strict: a name the template asks for and the context lacks is our bug. */
-    /* Every section lays out its tables and figures alike: one partial each. */
+    /* Every section lays out its facts, tables and figures alike: partials. */
     const stv_template_partial partials[] = {
+        {"body", stv__report_body, stv__report_body_len},
         {"tables", stv__report_tables, stv__report_tables_len},
         {"figures", stv__report_figures, stv__report_figures_len},
     };
