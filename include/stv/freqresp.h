@@ -47,6 +47,9 @@ int stv_frf_grid(double wmax, size_t points, const double *extra, size_t nextra,
 
 int stv_frf_compute(const stv_model *m, const double *omega, size_t points, stv_frf *out,
                     stv_error *err);
+
+/* The highest finite peak of coordinate j, or NULL (none, or all unbounded). */
+const stv_peak *stv_frf_highest_peak(const stv_frf *f, int j);
 void stv_frf_free(stv_frf *f);
 
 /* Refines a maximum of |X_j(ω)| bracketed by [lo, hi] around `guess` with

@@ -129,7 +129,4 @@ void stv_study_free(stv_study *s);
 int stv_study_frf(const stv_model *m, const stv_modal *md, double wmax, int points, stv_frf *out,
                   stv_error *err);
 
-/* Highest finite peak of coordinate j, or NULL. */
-const stv_peak *stv_frf_highest_peak(const stv_frf *f, int j);
-
 #endif

@@ -243,3 +243,13 @@ int stv_frf_compute(const stv_model *m, const double *omega, size_t points, stv_
     }
     return 0;
 }
+
+const stv_peak *stv_frf_highest_peak(const stv_frf *f, int j)
+{
+    const stv_peak *best = NULL;
+    for (int k = 0; k < f->npeaks[j]; k++)
+        if (isfinite(f->peaks[j][k].amplitude) &&
+            (!best || f->peaks[j][k].amplitude > best->amplitude))
+            best = &f->peaks[j][k];
+    return best;
+}

@@ -136,21 +136,19 @@ static int peak_near(const stv_model *m, int j, double w0, double *w_out, double
     return rc ? -1 : 0;
 }
 
-/* Highest refined peak of coordinate j on the grid; -1 if none. */
+/* Highest finite refined peak of coordinate j on the grid; -1 if none. */
 static int highest_peak(const stv_model *m, const double *grid, size_t npts, int j, double *w,
                         double *amp)
 {
     stv_frf f;
     if (stv_frf_compute(m, grid, npts, &f, NULL)) return -1;
-    int best = -1;
-    for (int k = 0; k < f.npeaks[j]; k++)
-        if (best < 0 || f.peaks[j][k].amplitude > f.peaks[j][best].amplitude) best = k;
-    if (best >= 0) {
-        *w = f.peaks[j][best].omega;
-        *amp = f.peaks[j][best].amplitude;
+    const stv_peak *best = stv_frf_highest_peak(&f, j);
+    if (best) {
+        *w = best->omega;
+        *amp = best->amplitude;
     }
     stv_frf_free(&f);
-    return best >= 0 ? 0 : -1;
+    return best ? 0 : -1;
 }
 
 /* d|X_j|/dx at the peak frequency: envelope theorem (∂|X|/∂ω = 0 there), so
@@ -198,17 +196,28 @@ static int define_results(const stv_vehicle *v, double force, const double *grid
     return n;
 }
 
-/* Value of each defined result for vehicle v (modes matched by index, peaks
- * tracked from the nominal peak frequency). */
-static int evaluate(const stv_vehicle *v, double force, const result_def *defs, int nres,
-                    double *values)
+/* Value of each defined result for vehicle v, modes matched by index. Peaks
+ * are tracked from the nominal peak frequency (grid NULL: the central
+ * differences), or are the highest finite peak bracketed on a uniform grid
+ * over [0, grid[npts−1]] merged with v's own |s| and ωd (the sweeps: a plain
+ * grid may straddle a sharp peak entirely). Missing results are NaN. */
+static void evaluate(const stv_vehicle *v, double force, const result_def *defs, int nres,
+                     const double *grid, size_t npts, double *values)
 {
     stv_model m;
     stv_modal md;
     stv_model_vehicle(&m, v, force);
-    if (stv_modal_analyze(&m, &md, NULL)) return -1;
+    int modal_ok = stv_modal_analyze(&m, &md, NULL) == 0;
+    double extra[2 * STV_MAX_STATE], *own = NULL;
+    size_t ne = 0, nown = 0;
+    for (int k = 0; modal_ok && k < md.npoles; k++) {
+        extra[ne++] = md.pole[k].wn;
+        extra[ne++] = md.pole[k].wd;
+    }
+    if (grid && npts >= 2 && stv_frf_grid(grid[npts - 1], npts, extra, ne, &own, &nown, NULL))
+        own = NULL;
     for (int i = 0; i < nres; i++) {
-        const stv_pole *p = stv_modal_mode(&md, defs[i].index);
+        const stv_pole *p = modal_ok ? stv_modal_mode(&md, defs[i].index) : NULL;
         double w, a;
         switch (defs[i].kind) {
         case STV_RESULT_WN:
@@ -218,46 +227,22 @@ static int evaluate(const stv_vehicle *v, double force, const result_def *defs, 
             values[i] = p ? p->zeta : NAN;
             break;
         default:
-            values[i] = peak_near(&m, defs[i].index, defs[i].w_peak, &w, &a) ? NAN : a;
+            if (grid)
+                values[i] = own && !highest_peak(&m, own, nown, defs[i].index, &w, &a) ? a : NAN;
+            else
+                values[i] = peak_near(&m, defs[i].index, defs[i].w_peak, &w, &a) ? NAN : a;
         }
     }
-    return 0;
+    free(own);
 }
 
 void stv_sensitivity_evaluate(const stv_sensitivity *nominal, const stv_vehicle *v, double force,
                               const double *grid, size_t npts, double *values)
 {
-    stv_model m;
-    stv_modal md;
-    stv_model_vehicle(&m, v, force);
-    int modal_ok = stv_modal_analyze(&m, &md, NULL) == 0;
-    /* The peaks are bracketed on `grid` merged with v's own |s| and ωd, as
-     * for the nominal: a plain grid may straddle a sharp peak entirely. */
-    double extra[2 * STV_MAX_STATE], *own = NULL;
-    size_t ne = 0, nown = 0;
-    for (int k = 0; modal_ok && k < md.npoles; k++) {
-        extra[ne++] = md.pole[k].wn;
-        extra[ne++] = md.pole[k].wd;
-    }
-    if (npts >= 2 && stv_frf_grid(grid[npts - 1], npts, extra, ne, &own, &nown, NULL) != 0)
-        own = NULL;
-    for (int i = 0; i < nominal->nresults; i++) {
-        const stv_sens_result *r = &nominal->r[i];
-        const stv_pole *p = modal_ok ? stv_modal_mode(&md, r->index) : NULL;
-        double w, a;
-        switch (r->kind) {
-        case STV_RESULT_WN:
-            values[i] = p ? p->wn : NAN;
-            break;
-        case STV_RESULT_ZETA:
-            values[i] = p ? p->zeta : NAN;
-            break;
-        default:
-            values[i] =
-                own && highest_peak(&m, own, nown, r->index, &w, &a) == 0 && isfinite(a) ? a : NAN;
-        }
-    }
-    free(own);
+    result_def defs[STV_MAX_RESULTS];
+    for (int i = 0; i < nominal->nresults; i++)
+        defs[i] = (result_def){nominal->r[i].kind, nominal->r[i].index, 0};
+    evaluate(v, force, defs, nominal->nresults, grid, npts, values);
 }
 
 int stv_sensitivity_compute(const stv_vehicle *v, double force, const double *grid, size_t npts,
@@ -325,8 +310,8 @@ int stv_sensitivity_compute(const stv_vehicle *v, double force, const double *gr
         stv_param_set(&vp, (stv_param)p, x + h);
         stv_param_set(&vm, (stv_param)p, x - h);
         double fp[STV_MAX_RESULTS], fm[STV_MAX_RESULTS];
-        if (evaluate(&vp, force, defs, nres, fp) || evaluate(&vm, force, defs, nres, fm))
-            return stv_error_set(err, STV_ERR_NUMERIC, "sensitivity: perturbed analysis failed");
+        evaluate(&vp, force, defs, nres, NULL, 0, fp);
+        evaluate(&vm, force, defs, nres, NULL, 0, fm);
         for (int i = 0; i < nres; i++) out->r[i].theta_fd[p] = (fp[i] - fm[i]) / (2 * h);
     }
     for (int i = 0; i < nres; i++) {

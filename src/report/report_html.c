@@ -9,8 +9,8 @@
 #include "stv/template.h"
 
 /* templates/report.html and report.css, compiled in (report_assets.c). */
-extern const char stv__report_html[], stv__report_css[], stv__report_body[],
-    stv__report_tables[], stv__report_figures[];
+extern const char stv__report_html[], stv__report_css[], stv__report_body[], stv__report_tables[],
+    stv__report_figures[];
 extern const size_t stv__report_html_len, stv__report_css_len, stv__report_body_len,
     stv__report_tables_len, stv__report_figures_len;
 

@@ -9,16 +9,6 @@
 #include "study/ride.h"
 #include "study/sweeps.h"
 
-const stv_peak *stv_frf_highest_peak(const stv_frf *f, int j)
-{
-    const stv_peak *best = NULL;
-    for (int k = 0; k < f->npeaks[j]; k++)
-        if (isfinite(f->peaks[j][k].amplitude) &&
-            (!best || f->peaks[j][k].amplitude > best->amplitude))
-            best = &f->peaks[j][k];
-    return best;
-}
-
 int stv_study_frf(const stv_model *m, const stv_modal *md, double wmax, int points, stv_frf *out,
                   stv_error *err)
 {
