@@ -3,6 +3,7 @@
 
 #include <cjson/cJSON.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -17,14 +18,6 @@ static void add_num(cJSON *o, const char *k, double x)
     cJSON_AddItemToObject(o, k, num(x));
 }
 
-static void add_num_or_auto(cJSON *o, const char *k, double x, int is_auto)
-{
-    if (is_auto)
-        cJSON_AddStringToObject(o, k, "auto");
-    else
-        add_num(o, k, x);
-}
-
 static cJSON *complex_pair(double complex z)
 {
     cJSON *a = cJSON_CreateArray();
@@ -33,79 +26,64 @@ static cJSON *complex_pair(double complex z)
     return a;
 }
 
+/* The config echo walks the study file's key table (src/study/config_keys.c),
+ * so every key the reader knows is echoed, under its own name, with no
+ * second list to keep in step. Values are SI as stored; a key read in the
+ * axis unit (frequency max) says so in its name. */
+static cJSON *key_json(const stv_config *c, const stv_config_key *k)
+{
+    const char *base = (const char *)c + k->offset;
+    if (k->auto_offset >= 0 && *(const int *)((const char *)c + k->auto_offset))
+        return cJSON_CreateString("auto");
+    static const char *const free_names[4] = {"kF", "kR", "cF", "cR"};
+    cJSON *a;
+    switch (k->type) {
+    case STV_CFG_DOUBLE:
+        return num(*(const double *)base);
+    case STV_CFG_INT:
+        return num(*(const int *)base);
+    case STV_CFG_UINT:
+        return num(*(const unsigned *)base);
+    case STV_CFG_NAME:
+        return cJSON_CreateString(base);
+    case STV_CFG_BOOL:
+        return cJSON_CreateBool(*(const int *)base);
+    case STV_CFG_UNIT:
+        return cJSON_CreateString(*(const stv_freq_unit *)base == STV_UNIT_HZ ? "Hz" : "rad/s");
+    case STV_CFG_CLASS: {
+        char cls[2] = {*base, 0};
+        return cJSON_CreateString(cls);
+    }
+    case STV_CFG_SPEEDS:
+    case STV_CFG_WEIGHTS:
+        a = cJSON_CreateArray();
+        for (int i = 0; a && i < c->road.nspeeds; i++)
+            cJSON_AddItemToArray(a, num(((const double *)base)[i]));
+        return a;
+    case STV_CFG_FREE:
+        a = cJSON_CreateArray();
+        for (int i = 0; a && i < 4; i++)
+            if (*(const unsigned *)base & (1u << i))
+                cJSON_AddItemToArray(a, cJSON_CreateString(free_names[i]));
+        return a;
+    }
+    return cJSON_CreateNull();
+}
+
 void *stv_config_to_json(const stv_config *c)
 {
-    cJSON *root = cJSON_CreateObject(), *o;
-    o = cJSON_AddObjectToObject(root, "vehicle");
-    cJSON_AddStringToObject(o, "name", c->vehicle.name);
-    add_num(o, "mass", c->vehicle.mass);
-    add_num(o, "pitch_inertia", c->vehicle.pitch_inertia);
-    add_num(o, "cg_to_front", c->vehicle.cg_to_front);
-    add_num(o, "cg_to_rear", c->vehicle.cg_to_rear);
-    add_num(o, "front_stiffness", c->vehicle.front_stiffness);
-    add_num(o, "rear_stiffness", c->vehicle.rear_stiffness);
-    add_num(o, "front_damping", c->vehicle.front_damping);
-    add_num(o, "rear_damping", c->vehicle.rear_damping);
-    o = cJSON_AddObjectToObject(root, "excitation");
-    add_num(o, "force", c->excitation.force);
-    add_num_or_auto(o, "frequency", c->excitation.frequency, c->excitation.frequency_auto);
-    o = cJSON_AddObjectToObject(root, "absorber");
-    add_num(o, "mass_ratio", c->absorber.mass_ratio);
-    add_num_or_auto(o, "stiffness", c->absorber.stiffness, c->absorber.stiffness_auto);
-    add_num(o, "damping", c->absorber.damping);
-    add_num(o, "position", c->absorber.position);
-    o = cJSON_AddObjectToObject(root, "time");
-    add_num(o, "duration", c->time.duration);
-    add_num(o, "samples", c->time.samples);
-    add_num(o, "bounce0", c->time.bounce0);
-    add_num(o, "pitch0", c->time.pitch0);
-    add_num(o, "bounce_rate0", c->time.bounce_rate0);
-    add_num(o, "pitch_rate0", c->time.pitch_rate0);
-    o = cJSON_AddObjectToObject(root, "frequency");
-    cJSON_AddStringToObject(o, "unit", c->frequency.unit == STV_UNIT_HZ ? "Hz" : "rad/s");
-    add_num_or_auto(o, "max_rad_s", c->frequency.max, c->frequency.max_auto);
-    add_num(o, "points", c->frequency.points);
-    o = cJSON_AddObjectToObject(root, "perturbation");
-    add_num(o, "levels", c->perturbation.levels);
-    add_num(o, "mass", c->perturbation.mass);
-    add_num(o, "front_stiffness", c->perturbation.front_stiffness);
-    add_num(o, "front_damping", c->perturbation.front_damping);
-    add_num(o, "absorber_stiffness_min", c->perturbation.absorber_stiffness_min);
-    add_num(o, "absorber_stiffness_max", c->perturbation.absorber_stiffness_max);
-    add_num(o, "absorber_mass_ratio_min", c->perturbation.absorber_mass_ratio_min);
-    add_num(o, "absorber_mass_ratio_max", c->perturbation.absorber_mass_ratio_max);
-    cJSON_AddBoolToObject(o, "absorber_retune", c->perturbation.absorber_retune);
-    o = cJSON_AddObjectToObject(root, "sensitivity");
-    add_num(o, "uncertainty", c->sensitivity.uncertainty);
-    o = cJSON_AddObjectToObject(root, "report");
-    add_num(o, "width", c->report.width);
-    add_num(o, "height", c->report.height);
-    add_num(o, "drift_tolerance", c->report.drift_tolerance);
-    o = cJSON_AddObjectToObject(root, "road");
-    char cls[2] = {c->road.road_class, 0};
-    cJSON_AddStringToObject(o, "class", cls);
-    cJSON *sp = cJSON_AddArrayToObject(o, "speeds"),
-          *sw = cJSON_AddArrayToObject(o, "speed_weights");
-    for (int i = 0; i < c->road.nspeeds; i++) {
-        cJSON_AddItemToArray(sp, num(c->road.speeds[i]));
-        cJSON_AddItemToArray(sw, num(c->road.speed_weights[i]));
+    cJSON *root = cJSON_CreateObject(), *sec = NULL;
+    const char *section = "";
+    for (size_t i = 0; root && i < stv_config_key_count(); i++) {
+        const stv_config_key *k = stv_config_key_at(i);
+        if (strcmp(k->section, section) != 0) {
+            section = k->section;
+            sec = cJSON_AddObjectToObject(root, section);
+        }
+        char name[64];
+        snprintf(name, sizeof name, "%s%s", k->name, k->flags & STV_CFG_IN_UNIT ? "_rad_s" : "");
+        cJSON_AddItemToObject(sec, name, key_json(c, k));
     }
-    add_num(o, "wheelbase", c->road.wheelbase);
-    add_num(o, "rider_position", c->road.rider_position);
-    add_num(o, "f_min", c->road.f_min);
-    add_num(o, "f_max", c->road.f_max);
-    o = cJSON_AddObjectToObject(root, "optimize");
-    cJSON *fr = cJSON_AddArrayToObject(o, "free");
-    static const char *names[4] = {"kF", "kR", "cF", "cR"};
-    for (int i = 0; i < 4; i++)
-        if (c->optimize.free_mask & (1u << i))
-            cJSON_AddItemToArray(fr, cJSON_CreateString(names[i]));
-    add_num(o, "bound_lo", c->optimize.bound_lo);
-    add_num(o, "bound_hi", c->optimize.bound_hi);
-    add_num(o, "stroke_limit", c->optimize.stroke_limit);
-    add_num(o, "starts", c->optimize.starts);
-    add_num(o, "seed", c->optimize.seed);
-    cJSON_AddBoolToObject(o, "in_report", c->optimize.in_report);
     return root;
 }
 
