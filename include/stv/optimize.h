@@ -57,7 +57,10 @@ int stv_opt_evaluate(const stv_opt_problem *p, const stv_vehicle *v, stv_opt_eva
 /* Vehicle parameter i (0 kF, 1 kR, 2 cF, 3 cR): get and set. */
 double stv_opt_param_get(const stv_vehicle *v, int i);
 void stv_opt_param_set(stv_vehicle *v, int i, double value);
-const char *stv_opt_param_name(int i); /* "front_stiffness", ... (study-file keys) */
+const char *stv_opt_param_name(int i);   /* "front_stiffness", ... (study-file keys) */
+const char *stv_opt_param_short(int i);  /* "kF", ... (as [optimize] free lists them) */
+const char *stv_opt_param_symbol(int i); /* "k_F", ... (figure markup) */
+const char *stv_opt_param_unit(int i);   /* "N/m" or "N s/m" */
 
 typedef struct stv_opt_result {
     stv_vehicle best;               /* nominal with the freed parameters at the optimum */

@@ -5,8 +5,6 @@
 #include "cli/commands.h"
 #include "stv/optimize.h"
 
-static const char *units[STV_OPT_NPARAM] = {"N/m", "N/m", "N s/m", "N s/m"};
-
 int stv_cmd_optimize(int argc, char **argv)
 {
     stv_cli_opts o;
@@ -33,7 +31,7 @@ int stv_cmd_optimize(int argc, char **argv)
         int freed = p.free_mask & (1u << i);
         double a = r.params0[i], b = r.params[i];
         printf("  %-16s %14.6g %14.6g %+8.1f%% %s%s\n", stv_opt_param_name(i), a, b,
-               a != 0 ? 100 * (b / a - 1) : 0.0, units[i], freed ? "" : "  (held)");
+               a != 0 ? 100 * (b / a - 1) : 0.0, stv_opt_param_unit(i), freed ? "" : "  (held)");
     }
     printf("\n  %-28s %12s %12s\n", "", "nominal", "optimum");
     printf("  %-28s %12.5g %12.5g  (%.1f %% %s)\n", "objective J [m/s^2]", r.before.objective,

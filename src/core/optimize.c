@@ -1,6 +1,7 @@
 /* optimize.c: multistart Nelder-Mead tuning of kF, kR, cF, cR for Wk-weighted comfort under a
  * stroke limit. */
 #include "stv/optimize.h"
+#include "stv/sensitivity.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multimin.h>
@@ -13,43 +14,42 @@
 #define AL_FEAS_TOL      1e-8   /* relative stroke excess accepted as "holds" */
 #define SAME_OPTIMUM_REL 1e-4
 
+/* The optimizer's parameter i is the sensitivity parameter k_F + i (k_F, k_R,
+ * c_F, c_R in both orders): names, units and fields come from there. */
+static stv_param param_of(int i)
+{
+    return (stv_param)(STV_P_KF + (i >= 0 && i < STV_OPT_NPARAM ? i : STV_OPT_NPARAM - 1));
+}
+
 double stv_opt_param_get(const stv_vehicle *v, int i)
 {
-    switch (i) {
-    case 0:
-        return v->front_stiffness;
-    case 1:
-        return v->rear_stiffness;
-    case 2:
-        return v->front_damping;
-    default:
-        return v->rear_damping;
-    }
+    return stv_param_get(v, param_of(i));
 }
 
 void stv_opt_param_set(stv_vehicle *v, int i, double value)
 {
-    switch (i) {
-    case 0:
-        v->front_stiffness = value;
-        break;
-    case 1:
-        v->rear_stiffness = value;
-        break;
-    case 2:
-        v->front_damping = value;
-        break;
-    default:
-        v->rear_damping = value;
-        break;
-    }
+    stv_param_set(v, param_of(i), value);
 }
 
 const char *stv_opt_param_name(int i)
 {
-    static const char *const names[STV_OPT_NPARAM] = {"front_stiffness", "rear_stiffness",
-                                                      "front_damping", "rear_damping"};
+    return i >= 0 && i < STV_OPT_NPARAM ? stv_param_key(param_of(i)) : "?";
+}
+
+const char *stv_opt_param_short(int i)
+{
+    static const char *const names[STV_OPT_NPARAM] = {"kF", "kR", "cF", "cR"};
     return i >= 0 && i < STV_OPT_NPARAM ? names[i] : "?";
+}
+
+const char *stv_opt_param_symbol(int i)
+{
+    return stv_param_symbol(param_of(i));
+}
+
+const char *stv_opt_param_unit(int i)
+{
+    return stv_param_unit(param_of(i));
 }
 
 void stv_opt_problem_from_config(const stv_config *cfg, const stv_absorber *absorber,

@@ -291,7 +291,6 @@ static void optimization_tables(stv__rpt_section *sec, const stv_study *s)
     stv__rpt_table_col(&t, "unit", 0);
     static const char *const name[STV_OPT_NPARAM] = {"front spring kF", "rear spring kR",
                                                      "front damper cF", "rear damper cR"};
-    static const char *const unit[STV_OPT_NPARAM] = {"N/m", "N/m", "N s/m", "N s/m"};
     for (int i = 0; i < STV_OPT_NPARAM; i++) {
         const int freed = (p->free_mask >> i) & 1;
         stv_tval *row = stv__rpt_table_row(&t, "");
@@ -301,7 +300,7 @@ static void optimization_tables(stv__rpt_section *sec, const stv_study *s)
         stv__rpt_cell_val(row, r->params0[i], 6);
         stv__rpt_cell_num(row, r->params[i], 5);
         stv__rpt_cell_pct(row, r->params0[i] != 0 ? r->params[i] / r->params0[i] - 1 : 0);
-        stv__rpt_cell(row, unit[i]);
+        stv__rpt_cell(row, stv_opt_param_unit(i));
     }
     stv__rpt_table_note(
         &t, "Bounds of every freed parameter: bound_lo … bound_hi × nominal ([optimize]).");

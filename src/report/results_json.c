@@ -1,6 +1,8 @@
 /* results_json.c: results.json and the config echo, built with cJSON. */
 #include "stv/results_json.h"
 
+#include "stv/optimize.h"
+
 #include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
@@ -35,7 +37,6 @@ static cJSON *key_json(const stv_config *c, const stv_config_key *k)
     const char *base = (const char *)c + k->offset;
     if (k->auto_offset >= 0 && *(const int *)((const char *)c + k->auto_offset))
         return cJSON_CreateString("auto");
-    static const char *const free_names[4] = {"kF", "kR", "cF", "cR"};
     cJSON *a;
     switch (k->type) {
     case STV_CFG_DOUBLE:
@@ -62,9 +63,9 @@ static cJSON *key_json(const stv_config *c, const stv_config_key *k)
         return a;
     case STV_CFG_FREE:
         a = cJSON_CreateArray();
-        for (int i = 0; a && i < 4; i++)
+        for (int i = 0; a && i < STV_OPT_NPARAM; i++)
             if (*(const unsigned *)base & (1u << i))
-                cJSON_AddItemToArray(a, cJSON_CreateString(free_names[i]));
+                cJSON_AddItemToArray(a, cJSON_CreateString(stv_opt_param_short(i)));
         return a;
     }
     return cJSON_CreateNull();

@@ -601,9 +601,6 @@ int stv__fig_opt_scans(stv__figctx *c)
     const int cols = o->nscans > 1 ? 2 : 1, rows = (o->nscans + 1) / 2;
     int rc = stv__fig_new(c, rows, cols + 1);
     if (rc) return rc;
-    static const char *const sym[STV_OPT_NPARAM] = {"k_F", "k_R", "c_F", "c_R"};
-    static const char *const unit[STV_OPT_NPARAM] = {"N/m", "N/m", "N s/m", "N s/m"};
-    static const char *const csvsym[STV_OPT_NPARAM] = {"kF", "kR", "cF", "cR"};
     const double lim = o->problem.stroke_limit;
     size_t nmax = 0;
     for (int q = 0; q < o->nscans; q++) nmax = nmax > o->scan[q].points ? nmax : o->scan[q].points;
@@ -618,8 +615,8 @@ int stv__fig_opt_scans(stv__figctx *c)
             infeas[k] = worst[k] > lim * (1 + 1e-8) ? sc->objective[k] : NAN;
         }
         char title[96], xl[48];
-        snprintf(title, sizeof title, "%s (others at the optimum)", sym[i]);
-        snprintf(xl, sizeof xl, "%s [%s]", sym[i], unit[i]);
+        snprintf(title, sizeof title, "%s (others at the optimum)", stv_opt_param_symbol(i));
+        snprintf(xl, sizeof xl, "%s [%s]", stv_opt_param_symbol(i), stv_opt_param_unit(i));
         stv_axes *ax = stv_fig_axes(c->fig, q / cols, q % cols,
                                     &(stv_axes_desc){.title = title,
                                                      .x = {.label = xl, .scale = STV_SCALE_LOG},
@@ -662,10 +659,10 @@ int stv__fig_opt_scans(stv__figctx *c)
     for (int q = 0; q < o->nscans; q++) {
         char h[4][64];
         const int i = o->scan[q].param;
-        snprintf(h[0], sizeof h[0], "%s [%s]", csvsym[i], unit[i]);
-        snprintf(h[1], sizeof h[1], "objective along %s [m/s^2]", csvsym[i]);
-        snprintf(h[2], sizeof h[2], "front stroke RMS along %s [m]", csvsym[i]);
-        snprintf(h[3], sizeof h[3], "rear stroke RMS along %s [m]", csvsym[i]);
+        snprintf(h[0], sizeof h[0], "%s [%s]", stv_opt_param_short(i), stv_opt_param_unit(i));
+        snprintf(h[1], sizeof h[1], "objective along %s [m/s^2]", stv_opt_param_short(i));
+        snprintf(h[2], sizeof h[2], "front stroke RMS along %s [m]", stv_opt_param_short(i));
+        snprintf(h[3], sizeof h[3], "rear stroke RMS along %s [m]", stv_opt_param_short(i));
         for (int k = 0; k < 4; k++) stv__csv_text(c->csv, 4 * q + k, h[k]);
     }
     stv__csv_end(c->csv);
