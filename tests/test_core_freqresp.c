@@ -44,14 +44,10 @@ static stv_frf compute(const stv_model *m, double wmax, size_t points)
 {
     stv_modal md;
     stv_modal_analyze(m, &md, NULL);
-    double extra[2 * STV_MAX_STATE], *grid;
-    size_t ne = 0, n;
-    for (int k = 0; k < md.npoles; k++) {
-        extra[ne++] = md.pole[k].wn;
-        extra[ne++] = md.pole[k].wd;
-    }
+    double *grid;
+    size_t n;
     stv_frf f;
-    CHECK(stv_frf_grid(wmax, points, extra, ne, &grid, &n, NULL) == 0);
+    CHECK(stv_frf_modal_grid(&md, wmax, points, &grid, &n, NULL) == 0);
     CHECK(stv_frf_compute(m, grid, n, &f, NULL) == 0);
     free(grid);
     return f;

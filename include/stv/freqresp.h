@@ -6,6 +6,7 @@
 #include <stddef.h>
 
 #include "stv/error.h"
+#include "stv/modal.h"
 #include "stv/model.h"
 
 /* Complex amplitude X = (K − ω²M + iωC)⁻¹ F for a forcing F e^{iωt}.
@@ -44,6 +45,10 @@ typedef struct stv_frf {
  * does) so sharp peaks are sampled near their tops. *out is malloc'd. */
 int stv_frf_grid(double wmax, size_t points, const double *extra, size_t nextra, double **out,
                  size_t *n_out, stv_error *err);
+
+/* stv_frf_grid carrying the poles of md: each |s| and ωd. */
+int stv_frf_modal_grid(const stv_modal *md, double wmax, size_t points, double **out, size_t *n_out,
+                       stv_error *err);
 
 int stv_frf_compute(const stv_model *m, const double *omega, size_t points, stv_frf *out,
                     stv_error *err);

@@ -119,6 +119,18 @@ int stv_frf_grid(double wmax, size_t points, const double *extra, size_t nextra,
     return 0;
 }
 
+int stv_frf_modal_grid(const stv_modal *md, double wmax, size_t points, double **out, size_t *n_out,
+                       stv_error *err)
+{
+    double extra[2 * STV_MAX_STATE];
+    size_t ne = 0;
+    for (int k = 0; k < md->npoles; k++) {
+        extra[ne++] = md->pole[k].wn;
+        extra[ne++] = md->pole[k].wd;
+    }
+    return stv_frf_grid(wmax, points, extra, ne, out, n_out, err);
+}
+
 void stv_frf_free(stv_frf *f)
 {
     if (!f) return;

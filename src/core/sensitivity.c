@@ -208,13 +208,10 @@ static void evaluate(const stv_vehicle *v, double force, const result_def *defs,
     stv_modal md;
     stv_model_vehicle(&m, v, force);
     int modal_ok = stv_modal_analyze(&m, &md, NULL) == 0;
-    double extra[2 * STV_MAX_STATE], *own = NULL;
-    size_t ne = 0, nown = 0;
-    for (int k = 0; modal_ok && k < md.npoles; k++) {
-        extra[ne++] = md.pole[k].wn;
-        extra[ne++] = md.pole[k].wd;
-    }
-    if (grid && npts >= 2 && stv_frf_grid(grid[npts - 1], npts, extra, ne, &own, &nown, NULL))
+    double *own = NULL;
+    size_t nown = 0;
+    if (grid && npts >= 2 && modal_ok &&
+        stv_frf_modal_grid(&md, grid[npts - 1], npts, &own, &nown, NULL))
         own = NULL;
     for (int i = 0; i < nres; i++) {
         const stv_pole *p = modal_ok ? stv_modal_mode(&md, defs[i].index) : NULL;

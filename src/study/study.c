@@ -12,13 +12,9 @@
 int stv_study_frf(const stv_model *m, const stv_modal *md, double wmax, int points, stv_frf *out,
                   stv_error *err)
 {
-    double extra[2 * STV_MAX_STATE], *grid;
-    size_t ne = 0, n;
-    for (int k = 0; k < md->npoles; k++) {
-        extra[ne++] = md->pole[k].wn;
-        extra[ne++] = md->pole[k].wd;
-    }
-    int rc = stv_frf_grid(wmax, (size_t)points, extra, ne, &grid, &n, err);
+    double *grid;
+    size_t n;
+    int rc = stv_frf_modal_grid(md, wmax, (size_t)points, &grid, &n, err);
     if (rc) return rc;
     rc = stv_frf_compute(m, grid, n, out, err);
     free(grid);
