@@ -2,6 +2,7 @@
 #include <gsl/gsl_poly.h>
 
 #include "check.h"
+#include "vehicles.h"
 #include "stv/modal.h"
 
 static stv_modal analyze(const stv_vehicle *v)
@@ -165,14 +166,7 @@ static void negative_stiffness_should_be_flagged_unstable(void)
 static void symmetric_vehicle_should_have_repeated_poles(void)
 {
     /* a = b, kF = kR, cF = cR, I = m a²: bounce and pitch decouple with equal ω and ζ. */
-    stv_vehicle v = {.mass = 500,
-                     .pitch_inertia = 500 * 1.2 * 1.2,
-                     .cg_to_front = 1.2,
-                     .cg_to_rear = 1.2,
-                     .front_stiffness = 10000,
-                     .rear_stiffness = 10000,
-                     .front_damping = 300,
-                     .rear_damping = 300};
+    stv_vehicle v = test_symmetric_vehicle(10000, 300);
     stv_modal md = analyze(&v);
     CHECK(md.flags & STV_MODAL_REPEATED);
     CHECK_REL(md.pole[0].wn, sqrt(20000.0 / 500), 1e-10);

@@ -1,5 +1,6 @@
 /* test_core_timeresp.c: the closed-form time response against ODE integration. */
 #include "check.h"
+#include "vehicles.h"
 #include "stv/freqresp.h"
 #include "stv/timeresp.h"
 
@@ -54,14 +55,7 @@ static void analytic_response_with_absorber_should_match_ode_integration(void)
 
 static void repeated_poles_should_fall_back_to_integration(void)
 {
-    stv_vehicle v = {.mass = 500,
-                     .pitch_inertia = 500 * 1.2 * 1.2,
-                     .cg_to_front = 1.2,
-                     .cg_to_rear = 1.2,
-                     .front_stiffness = 10000,
-                     .rear_stiffness = 10000,
-                     .front_damping = 300,
-                     .rear_damping = 300};
+    stv_vehicle v = test_symmetric_vehicle(10000, 300);
     stv_model m;
     stv_modal md;
     stv_model_vehicle(&m, &v, 10);
@@ -89,15 +83,8 @@ static void critically_damped_modes_should_fall_back_to_integration(void)
 {
     /* Decoupled, equal, critically damped modes: a four-fold real pole with a
      * defective eigenspace, so V is singular. θ(t) = θ0 (1 + ωn t) e^{−ωn t}. */
-    const double m = 500, a = 1.2, k = 10000, wn = sqrt(2 * k / m), c = m * wn;
-    stv_vehicle v = {.mass = m,
-                     .pitch_inertia = m * a * a,
-                     .cg_to_front = a,
-                     .cg_to_rear = a,
-                     .front_stiffness = k,
-                     .rear_stiffness = k,
-                     .front_damping = c,
-                     .rear_damping = c};
+    const double m = 500, k = 10000, wn = sqrt(2 * k / m), c = m * wn;
+    stv_vehicle v = test_symmetric_vehicle(k, c);
     stv_model mo;
     stv_modal md;
     stv_model_vehicle(&mo, &v, 10);

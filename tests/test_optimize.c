@@ -1,27 +1,13 @@
 /* test_optimize.c: the comfort optimum is a constrained local minimum, start-independent, and
  * consistent with scans. */
 #include "check.h"
+#include "vehicles.h"
 #include "stv/optimize.h"
-
-static stv_vehicle bike(void)
-{
-    return (stv_vehicle){
-        .name = "test bike",
-        .mass = 300.0,
-        .pitch_inertia = 90.0,
-        .cg_to_front = 0.70,
-        .cg_to_rear = 0.75,
-        .front_stiffness = 22000.0,
-        .rear_stiffness = 28000.0,
-        .front_damping = 1400.0,
-        .rear_damping = 1800.0,
-    };
-}
 
 static stv_opt_problem problem(unsigned mask, double limit_factor)
 {
     stv_opt_problem p = {
-        .nominal = bike(),
+        .nominal = test_bike(),
         .road_class = 'C',
         .nspeeds = 2,
         .speeds = {12.0, 28.0},

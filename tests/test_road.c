@@ -8,24 +8,8 @@
 #include <gsl/gsl_rng.h>
 
 #include "check.h"
+#include "vehicles.h"
 #include "stv/road.h"
-
-/* A present-day sport-touring motorcycle, roughly (stiffer and much better
- * damped than the thesis case): exercises resonances near 1.5-2.5 Hz. */
-static stv_vehicle bike(void)
-{
-    return (stv_vehicle){
-        .name = "test bike",
-        .mass = 300.0,
-        .pitch_inertia = 90.0,
-        .cg_to_front = 0.70,
-        .cg_to_rear = 0.75,
-        .front_stiffness = 22000.0,
-        .rear_stiffness = 28000.0,
-        .front_damping = 1400.0,
-        .rear_damping = 1800.0,
-    };
-}
 
 static void iso8608_classes_should_be_geometric_means_times_four(void)
 {
@@ -91,7 +75,7 @@ static void residual(const stv_vehicle *v, double L, double V, double w, const d
 
 static void road_frf_should_satisfy_the_force_balance(void)
 {
-    stv_vehicle vs[2] = {stv_vehicle_thesis(), bike()};
+    stv_vehicle vs[2] = {stv_vehicle_thesis(), test_bike()};
     for (int j = 0; j < 2; j++) {
         stv_road_system sys;
         const double V = 17.0, L = 1.45 + j;
@@ -167,7 +151,7 @@ static double qag_integrand(double f, void *p_)
 
 static void rms_should_converge_and_agree_with_adaptive_quadrature(void)
 {
-    stv_vehicle vs[2] = {stv_vehicle_thesis(), bike()};
+    stv_vehicle vs[2] = {stv_vehicle_thesis(), test_bike()};
     gsl_integration_workspace *ws = gsl_integration_workspace_alloc(2000);
     for (int j = 0; j < 2; j++) {
         stv_road_case rc = {.road_class = 'C',
@@ -210,7 +194,7 @@ static void rms_should_converge_and_agree_with_adaptive_quadrature(void)
 
 static void sweep_should_scale_by_class_and_match_direct_rms(void)
 {
-    stv_vehicle v = bike();
+    stv_vehicle v = test_bike();
     stv_road_case rc = {.wheelbase = 1.45, .rider_position = -0.1, .f_min = 0.3, .f_max = 40};
     double speeds[3] = {5, 15, 35};
     stv_road_sweep s;
@@ -239,7 +223,7 @@ static void sweep_should_scale_by_class_and_match_direct_rms(void)
 
 static void bad_input_should_be_refused(void)
 {
-    stv_vehicle v = bike();
+    stv_vehicle v = test_bike();
     stv_error err = {0};
     stv_road_case rc = {.road_class = 'B', .speed = 0, .f_min = 0.5, .f_max = 20};
     double rms[STV_ROAD_NOUT];
@@ -312,7 +296,7 @@ static int synth(double *c, double *out)
 
 static void time_simulation_should_match_spectral_rms(void)
 {
-    stv_vehicle vs[2] = {stv_vehicle_thesis(), bike()};
+    stv_vehicle vs[2] = {stv_vehicle_thesis(), test_bike()};
     const double T = 200.0, d = -0.25, V = 22.0, Ls[2] = {0, 1.5};
     double *c = malloc(2 * SIM_N * sizeof *c);
     double *amp = malloc(SIM_N * sizeof *amp), *ph = malloc(SIM_N * sizeof *ph);
