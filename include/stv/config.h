@@ -139,6 +139,9 @@ typedef struct stv_config_key {
     const char *unit; /* shown in messages: "kg", "N/m", "" */
 } stv_config_key;
 
+/* "kF", "kR", "cF", "cR": how [optimize] free names bit i of free_mask. */
+const char *stv_config_free_name(int i);
+
 size_t stv_config_key_count(void);
 const stv_config_key *stv_config_key_at(size_t i);
 /* Index of [section] key, or -1. Exact, case-sensitive. */

@@ -38,8 +38,7 @@ const char *stv_opt_param_name(int i)
 
 const char *stv_opt_param_short(int i)
 {
-    static const char *const names[STV_OPT_NPARAM] = {"kF", "kR", "cF", "cR"};
-    return i >= 0 && i < STV_OPT_NPARAM ? names[i] : "?";
+    return stv_config_free_name(i);
 }
 
 const char *stv_opt_param_symbol(int i)

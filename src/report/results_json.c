@@ -65,7 +65,7 @@ static cJSON *key_json(const stv_config *c, const stv_config_key *k)
         a = cJSON_CreateArray();
         for (int i = 0; a && i < STV_OPT_NPARAM; i++)
             if (*(const unsigned *)base & (1u << i))
-                cJSON_AddItemToArray(a, cJSON_CreateString(stv_opt_param_short(i)));
+                cJSON_AddItemToArray(a, cJSON_CreateString(stv_config_free_name(i)));
         return a;
     }
     return cJSON_CreateNull();

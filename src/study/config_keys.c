@@ -281,3 +281,10 @@ int stv_config_key_range(const stv_config_key *k, double v, int hz, char *why, s
     }
     return 0;
 }
+
+const char *stv_config_free_name(int i)
+{
+    /* The [optimize] free spelling; bit i of optimize.free_mask. */
+    static const char *const names[4] = {"kF", "kR", "cF", "cR"};
+    return i >= 0 && i < 4 ? names[i] : "?";
+}

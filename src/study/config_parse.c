@@ -1,6 +1,5 @@
 /* config_parse.c: reads a study file (INI, via inih) into stv_config, with file:line errors. */
 #include "stv/config.h"
-#include "stv/optimize.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -245,12 +244,12 @@ static int set_list(parse_ctx *c, const stv_config_key *k, const char *value)
         unsigned mask = 0;
         for (int i = 0; i < n && i < STV_MAX_SPEEDS; i++) {
             int j = 0;
-            while (j < STV_OPT_NPARAM && strcasecmp(items[i], stv_opt_param_short(j))) j++;
-            if (j == STV_OPT_NPARAM)
+            while (j < 4 && strcasecmp(items[i], stv_config_free_name(j))) j++;
+            if (j == 4)
                 return fail(c, k->name, "unknown parameter '%s'; choose from kF, kR, cF, cR",
                             show(items[i], shown, sizeof shown));
             if (mask & (1u << j))
-                return fail(c, k->name, "'%s' listed twice", stv_opt_param_short(j));
+                return fail(c, k->name, "'%s' listed twice", stv_config_free_name(j));
             mask |= 1u << j;
         }
         if (n > STV_MAX_SPEEDS) return fail(c, k->name, "too many items");
