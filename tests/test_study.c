@@ -96,6 +96,37 @@ static void sensitivity_sweeps_should_pass_through_nominal_with_slope_theta(void
     stv_study_free(&s);
 }
 
+/* With wheels (4 DOF: eight ωn/ζ results) the sweeps still carry both peaks,
+ * and at the nominal they are the peaks the key results quote: the highest
+ * peak of the figure FRF, refined. */
+static void sensitivity_sweeps_should_keep_the_peaks_of_a_four_dof_vehicle(void)
+{
+    stv_config c;
+    stv_error e = {0};
+    CHECK_MSG(stv_config_load(&c, STV_TEST_DATA "/../../templates/vehicles/yamaha-mt07.ini", &e) ==
+                  0,
+              "%s", e.msg);
+    stv_study s;
+    CHECK_MSG(stv_study_run(&c, &s, &e) == 0, "%s", e.msg);
+    CHECK(s.model.n == 4);
+    for (int j = 0; j < 2; j++) {
+        const char *key = j == 0 ? "peak_bounce" : "peak_pitch";
+        int i = 0;
+        while (i < s.sens.nresults && strcmp(s.sens.r[i].key, key)) i++;
+        CHECK_MSG(i < s.sens.nresults, "%s missing from the sensitivities", key);
+        if (i == s.sens.nresults) continue;
+        const stv_peak *pk = stv_frf_highest_peak(&s.frf, j);
+        CHECK(pk != NULL);
+        if (!pk) continue;
+        CHECK_REL(s.sens.r[i].value, pk->amplitude, 1e-9);
+        for (int q = 0; q < 2; q++) {
+            CHECK(s.psweep[q].R[i] != NULL);
+            if (s.psweep[q].R[i]) CHECK_REL(s.psweep[q].R[i][20], pk->amplitude, 1e-8);
+        }
+    }
+    stv_study_free(&s);
+}
+
 static void ride_should_be_analysed_and_references_compared(void)
 {
     stv_study s = run_default();
@@ -215,6 +246,7 @@ int main(void)
     RUN(retuned_absorbers_should_each_cancel_the_primary);
     RUN(time_response_should_agree_with_its_ode_cross_check);
     RUN(sensitivity_sweeps_should_pass_through_nominal_with_slope_theta);
+    RUN(sensitivity_sweeps_should_keep_the_peaks_of_a_four_dof_vehicle);
     RUN(ride_should_be_analysed_and_references_compared);
     RUN(odd_systems_should_run_the_whole_study);
     RUN(optimize_in_report_should_put_the_optimization_in_results_json);

@@ -37,7 +37,9 @@ void stv_model_derivative(const stv_vehicle *v, stv_param p, stv_model *d);
 double complex stv_pole_derivative(const stv_model *m, const stv_model *dm, double complex s,
                                    const double complex *r);
 
-#define STV_MAX_RESULTS 6
+/* ωn and ζ of each mode of the vehicle without absorber (at most 4 with
+ * wheels) and the two peaks: sized so the peaks always fit. */
+#define STV_MAX_RESULTS (2 * (STV_MAX_DOF - 1) + 2)
 enum { STV_RESULT_WN, STV_RESULT_ZETA, STV_RESULT_PEAK };
 
 typedef struct stv_sens_result {

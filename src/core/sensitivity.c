@@ -213,7 +213,8 @@ static int define_results(const stv_vehicle *v, double force, const double *grid
     stv_model_vehicle(&m, v, force);
     if (stv_modal_analyze(&m, &md, NULL)) return -1;
     int n = 0;
-    for (int k = 0; k < md.nmodes && n + 2 <= max; k++) {
+    /* Two slots stay free for the peaks (bounce and pitch). */
+    for (int k = 0; k < md.nmodes && n + 2 <= max - 2; k++) {
         defs[n] = (result_def){STV_RESULT_WN, k, 0};
         values[n++] = stv_modal_mode(&md, k)->wn;
         defs[n] = (result_def){STV_RESULT_ZETA, k, 0};
