@@ -42,6 +42,13 @@ if(STV_SANITIZE)
     -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(stv_flags INTERFACE -fsanitize=address,undefined)
 endif()
+if(STV_FUZZ)
+  # libstv itself carries the fuzzer's coverage instrumentation, so the
+  # fuzzers (fuzz/) link it like any other program does.
+  target_compile_options(stv_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+    -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
+  target_link_options(stv_flags INTERFACE -fsanitize=address,undefined)
+endif()
 
 # libstv: one static library; each module adds its sources from its own folder.
 add_library(libstv STATIC)

@@ -35,10 +35,11 @@ foreach(src ${STV_SH_TESTS})
   add_test(NAME ${name} COMMAND bash ${src})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${STV_TEST_ENV}" TIMEOUT 300)
 endforeach()
-# The fuzz and valgrind tests run from trees of their own, built by a setup
-# test each (a ctest fixture) so the timed tests time only the fuzzing and
-# the memcheck. Labelled: `ctest -LE 'fuzz|valgrind'` is the quick run.
-foreach(kind fuzz valgrind)
+# The fuzz, valgrind and EGL tests run from trees of their own, built by a
+# setup test each (a ctest fixture) so the timed tests time only the fuzzing,
+# the memcheck and the render. Labelled: `ctest -LE 'fuzz|valgrind|egl'` is
+# the quick run.
+foreach(kind fuzz valgrind egl)
   add_test(NAME zz_build_${kind}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/zz_build_tree.sh ${kind})
   set_tests_properties(zz_build_${kind} PROPERTIES ENVIRONMENT "${STV_TEST_ENV}" TIMEOUT 900

@@ -1,6 +1,6 @@
-# zz_build_tree.sh fuzz|valgrind: builds the tree test_zz_fuzz or test_zz_valgrind runs from, as
-# a ctest fixture of its own (zz_build_fuzz, zz_build_valgrind), so the timed tests time only the
-# fuzzing and the memcheck.
+# zz_build_tree.sh fuzz|valgrind|egl: builds the tree test_zz_fuzz, test_zz_valgrind or
+# test_zz_egl runs from, as a ctest fixture of its own (zz_build_fuzz, zz_build_valgrind,
+# zz_build_egl), so the timed tests time only the fuzzing, the memcheck and the EGL render.
 set -euo pipefail
 case "${1:-}" in
 fuzz)
@@ -15,7 +15,12 @@ valgrind)
     flags=(-DSTV_SANITIZE=OFF)
     targets=(stv)
     ;;
-*) echo "usage: zz_build_tree.sh fuzz|valgrind" >&2; exit 2 ;;
+egl)
+    build="$STV_BUILD_DIR/egl-build"
+    flags=(-DSTV_SANITIZE=OFF -DSTV_GL_BACKEND=EGL)
+    targets=(stv)
+    ;;
+*) echo "usage: zz_build_tree.sh fuzz|valgrind|egl" >&2; exit 2 ;;
 esac
 mkdir -p "$build"
 cmake -S "$STV_SOURCE_DIR" -B "$build" "${flags[@]}" -DBUILD_TESTING=OFF \

@@ -65,7 +65,7 @@ int stv_road_frf(const stv_road_system *sys, double omega, double complex H[STV_
     const double a = v->cg_to_front, b = v->cg_to_rear;
     /* Rear wheel passes the same point L/V later: U_R = U_F e^{-iωL/V}. */
     const double phase = omega * sys->wheelbase / sys->speed;
-    const double complex uf = 1.0, ur = CMPLX(cos(phase), -sin(phase));
+    const double complex uf = 1.0, ur = cos(phase) - I * sin(phase);
     const double complex zf = v->front_stiffness + I * omega * v->front_damping;
     const double complex zr = v->rear_stiffness + I * omega * v->rear_damping;
     double complex F[STV_MAX_DOF] = {0}, X[STV_MAX_DOF];
