@@ -371,15 +371,56 @@ void stv__stroke(stv__geom *g, const float *xy, size_t n, float width, stv__rgba
     free(run);
 }
 
+int stv__marker_shape(stv_marker m, float x, float y, float size, float ew, float xy[8], size_t *n,
+                      float *w)
+{
+    float r = size * 0.5f;
+    *n = 0;
+    if (!(r > 0) || !(r < 1e6f)) return 0; /* a (int) of NaN is undefined */
+    switch (m) {
+    case STV_MARKER_CIRCLE:
+        memcpy(xy, (float[]){x, y, r}, sizeof(float) * 3);
+        return 'o';
+    case STV_MARKER_SQUARE:
+        r *= 0.886f; /* same area as the circle */
+        *n = 4;
+        memcpy(xy, (float[]){x - r, y - r, x + r, y - r, x + r, y + r, x - r, y + r},
+               sizeof(float) * 8);
+        return 'p';
+    case STV_MARKER_DIAMOND:
+        *n = 4;
+        memcpy(xy, (float[]){x, y - r * 1.1f, x + r * 0.8f, y, x, y + r * 1.1f, x - r * 0.8f, y},
+               sizeof(float) * 8);
+        return 'p';
+    case STV_MARKER_TRIANGLE:
+        *n = 3;
+        memcpy(xy, (float[]){x, y - r * 1.15f, x + r, y + r * 0.6f, x - r, y + r * 0.6f},
+               sizeof(float) * 6);
+        return 'p';
+    case STV_MARKER_CROSS: {
+        float d = r * 0.7071f;
+        *w = ew > 0 ? ew : 1.5f;
+        memcpy(xy, (float[]){x - d, y - d, x + d, y + d, x - d, y + d, x + d, y - d},
+               sizeof(float) * 8);
+        return '+';
+    }
+    case STV_MARKER_PLUS:
+        *w = ew > 0 ? ew : 1.5f;
+        memcpy(xy, (float[]){x - r, y, x + r, y, x, y - r, x, y + r}, sizeof(float) * 8);
+        return '+';
+    default:
+        return 0;
+    }
+}
+
 void stv__marker(stv__geom *g, stv_marker m, float x, float y, float size, stv__rgba8 fill,
                  stv__rgba8 edge, float ew)
 {
-    float r = size * 0.5f;
-    float xy[16];
-    size_t n = 0;
-    if (!(r > 0) || !(r < 1e6f)) return; /* a (int) of NaN is undefined */
-    switch (m) {
-    case STV_MARKER_CIRCLE: {
+    float xy[8], w = 0;
+    size_t n;
+    switch (stv__marker_shape(m, x, y, size, ew, xy, &n, &w)) {
+    case 'o': {
+        float r = xy[2];
         int k = (int)(r * 2.5f) + 10;
         if (k > 48) k = 48;
         float cxy[96];
@@ -392,38 +433,17 @@ void stv__marker(stv__geom *g, stv_marker m, float x, float y, float size, stv__
         if (ew > 0 && edge.c[3]) stroke_solid(g, cxy, (size_t)k, ew, edge, 1);
         return;
     }
-    case STV_MARKER_SQUARE:
-        r *= 0.886f; /* same area as the circle */
-        n = 4;
-        memcpy(xy, (float[]){x - r, y - r, x + r, y - r, x + r, y + r, x - r, y + r},
-               sizeof(float) * 8);
-        break;
-    case STV_MARKER_DIAMOND:
-        n = 4;
-        memcpy(xy, (float[]){x, y - r * 1.1f, x + r * 0.8f, y, x, y + r * 1.1f, x - r * 0.8f, y},
-               sizeof(float) * 8);
-        break;
-    case STV_MARKER_TRIANGLE:
-        n = 3;
-        memcpy(xy, (float[]){x, y - r * 1.15f, x + r, y + r * 0.6f, x - r, y + r * 0.6f},
-               sizeof(float) * 6);
-        break;
-    case STV_MARKER_CROSS:
-    case STV_MARKER_PLUS: {
-        float w = ew > 0 ? ew : 1.5f, d = m == STV_MARKER_CROSS ? r * 0.7071f : r;
+    case 'p':
+        if (fill.c[3]) stv__fill_convex(g, xy, n, fill);
+        if (ew > 0 && edge.c[3]) stroke_solid(g, xy, n, ew, edge, 1);
+        return;
+    case '+': {
         stv__rgba8 c = edge.c[3] ? edge : fill;
-        if (m == STV_MARKER_CROSS) {
-            stroke_solid(g, (float[]){x - d, y - d, x + d, y + d}, 2, w, c, 0);
-            stroke_solid(g, (float[]){x - d, y + d, x + d, y - d}, 2, w, c, 0);
-        } else {
-            stroke_solid(g, (float[]){x - d, y, x + d, y}, 2, w, c, 0);
-            stroke_solid(g, (float[]){x, y - d, x, y + d}, 2, w, c, 0);
-        }
+        stroke_solid(g, xy, 2, w, c, 0);
+        stroke_solid(g, xy + 4, 2, w, c, 0);
         return;
     }
     default:
         return;
     }
-    if (fill.c[3]) stv__fill_convex(g, xy, n, fill);
-    if (ew > 0 && edge.c[3]) stroke_solid(g, xy, n, ew, edge, 1);
 }

@@ -1,7 +1,7 @@
-/* paint.c: turns a figure and its layout into triangles (grid, series,
- * shapes, frame, ticks, text, legend), in drawing order. No GL here. */
+/* paint.c: turns a figure and its layout into drawing primitives (grid,
+ * series, shapes, frame, ticks, text, legend), in drawing order, on a
+ * painter (plot.h): triangles for GL, or PDF and SVG. No GL here. */
 #include <math.h>
-#include <stdlib.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,7 +13,6 @@
 
 typedef struct pctx {
     stv__painter *p;
-    stv__geom *g;
     const stv_figure *f;
     const stv_figure_layout *L;
     float ppt, fs;
@@ -29,42 +28,37 @@ double stv__now_ms(void)
 
 static void clip_full(pctx *c)
 {
-    c->p->clip(c->p->ctx, 0, 0, c->W, c->H);
+    c->p->ops->clip(c->p, 0, 0, c->W, c->H);
 }
 
 static void clip_plot(pctx *c, stv_rect r)
 {
     int x0 = (int)floorf(r.x), y0 = (int)floorf(r.y), x1 = (int)ceilf(r.x + r.w),
         y1 = (int)ceilf(r.y + r.h);
-    c->p->clip(c->p->ctx, x0, y0, x1 - x0, y1 - y0);
+    c->p->ops->clip(c->p, x0, y0, x1 - x0, y1 - y0);
+}
+
+/* ----------------------------------------------------------- primitives */
+
+static void stroke(pctx *c, const float *xy, size_t n, float width, stv__rgba8 col,
+                   const float *dash, int nd, int closed)
+{
+    stv__pen pen = {width, dash, nd, closed};
+    c->p->ops->stroke(c->p, xy, n, &pen, col);
+}
+
+static void fill(pctx *c, const float *xy, size_t n, stv__rgba8 col)
+{
+    c->p->ops->fill(c->p, xy, n, col, 1);
+}
+
+static void marker(pctx *c, stv_marker m, float x, float y, float size, stv__rgba8 fill_col,
+                   stv__rgba8 edge, float edge_w)
+{
+    c->p->ops->marker(c->p, m, x, y, size, fill_col, edge, edge_w);
 }
 
 /* ---------------------------------------------------------------- text */
-
-typedef struct glyph_sink {
-    pctx *c;
-    float ox, oy; /* origin (baseline start), integer pixels */
-    float cs, sn; /* rotation */
-    stv__rgba8 col;
-} glyph_sink;
-
-static void put_glyph(void *p, const stv__glyph *gl, float pen_x, float pen_y)
-{
-    glyph_sink *s = p;
-    stv__atlas *a = stv__font_atlas(s->c->p->font);
-    float x0 = pen_x + (float)gl->left, y0 = pen_y - (float)gl->top;
-    float x1 = x0 + (float)gl->w, y1 = y0 + (float)gl->h;
-    float loc[8] = {x0, y0, x1, y0, x1, y1, x0, y1}, q[8];
-    for (int i = 0; i < 4; i++) {
-        float lx = loc[2 * i], ly = loc[2 * i + 1];
-        /* rotation counter-clockwise on screen (y down) */
-        q[2 * i] = s->ox + lx * s->cs + ly * s->sn;
-        q[2 * i + 1] = s->oy - lx * s->sn + ly * s->cs;
-    }
-    float iw = 1.0f / (float)a->w, ih = 1.0f / (float)a->h;
-    stv__quad_uv(s->c->g, q, (float)gl->ax * iw, (float)gl->ay * ih, (float)(gl->ax + gl->w) * iw,
-                 (float)(gl->ay + gl->h) * ih, s->col);
-}
 
 /* Draws text with its box's top-left at (x, y) (unrotated box) or, for
  * rot = 90, the rotated box's top-left. */
@@ -75,17 +69,11 @@ static void text_at_box(pctx *c, const char *s, float px, int raw, float x, floa
     double t0 = stv__now_ms();
     stv__text_ext e;
     stv__text_measure(c->p->font, s, px, raw, &e);
-    glyph_sink gs = {c, 0, 0, 1, 0, stv__rgba(col, 1)};
-    if (rot_deg == 90) {
-        gs.cs = 0;
-        gs.sn = 1;
-        gs.ox = roundf(x + e.ascent);
-        gs.oy = roundf(y + e.w);
-    } else {
-        gs.ox = roundf(x);
-        gs.oy = roundf(y + e.ascent);
-    }
-    stv__text_glyphs(c->p->font, s, px, raw, put_glyph, &gs);
+    if (rot_deg == 90)
+        c->p->ops->text(c->p, s, px, raw, roundf(x + e.ascent), roundf(y + e.w), 0, 1,
+                        stv__rgba(col, 1));
+    else
+        c->p->ops->text(c->p, s, px, raw, roundf(x), roundf(y + e.ascent), 1, 0, stv__rgba(col, 1));
     c->p->text_ms += stv__now_ms() - t0;
 }
 
@@ -125,13 +113,12 @@ static void text_anchor(pctx *c, const char *s, float px, int raw, float x, floa
             q[2 * i] = x + bx[i][0] * cs + bx[i][1] * sn;
             q[2 * i + 1] = y - bx[i][0] * sn + bx[i][1] * cs;
         }
-        stv__fill_convex(c->g, q, 4, stv__rgba(STV_WHITE, 0.85f));
-        stv__stroke(c->g, q, 4, c->ppt * 0.8f, stv__rgba(STV_RGB(0xbbbbbb), 1), NULL, 0, 1);
+        fill(c, q, 4, stv__rgba(STV_WHITE, 0.85f));
+        stroke(c, q, 4, c->ppt * 0.8f, stv__rgba(STV_RGB(0xbbbbbb), 1), NULL, 0, 1);
     }
     double t0 = stv__now_ms();
-    glyph_sink gs = {
-        c, roundf(x + dx * cs + dy * sn), roundf(y - dx * sn + dy * cs), cs, sn, stv__rgba(col, 1)};
-    stv__text_glyphs(c->p->font, s, px, raw, put_glyph, &gs);
+    c->p->ops->text(c->p, s, px, raw, roundf(x + dx * cs + dy * sn), roundf(y - dx * sn + dy * cs),
+                    cs, sn, stv__rgba(col, 1));
     c->p->text_ms += stv__now_ms() - t0;
 }
 
@@ -310,7 +297,7 @@ static void stroke_data(pctx *c, const stv_axes_layout *al, const double *x, con
         }
         if (!isfinite(px) || !isfinite(py)) {
             path_finish(&p);
-            if (p.n >= 2) stv__stroke(c->g, p.xy, p.n, width, col, nd ? pat : NULL, nd, 0);
+            if (p.n >= 2) stroke(c, p.xy, p.n, width, col, nd ? pat : NULL, nd, 0);
             p.n = 0;
             px0 = NAN;
             continue;
@@ -319,20 +306,20 @@ static void stroke_data(pctx *c, const stv_axes_layout *al, const double *x, con
             double ax = px0, ay = py0, bx = px, by = py;
             if (!clip_seg(&ax, &ay, &bx, &by, r)) {
                 path_finish(&p);
-                if (p.n >= 2) stv__stroke(c->g, p.xy, p.n, width, col, nd ? pat : NULL, nd, 0);
+                if (p.n >= 2) stroke(c, p.xy, p.n, width, col, nd ? pat : NULL, nd, 0);
                 p.n = 0;
             } else {
                 int entered = ax != px0 || ay != py0;
                 if (entered || p.n == 0) {
                     path_finish(&p);
-                    if (p.n >= 2) stv__stroke(c->g, p.xy, p.n, width, col, nd ? pat : NULL, nd, 0);
+                    if (p.n >= 2) stroke(c, p.xy, p.n, width, col, nd ? pat : NULL, nd, 0);
                     p.n = 0;
                     path_push(&p, ax, ay);
                 }
                 path_push(&p, bx, by);
                 if (bx != px || by != py) { /* left the area */
                     path_finish(&p);
-                    if (p.n >= 2) stv__stroke(c->g, p.xy, p.n, width, col, nd ? pat : NULL, nd, 0);
+                    if (p.n >= 2) stroke(c, p.xy, p.n, width, col, nd ? pat : NULL, nd, 0);
                     p.n = 0;
                 }
             }
@@ -342,7 +329,7 @@ static void stroke_data(pctx *c, const stv_axes_layout *al, const double *x, con
         px0 = px;
         py0 = py;
     }
-    if (p.failed) c->g->failed = 1;
+    if (p.failed) c->p->failed = 1;
     free(p.xy);
 }
 
@@ -400,11 +387,7 @@ static void fill_clipped(pctx *c, const double *xy, size_t n, const stv_rect pl,
     if (m < 3) return;
     float f[32];
     for (size_t i = 0; i < 2 * m; i++) f[i] = (float)out[i];
-    if (aa)
-        stv__fill_convex(c->g, f, m, col);
-    else
-        for (size_t i = 1; i + 1 < m; i++)
-            stv__tri(c->g, f[0], f[1], f[2 * i], f[2 * i + 1], f[2 * i + 2], f[2 * i + 3], col);
+    c->p->ops->fill(c->p, f, m, col, aa);
 }
 
 /* ---------------------------------------------------------------- series */
@@ -453,10 +436,9 @@ static void paint_markers(pctx *c, const stv_axes_layout *al, const stv__series 
         lastx = px;
         lasty = py;
         if (s->hollow)
-            stv__marker(c->g, s->marker, (float)px, (float)py, size, none, col,
-                        ew > 0 ? ew : c->ppt);
+            marker(c, s->marker, (float)px, (float)py, size, none, col, ew > 0 ? ew : c->ppt);
         else
-            stv__marker(c->g, s->marker, (float)px, (float)py, size, col, col, ew);
+            marker(c, s->marker, (float)px, (float)py, size, col, col, ew);
     }
 }
 
@@ -531,194 +513,253 @@ static void arrow_head(pctx *c, float tx, float ty, float dx, float dy, float le
                     ty - dy * len + dx * hw,
                     tx - dx * len + dy * hw,
                     ty - dy * len - dx * hw};
-    stv__fill_convex(c->g, tri, 3, col);
+    fill(c, tri, 3, col);
+}
+
+/* What every shape is drawn with: its colour and line width (px; 0 = no
+ * outline) and dash pattern. */
+typedef struct shape_style {
+    stv__rgba8 col;
+    float w;
+    float pat[4];
+    int nd;
+} shape_style;
+
+static const float *dash_of(const shape_style *st)
+{
+    return st->nd ? st->pat : NULL;
+}
+
+static void shape_text(pctx *c, const stv_axes_layout *al, const stv__shape *s)
+{
+    double px, py;
+    if (!to_px(al, s->t.coord, s->t.y2, s->p[0], s->p[1], &px, &py)) return;
+    float size = (s->t.size > 0 ? s->t.size : c->f->font_size) * c->ppt;
+    stv_align ha = s->t.halign == STV_ALIGN_DEFAULT ? STV_ALIGN_LEFT : s->t.halign;
+    stv_align va = s->t.valign == STV_ALIGN_DEFAULT ? STV_ALIGN_MIDDLE : s->t.valign;
+    text_anchor(c, s->text, size, s->t.raw, (float)px, (float)py, ha, va, s->t.rotation, s->t.color,
+                s->t.box);
+}
+
+/* The two points p[0..1] and p[2..3] of a segment, arrow, spring or damper. */
+static int ends_px(const stv_axes_layout *al, const stv__shape *s, double *x0, double *y0,
+                   double *x1, double *y1)
+{
+    return to_px(al, s->d.coord, s->d.y2, s->p[0], s->p[1], x0, y0) &&
+           to_px(al, s->d.coord, s->d.y2, s->p[2], s->p[3], x1, y1);
+}
+
+static void shape_segment(pctx *c, const stv_axes_layout *al, const stv__shape *s,
+                          const shape_style *st)
+{
+    const stv_shape_desc *d = &s->d;
+    double x0, y0, x1, y1;
+    if (!ends_px(al, s, &x0, &y0, &x1, &y1)) return;
+    float ax0 = (float)x0, ay0 = (float)y0, ax1 = (float)x1, ay1 = (float)y1;
+    if (s->kind == STV__ARROW) {
+        float head = d->head * c->ppt, dx = ax1 - ax0, dy = ay1 - ay0, l = hypotf(dx, dy);
+        if (l <= 0) return;
+        if (head > l * 0.45f * (d->heads == 2 ? 1 : 2)) head = l * 0.45f * (d->heads == 2 ? 1 : 2);
+        arrow_head(c, ax1, ay1, dx, dy, head, st->col);
+        if (d->heads == 2) arrow_head(c, ax0, ay0, -dx, -dy, head, st->col);
+        /* the shaft stops inside the head so its butt end is hidden */
+        float k = (head * 0.7f) / l;
+        ax1 -= dx * k;
+        ay1 -= dy * k;
+        if (d->heads == 2) {
+            ax0 += dx * k;
+            ay0 += dy * k;
+        }
+    }
+    if (st->w > 0)
+        stroke(c, (float[]){ax0, ay0, ax1, ay1}, 2, st->w, st->col, dash_of(st), st->nd, 0);
+}
+
+static void shape_arc(pctx *c, const stv_axes_layout *al, const stv__shape *s,
+                      const shape_style *st)
+{
+    const stv_shape_desc *d = &s->d;
+    double cx, cy;
+    if (!to_px(al, d->coord, d->y2, s->p[0], s->p[1], &cx, &cy)) return;
+    double R = x_scale(al, d->coord, s->p[0], s->p[2]);
+    double a0 = s->p[3] * PI / 180, a1 = s->p[4] * PI / 180;
+    float head = d->head * c->ppt;
+    double arc_len = fabs(a1 - a0) * R;
+    if (!(R > 0) || !(arc_len > 0) || !isfinite(arc_len)) return; /* NaN too */
+    if (head > arc_len * 0.6) head = (float)(arc_len * 0.6);
+    double dir = a1 > a0 ? 1 : -1, a_end = a1 - dir * (head * 0.7) / R;
+    int n = (int)(fabs(a_end - a0) * R / 3) + 8;
+    if (n > 200) n = 200;
+    float xy[402];
+    for (int i = 0; i <= n; i++) {
+        double a = a0 + (a_end - a0) * i / n;
+        xy[2 * i] = (float)(cx + R * cos(a));
+        xy[2 * i + 1] = (float)(cy - R * sin(a));
+    }
+    if (st->w > 0) stroke(c, xy, (size_t)n + 1, st->w, st->col, dash_of(st), st->nd, 0);
+    /* head along the tangent at a1 */
+    float tx = (float)(cx + R * cos(a1)), ty = (float)(cy - R * sin(a1));
+    double am = a1 - dir * head / R;
+    float bx = (float)(cx + R * cos(am)), by = (float)(cy - R * sin(am));
+    arrow_head(c, tx, ty, tx - bx, ty - by, head, st->col);
+}
+
+/* The outline of a rectangle, circle or polygon in pixels: into buf (96
+ * points) or a malloc'd array (*heap, polygons). Returns the count, 0 when
+ * a point is not finite (nothing is drawn). */
+static size_t outline_points(pctx *c, const stv_axes_layout *al, const stv__shape *s, float *buf,
+                             float **heap)
+{
+    const stv_shape_desc *d = &s->d;
+    *heap = NULL;
+    if (s->kind == STV__RECT) {
+        double pts[4][2] = {{s->p[0], s->p[1]},
+                            {s->p[0] + s->p[2], s->p[1]},
+                            {s->p[0] + s->p[2], s->p[1] + s->p[3]},
+                            {s->p[0], s->p[1] + s->p[3]}};
+        for (int i = 0; i < 4; i++) {
+            double px, py;
+            if (!to_px(al, d->coord, d->y2, pts[i][0], pts[i][1], &px, &py)) return 0;
+            buf[2 * i] = (float)px;
+            buf[2 * i + 1] = (float)py;
+        }
+        return 4;
+    }
+    if (s->kind == STV__CIRCLE) {
+        double cx, cy;
+        if (!to_px(al, d->coord, d->y2, s->p[0], s->p[1], &cx, &cy)) return 0;
+        double R = x_scale(al, d->coord, s->p[0], s->p[2]);
+        size_t n = (size_t)(R * 0.8) + 16;
+        if (n > 96) n = 96;
+        for (size_t i = 0; i < n; i++) {
+            double a = 2 * PI * (double)i / (double)n;
+            buf[2 * i] = (float)(cx + R * cos(a));
+            buf[2 * i + 1] = (float)(cy + R * sin(a));
+        }
+        return n;
+    }
+    float *xy = malloc(s->n * 2 * sizeof *xy);
+    if (!xy) {
+        c->p->failed = 1;
+        return 0;
+    }
+    for (size_t i = 0; i < s->n; i++) {
+        double px, py;
+        if (!to_px(al, d->coord, d->y2, s->x[i], s->y[i], &px, &py)) {
+            free(xy);
+            return 0;
+        }
+        xy[2 * i] = (float)px;
+        xy[2 * i + 1] = (float)py;
+    }
+    *heap = xy;
+    return s->n;
+}
+
+static void shape_outline(pctx *c, const stv_axes_layout *al, const stv__shape *s,
+                          const shape_style *st)
+{
+    float buf[2 * 96], *heap;
+    size_t n = outline_points(c, al, s, buf, &heap);
+    const float *xy = heap ? heap : buf;
+    if (n && s->d.fill.a > 0) fill(c, xy, n, stv__rgba(s->d.fill, 1));
+    if (n && st->w > 0) stroke(c, xy, n, st->w, st->col, dash_of(st), st->nd, 1);
+    free(heap);
+}
+
+static void shape_spring(pctx *c, const stv_axes_layout *al, const stv__shape *s,
+                         const shape_style *st)
+{
+    const stv_shape_desc *d = &s->d;
+    double x0, y0, x1, y1;
+    if (!ends_px(al, s, &x0, &y0, &x1, &y1)) return;
+    double dx = x1 - x0, dy = y1 - y0, L = hypot(dx, dy);
+    if (L <= 0) return;
+    double ux = dx / L, uy = dy / L, nx = -uy, ny = ux, half = d->size * c->ppt * 0.5;
+    float w = st->w > 0 ? st->w : c->ppt;
+    stv__rgba8 col = st->col;
+#define PT(t, o) (float)(x0 + ux * (t) + nx * (o)), (float)(y0 + uy * (t) + ny * (o))
+    if (s->kind == STV__SPRING) {
+        int N = 2 * d->coils;
+        double lead = L * 0.15, coil = L - 2 * lead;
+        float xy[2 * 64];
+        size_t n = 0;
+        if (N > 58) N = 58;
+        float p0[2] = {PT(0, 0)}, p1[2] = {PT(lead, 0)};
+        memcpy(&xy[2 * n++], p0, sizeof p0);
+        memcpy(&xy[2 * n++], p1, sizeof p1);
+        for (int k = 0; k < N; k++) {
+            float q[2] = {PT(lead + coil * (k + 0.5) / N, (k % 2 ? -half : half))};
+            memcpy(&xy[2 * n++], q, sizeof q);
+        }
+        float p2[2] = {PT(L - lead, 0)}, p3[2] = {PT(L, 0)};
+        memcpy(&xy[2 * n++], p2, sizeof p2);
+        memcpy(&xy[2 * n++], p3, sizeof p3);
+        stroke(c, xy, n, w, col, NULL, 0, 0);
+    } else {
+        /* cylinder (a U open towards the end) on the start, piston on the end */
+        double base = L * 0.3, top = L * 0.75, piston = L * 0.55;
+        stroke(c, (float[]){PT(0, 0), PT(base, 0)}, 2, w, col, NULL, 0, 0);
+        stroke(c, (float[]){PT(top, half), PT(base, half), PT(base, -half), PT(top, -half)}, 4, w,
+               col, NULL, 0, 0);
+        stroke(c, (float[]){PT(piston, half * 0.7), PT(piston, -half * 0.7)}, 2, w * 1.6f, col,
+               NULL, 0, 0);
+        stroke(c, (float[]){PT(piston, 0), PT(L, 0)}, 2, w, col, NULL, 0, 0);
+    }
+#undef PT
+}
+
+static void shape_ground(pctx *c, const stv_axes_layout *al, const stv__shape *s,
+                         const shape_style *st)
+{
+    const stv_shape_desc *d = &s->d;
+    double x0, y0, x1, y1;
+    if (!to_px(al, d->coord, d->y2, s->p[0], s->p[2], &x0, &y0) ||
+        !to_px(al, d->coord, d->y2, s->p[1], s->p[2], &x1, &y1))
+        return;
+    float w = st->w > 0 ? st->w : c->ppt;
+    stroke(c, (float[]){(float)x0, (float)y0, (float)x1, (float)y1}, 2, w, st->col, NULL, 0, 0);
+    double step = d->size * c->ppt * 0.45, len = d->size * c->ppt * 0.5;
+    double lo = fmin(x0, x1), hi = fmax(x0, x1);
+    for (double x = lo + step * 0.5; x + len * 0.5 <= hi + 1e-9 && x < lo + 1e5; x += step)
+        stroke(
+            c,
+            (float[]){(float)(x + len * 0.5), (float)y0, (float)(x - len * 0.5), (float)(y0 + len)},
+            2, w * 0.7f, st->col, NULL, 0, 0);
 }
 
 static void paint_shape(pctx *c, const stv_axes_layout *al, const stv__shape *s)
 {
     const stv_shape_desc *d = &s->d;
-    stv__rgba8 col = stv__rgba(d->color, 1);
-    float w = d->width > 0 ? d->width * c->ppt : 0;
-    float pat[4];
-    int nd = stv__dash_pattern(d->dash, w, pat);
-    const float *dp = nd ? pat : NULL;
-    double x0, y0, x1, y1;
+    shape_style st = {stv__rgba(d->color, 1), d->width > 0 ? d->width * c->ppt : 0, {0}, 0};
+    st.nd = stv__dash_pattern(d->dash, st.w, st.pat);
     if (d->clip)
         clip_plot(c, al->plot);
     else
         clip_full(c);
     switch (s->kind) {
-    case STV__TEXT: {
-        double px, py;
-        if (!to_px(al, s->t.coord, s->t.y2, s->p[0], s->p[1], &px, &py)) break;
-        float size = (s->t.size > 0 ? s->t.size : c->f->font_size) * c->ppt;
-        stv_align ha = s->t.halign == STV_ALIGN_DEFAULT ? STV_ALIGN_LEFT : s->t.halign;
-        stv_align va = s->t.valign == STV_ALIGN_DEFAULT ? STV_ALIGN_MIDDLE : s->t.valign;
-        text_anchor(c, s->text, size, s->t.raw, (float)px, (float)py, ha, va, s->t.rotation,
-                    s->t.color, s->t.box);
+    case STV__TEXT:
+        shape_text(c, al, s);
         break;
-    }
     case STV__SEGMENT:
-    case STV__ARROW: {
-        if (!to_px(al, d->coord, d->y2, s->p[0], s->p[1], &x0, &y0) ||
-            !to_px(al, d->coord, d->y2, s->p[2], s->p[3], &x1, &y1))
-            break;
-        float ax0 = (float)x0, ay0 = (float)y0, ax1 = (float)x1, ay1 = (float)y1;
-        if (s->kind == STV__ARROW) {
-            float head = d->head * c->ppt, dx = ax1 - ax0, dy = ay1 - ay0, l = hypotf(dx, dy);
-            if (l <= 0) break;
-            if (head > l * 0.45f * (d->heads == 2 ? 1 : 2))
-                head = l * 0.45f * (d->heads == 2 ? 1 : 2);
-            arrow_head(c, ax1, ay1, dx, dy, head, col);
-            if (d->heads == 2) arrow_head(c, ax0, ay0, -dx, -dy, head, col);
-            /* the shaft stops inside the head so its butt end is hidden */
-            float k = (head * 0.7f) / l;
-            ax1 -= dx * k;
-            ay1 -= dy * k;
-            if (d->heads == 2) {
-                ax0 += dx * k;
-                ay0 += dy * k;
-            }
-        }
-        if (w > 0) stv__stroke(c->g, (float[]){ax0, ay0, ax1, ay1}, 2, w, col, dp, nd, 0);
+    case STV__ARROW:
+        shape_segment(c, al, s, &st);
         break;
-    }
-    case STV__ARC: {
-        double cx, cy;
-        if (!to_px(al, d->coord, d->y2, s->p[0], s->p[1], &cx, &cy)) break;
-        double R = x_scale(al, d->coord, s->p[0], s->p[2]);
-        double a0 = s->p[3] * PI / 180, a1 = s->p[4] * PI / 180;
-        float head = d->head * c->ppt;
-        double arc_len = fabs(a1 - a0) * R;
-        if (!(R > 0) || !(arc_len > 0) || !isfinite(arc_len)) break; /* NaN too */
-        if (head > arc_len * 0.6) head = (float)(arc_len * 0.6);
-        double dir = a1 > a0 ? 1 : -1, a_end = a1 - dir * (head * 0.7) / R;
-        int n = (int)(fabs(a_end - a0) * R / 3) + 8;
-        if (n > 200) n = 200;
-        float xy[402];
-        for (int i = 0; i <= n; i++) {
-            double a = a0 + (a_end - a0) * i / n;
-            xy[2 * i] = (float)(cx + R * cos(a));
-            xy[2 * i + 1] = (float)(cy - R * sin(a));
-        }
-        if (w > 0) stv__stroke(c->g, xy, (size_t)n + 1, w, col, dp, nd, 0);
-        /* head along the tangent at a1 */
-        float tx = (float)(cx + R * cos(a1)), ty = (float)(cy - R * sin(a1));
-        double am = a1 - dir * head / R;
-        float bx = (float)(cx + R * cos(am)), by = (float)(cy - R * sin(am));
-        arrow_head(c, tx, ty, tx - bx, ty - by, head, col);
+    case STV__ARC:
+        shape_arc(c, al, s, &st);
         break;
-    }
     case STV__RECT:
     case STV__CIRCLE:
-    case STV__POLYGON: {
-        float buf[2 * 96];
-        size_t n = 0;
-        float *xy = buf;
-        float *heap = NULL;
-        if (s->kind == STV__RECT) {
-            double pts[4][2] = {{s->p[0], s->p[1]},
-                                {s->p[0] + s->p[2], s->p[1]},
-                                {s->p[0] + s->p[2], s->p[1] + s->p[3]},
-                                {s->p[0], s->p[1] + s->p[3]}};
-            for (int i = 0; i < 4; i++) {
-                double px, py;
-                if (!to_px(al, d->coord, d->y2, pts[i][0], pts[i][1], &px, &py)) return;
-                xy[2 * n] = (float)px;
-                xy[2 * n + 1] = (float)py;
-                n++;
-            }
-        } else if (s->kind == STV__CIRCLE) {
-            double cx, cy;
-            if (!to_px(al, d->coord, d->y2, s->p[0], s->p[1], &cx, &cy)) return;
-            double R = x_scale(al, d->coord, s->p[0], s->p[2]);
-            n = (size_t)(R * 0.8) + 16;
-            if (n > 96) n = 96;
-            for (size_t i = 0; i < n; i++) {
-                double a = 2 * PI * (double)i / (double)n;
-                xy[2 * i] = (float)(cx + R * cos(a));
-                xy[2 * i + 1] = (float)(cy + R * sin(a));
-            }
-        } else {
-            heap = malloc(s->n * 2 * sizeof *heap);
-            if (!heap) {
-                c->g->failed = 1;
-                return;
-            }
-            xy = heap;
-            for (size_t i = 0; i < s->n; i++) {
-                double px, py;
-                if (!to_px(al, d->coord, d->y2, s->x[i], s->y[i], &px, &py)) {
-                    free(heap);
-                    return;
-                }
-                xy[2 * n] = (float)px;
-                xy[2 * n + 1] = (float)py;
-                n++;
-            }
-        }
-        if (d->fill.a > 0) stv__fill_convex(c->g, xy, n, stv__rgba(d->fill, 1));
-        if (w > 0) stv__stroke(c->g, xy, n, w, col, dp, nd, 1);
-        free(heap);
+    case STV__POLYGON:
+        shape_outline(c, al, s, &st);
         break;
-    }
     case STV__SPRING:
-    case STV__DAMPER: {
-        if (!to_px(al, d->coord, d->y2, s->p[0], s->p[1], &x0, &y0) ||
-            !to_px(al, d->coord, d->y2, s->p[2], s->p[3], &x1, &y1))
-            break;
-        double dx = x1 - x0, dy = y1 - y0, L = hypot(dx, dy);
-        if (L <= 0) break;
-        double ux = dx / L, uy = dy / L, nx = -uy, ny = ux, half = d->size * c->ppt * 0.5;
-        if (w <= 0) w = c->ppt;
-#define PT(t, o) (float)(x0 + ux * (t) + nx * (o)), (float)(y0 + uy * (t) + ny * (o))
-        if (s->kind == STV__SPRING) {
-            int N = 2 * d->coils;
-            double lead = L * 0.15, coil = L - 2 * lead;
-            float xy[2 * 64];
-            size_t n = 0;
-            if (N > 58) N = 58;
-            float p0[2] = {PT(0, 0)}, p1[2] = {PT(lead, 0)};
-            memcpy(&xy[2 * n++], p0, sizeof p0);
-            memcpy(&xy[2 * n++], p1, sizeof p1);
-            for (int k = 0; k < N; k++) {
-                float q[2] = {PT(lead + coil * (k + 0.5) / N, (k % 2 ? -half : half))};
-                memcpy(&xy[2 * n++], q, sizeof q);
-            }
-            float p2[2] = {PT(L - lead, 0)}, p3[2] = {PT(L, 0)};
-            memcpy(&xy[2 * n++], p2, sizeof p2);
-            memcpy(&xy[2 * n++], p3, sizeof p3);
-            stv__stroke(c->g, xy, n, w, col, NULL, 0, 0);
-        } else {
-            /* cylinder (a U open towards the end) on the start, piston on the end */
-            double base = L * 0.3, top = L * 0.75, piston = L * 0.55;
-            stv__stroke(c->g, (float[]){PT(0, 0), PT(base, 0)}, 2, w, col, NULL, 0, 0);
-            stv__stroke(c->g,
-                        (float[]){PT(top, half), PT(base, half), PT(base, -half), PT(top, -half)},
-                        4, w, col, NULL, 0, 0);
-            stv__stroke(c->g, (float[]){PT(piston, half * 0.7), PT(piston, -half * 0.7)}, 2,
-                        w * 1.6f, col, NULL, 0, 0);
-            stv__stroke(c->g, (float[]){PT(piston, 0), PT(L, 0)}, 2, w, col, NULL, 0, 0);
-        }
-#undef PT
+    case STV__DAMPER:
+        shape_spring(c, al, s, &st);
         break;
-    }
-    case STV__GROUND: {
-        if (!to_px(al, d->coord, d->y2, s->p[0], s->p[2], &x0, &y0) ||
-            !to_px(al, d->coord, d->y2, s->p[1], s->p[2], &x1, &y1))
-            break;
-        if (w <= 0) w = c->ppt;
-        stv__stroke(c->g, (float[]){(float)x0, (float)y0, (float)x1, (float)y1}, 2, w, col, NULL, 0,
-                    0);
-        double step = d->size * c->ppt * 0.45, len = d->size * c->ppt * 0.5;
-        double lo = fmin(x0, x1), hi = fmax(x0, x1);
-        for (double x = lo + step * 0.5; x + len * 0.5 <= hi + 1e-9 && x < lo + 1e5; x += step)
-            stv__stroke(c->g,
-                        (float[]){(float)(x + len * 0.5), (float)y0, (float)(x - len * 0.5),
-                                  (float)(y0 + len)},
-                        2, w * 0.7f, col, NULL, 0, 0);
+    case STV__GROUND:
+        shape_ground(c, al, s, &st);
         break;
-    }
     }
 }
 
@@ -726,7 +767,7 @@ static void paint_shape(pctx *c, const stv_axes_layout *al, const stv__shape *s)
 
 static void hard_rect(pctx *c, float x, float y, float w, float h, stv_color col)
 {
-    stv__rect(c->g, x, y, w, h, stv__rgba(col, 1));
+    c->p->ops->rect(c->p, x, y, w, h, stv__rgba(col, 1));
 }
 
 /* Line width in whole pixels, so frames and grids are crisp as Agg's
@@ -845,8 +886,8 @@ static void paint_legend(pctx *c, const stv_axes *ax, const stv_axes_layout *al)
     float xy[40];
     size_t n;
     rounded_box(c, b, m.font_px * 0.3f, xy, &n);
-    stv__fill_convex(c->g, xy, n, stv__rgba(STV_WHITE, 0.85f));
-    stv__stroke(c->g, xy, n, fmaxf(1, c->ppt * 0.8f), stv__rgba(STV_RGB(0xcccccc), 1), NULL, 0, 1);
+    fill(c, xy, n, stv__rgba(STV_WHITE, 0.85f));
+    stroke(c, xy, n, fmaxf(1, c->ppt * 0.8f), stv__rgba(STV_RGB(0xcccccc), 1), NULL, 0, 1);
     float y = b.y + m.pad;
     if (ax->legend_title) {
         stv__text_ext e;
@@ -871,39 +912,36 @@ static void paint_legend(pctx *c, const stv_axes *ax, const stv_axes_layout *al)
             float h = m.font_px * 0.7f;
             stv_color fc = s->color;
             if (s->kind == STV__FILL) fc.a = fminf(1, fc.a * 1.6f);
-            stv__fill_convex(c->g,
-                             (float[]){x, cy - h / 2, x + m.handle_w, cy - h / 2, x + m.handle_w,
-                                       cy + h / 2, x, cy + h / 2},
-                             4, stv__rgba(fc, 1));
+            fill(c,
+                 (float[]){x, cy - h / 2, x + m.handle_w, cy - h / 2, x + m.handle_w, cy + h / 2, x,
+                           cy + h / 2},
+                 4, stv__rgba(fc, 1));
             break;
         }
         case STV__SCATTER: {
             stv__rgba8 none = {{0, 0, 0, 0}};
             float ms = fminf(s->marker_size * c->ppt, m.font_px);
             if (s->hollow)
-                stv__marker(c->g, s->marker, x + m.handle_w / 2, cy, ms, none, sc,
-                            fmaxf(s->edge_width * c->ppt, c->ppt));
+                marker(c, s->marker, x + m.handle_w / 2, cy, ms, none, sc,
+                       fmaxf(s->edge_width * c->ppt, c->ppt));
             else
-                stv__marker(c->g, s->marker, x + m.handle_w / 2, cy, ms, sc, sc,
-                            s->edge_width * c->ppt);
+                marker(c, s->marker, x + m.handle_w / 2, cy, ms, sc, sc, s->edge_width * c->ppt);
             break;
         }
         case STV__STEM:
-            stv__stroke(
-                c->g, (float[]){x + m.handle_w / 2, cy + m.font_px * 0.45f, x + m.handle_w / 2, cy},
-                2, lw, sc, NULL, 0, 0);
-            stv__marker(c->g, s->marker, x + m.handle_w / 2, cy,
-                        fminf(s->marker_size * c->ppt, m.font_px * 0.8f), sc, sc, 0);
+            stroke(c, (float[]){x + m.handle_w / 2, cy + m.font_px * 0.45f, x + m.handle_w / 2, cy},
+                   2, lw, sc, NULL, 0, 0);
+            marker(c, s->marker, x + m.handle_w / 2, cy,
+                   fminf(s->marker_size * c->ppt, m.font_px * 0.8f), sc, sc, 0);
             break;
         default: {
             float pat[4];
             int nd = stv__dash_pattern(s->dash, lw, pat);
             if (s->dash != STV_DASH_NONE)
-                stv__stroke(c->g, (float[]){x, cy, x + m.handle_w, cy}, 2, lw, sc, nd ? pat : NULL,
-                            nd, 0);
+                stroke(c, (float[]){x, cy, x + m.handle_w, cy}, 2, lw, sc, nd ? pat : NULL, nd, 0);
             if (s->marker)
-                stv__marker(c->g, s->marker, x + m.handle_w / 2, cy,
-                            fminf(s->marker_size * c->ppt, m.font_px), sc, sc, 0);
+                marker(c, s->marker, x + m.handle_w / 2, cy,
+                       fminf(s->marker_size * c->ppt, m.font_px), sc, sc, 0);
         }
         }
         text_at_box(c, s->label, m.font_px, 0, x + m.handle_w + m.handle_pad, ty, 0, STV__INK);
@@ -928,7 +966,7 @@ static int shape_by_z(const void *a, const void *b)
 
 int stv__paint(stv__painter *p, const stv_figure *f, const stv_figure_layout *L, stv_error *err)
 {
-    pctx c = {p, p->geom, f, L, L->px_per_pt, f->font_size * L->px_per_pt, f->width, f->height};
+    pctx c = {p, f, L, L->px_per_pt, f->font_size * L->px_per_pt, f->width, f->height};
     for (size_t i = 0; i < f->n_axes; i++) {
         const stv_axes *ax = f->axes[i];
         const stv_axes_layout *al = &L->axes[i];
@@ -985,6 +1023,6 @@ int stv__paint(stv__painter *p, const stv_figure *f, const stv_figure_layout *L,
                     STV_RGB(0x606060));
     stv_axes_layout whole = {.plot = {0, 0, (float)f->width, (float)f->height}};
     for (size_t k = 0; k < f->n_texts; k++) paint_shape(&c, &whole, &f->texts[k]);
-    if (c.g->failed) return stv_error_set(err, STV_ERR_NOMEM, "render: out of memory for geometry");
+    if (p->failed) return stv_error_set(err, STV_ERR_NOMEM, "render: out of memory for geometry");
     return 0;
 }

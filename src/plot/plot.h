@@ -156,6 +156,17 @@ void stv__text_measure(stv__font *f, const char *s, float px, int raw, stv__text
 typedef void (*stv__glyph_fn)(void *ctx, const stv__glyph *g, float pen_x, float pen_y);
 int stv__text_glyphs(stv__font *f, const char *s, float px, int raw, stv__glyph_fn fn, void *ctx);
 
+/* The glyphs of a text run without rasterizing, for vector output: glyph
+ * index gi of code point cp at size px, pen x from the origin (the exact
+ * advance sum) and the baseline y offset dy (y down, whole pixels as the
+ * rasterized glyphs). */
+typedef void (*stv__run_fn)(void *ctx, uint32_t cp, uint32_t gi, float px, float x, float dy);
+void stv__text_run(stv__font *f, const char *s, float px, int raw, stv__run_fn fn, void *ctx);
+/* The font file fontconfig found (vector output embeds or names it). */
+const char *stv__font_file(const stv__font *f);
+/* Its family name ("DejaVu Sans"). */
+const char *stv__font_family(const stv__font *f);
+
 /* The CPU atlas (8-bit coverage) and its dirty rows [dirty_y0, dirty_y1). */
 typedef struct stv__atlas {
     uint8_t *pixels;
@@ -204,6 +215,11 @@ void stv__fill_convex(stv__geom *g, const float *xy, size_t n, stv__rgba8 c);
 /* Filled and/or stroked marker centred at (x, y), size px (diameter). */
 void stv__marker(stv__geom *g, stv_marker m, float x, float y, float size, stv__rgba8 fill,
                  stv__rgba8 edge, float edge_w);
+/* The outline of a marker: a circle (returns 'o', centre and radius in
+ * xy[0..2]), a polygon ('p', n points in xy, at most 4) or two strokes
+ * ('+': segments xy[0..3] and xy[4..7], width *w), or 0 for none. */
+int stv__marker_shape(stv_marker m, float x, float y, float size, float ew, float xy[8], size_t *n,
+                      float *w);
 /* Textured quad (glyph) with corners p0..p3 and atlas uv rect. */
 void stv__quad_uv(stv__geom *g, const float p[8], float u0, float v0, float u1, float v1,
                   stv__rgba8 c);
@@ -227,19 +243,58 @@ int stv__layout(const stv_figure *f, stv__font *font, stv_figure_layout **out, s
 
 /* ---------------------------------------------------------- painter */
 
-/* What paint.c needs from the renderer: a geometry batch, the font, and
- * two hooks (flush pending triangles; change the clip rectangle, which
- * flushes). Keeps paint.c free of GL. */
-typedef struct stv__painter {
-    stv__geom *geom;
-    stv__font *font;
-    void *ctx;
-    void (*flush)(void *ctx);
-    void (*clip)(void *ctx, int x, int y, int w, int h); /* pixels, top-left origin */
-    double text_ms;                                      /* time spent in text (statistics) */
-} stv__painter;
+/* paint.c computes every position (layout, ticks, clipping of data to the
+ * plot) and draws through these primitives, all in figure pixels (y down).
+ * Three painters consume the same calls: the tessellating one for GL
+ * (paint_gl.c: triangles, PNG), cairo's PDF surface (paint_pdf.c) and an
+ * SVG writer (paint_svg.c). Strokes have butt ends and mitred joins (a
+ * turn sharper than 120 degrees is rounded), as the tessellator draws them. */
+typedef struct stv__pen {
+    float width;       /* px */
+    const float *dash; /* on/off lengths, px; NULL = solid */
+    int nd;            /* entries of dash */
+    int closed;        /* join the last point to the first */
+} stv__pen;
+
+typedef struct stv__painter stv__painter;
+typedef struct stv__painter_ops {
+    /* Axis-aligned rectangle with hard edges (pixel-snapped grid, spines, ticks). */
+    void (*rect)(stv__painter *p, float x, float y, float w, float h, stv__rgba8 c);
+    /* Polyline (xy pairs) with the pen. */
+    void (*stroke)(stv__painter *p, const float *xy, size_t n, const stv__pen *pen, stv__rgba8 c);
+    /* Convex polygon; aa = 0: pieces that tile one area (no edge fringe, so
+     * no seams between them). */
+    void (*fill)(stv__painter *p, const float *xy, size_t n, stv__rgba8 c, int aa);
+    /* Marker centred at (x, y), size px (diameter); see stv__marker_shape. */
+    void (*marker)(stv__painter *p, stv_marker m, float x, float y, float size, stv__rgba8 fill,
+                   stv__rgba8 edge, float edge_w);
+    /* A text run (markup unless raw) at size px, its baseline origin at the
+     * whole pixel (x, y), rotated by (cs, sn) counter-clockwise on screen. */
+    void (*text)(stv__painter *p, const char *s, float px, int raw, float x, float y, float cs,
+                 float sn, stv__rgba8 c);
+    /* Drawing is clipped to this rectangle (pixels, top-left origin) until the next call. */
+    void (*clip)(stv__painter *p, int x, int y, int w, int h);
+} stv__painter_ops;
+
+struct stv__painter {
+    const stv__painter_ops *ops;
+    stv__font *font; /* measures text (the layout's font) */
+    int failed;      /* out of memory: set by paint.c or the painter */
+    double text_ms;  /* time spent in text (statistics) */
+};
 
 int stv__paint(stv__painter *p, const stv_figure *f, const stv_figure_layout *L, stv_error *err);
+
+/* The tessellating painter: triangles into geom (glyphs from the font's
+ * atlas); clip(ctx, ...) sets the scissor (the renderer flushes there). */
+typedef struct stv__gl_painter {
+    stv__painter base;
+    stv__geom *geom;
+    void (*clip)(void *ctx, int x, int y, int w, int h);
+    void *ctx;
+} stv__gl_painter;
+void stv__gl_painter_init(stv__gl_painter *gp, stv__geom *g, stv__font *font,
+                          void (*clip)(void *ctx, int x, int y, int w, int h), void *ctx);
 
 /* --------------------------------------------------------- GL backend */
 

@@ -375,15 +375,16 @@ static int render(stv_renderer *r, const stv_figure *f, stv_error *err)
     r->keys[0] = (uint32_t)stv__rgba(f->background, 1).c[0] << 16 |
                  (uint32_t)stv__rgba(f->background, 1).c[1] << 8 | stv__rgba(f->background, 1).c[2];
     r->nkeys = 1;
-    stv__painter p = {&r->geom, r->font, r, flush, set_clip, 0};
-    rc = stv__paint(&p, f, L, err);
+    stv__gl_painter p;
+    stv__gl_painter_init(&p, &r->geom, r->font, set_clip, r);
+    rc = stv__paint(&p.base, f, L, err);
     stv_figure_layout_free(L);
     flush(r);
     stv__font_on_full(r->font, NULL, NULL);
     r->gl.Finish();
     double t2 = stv__now_ms();
     r->stats.draw_ms = t2 - t1;
-    r->stats.text_ms = p.text_ms;
+    r->stats.text_ms = p.base.text_ms;
     r->stats.triangles = r->geom.triangles;
     if (rc) return rc;
     if (r->samples > 1) {

@@ -43,6 +43,7 @@ struct stv__font {
     stv__atlas atlas;
     void (*on_full)(void *);
     void *on_full_ctx;
+    char path[1024]; /* the font file, for vector output */
 };
 
 /* fontconfig's default config is process-global and its thread safety has
@@ -127,6 +128,7 @@ int stv__font_open(stv__font **out, const char *pattern, stv_error *err)
         stv__font_close(f);
         return stv_error_set(err, STV_ERR_GL, "font: cannot load %s", path);
     }
+    snprintf(f->path, sizeof f->path, "%s", path);
     f->atlas.w = ATLAS_W;
     f->atlas.h = ATLAS_H;
     f->atlas.pixels = malloc((size_t)ATLAS_W * ATLAS_H);
@@ -152,6 +154,16 @@ void stv__font_close(stv__font *f)
     free(f->cache);
     free(f->adv);
     free(f);
+}
+
+const char *stv__font_file(const stv__font *f)
+{
+    return f->path;
+}
+
+const char *stv__font_family(const stv__font *f)
+{
+    return f->face->family_name ? f->face->family_name : "sans-serif";
 }
 
 stv__atlas *stv__font_atlas(stv__font *f)
@@ -421,4 +433,27 @@ int stv__text_glyphs(stv__font *f, const char *s, float px, int raw, stv__glyph_
     glyph_ctx g = {f, 0, fn, ctx, 0};
     if (s) walk(s, px, raw, glyph_emit, &g);
     return g.failed ? STV_ERR_GL : 0;
+}
+
+typedef struct run_ctx {
+    stv__font *f;
+    float x;
+    stv__run_fn fn;
+    void *ctx;
+} run_ctx;
+
+/* As glyph_emit, without the raster: the same pen and baseline offset. */
+static void run_emit(void *p, uint32_t cp, float px, float shift)
+{
+    run_ctx *r = p;
+    uint32_t gi = FT_Get_Char_Index(r->f->face, cp);
+    uint32_t s64 = (uint32_t)lroundf(px * 64);
+    r->fn(r->ctx, cp, gi, (float)s64 / 64.0f, r->x, -roundf(shift));
+    r->x += glyph_advance(r->f, gi, s64);
+}
+
+void stv__text_run(stv__font *f, const char *s, float px, int raw, stv__run_fn fn, void *ctx)
+{
+    run_ctx r = {f, 0, fn, ctx};
+    if (s) walk(s, px, raw, run_emit, &r);
 }
