@@ -1,6 +1,9 @@
-target_sources(libstv PRIVATE model.c freqresp.c modal.c gensymm.c timeresp.c sensitivity.c)
+target_sources(libstv PRIVATE model.c freqresp.c clu.c modal.c gensymm.c timeresp.c sensitivity.c)
 target_sources(libstv PRIVATE road.c iso2631.c optimize.c absorber.c absorber_minmax.c stability.c)
 target_sources(libstv PRIVATE road_exact.c)
 # Complex division without C99 Annex G rescaling: the poles and residues here
 # are far from overflow, and the careful division was a fifth of an optimization.
-set_source_files_properties(road_exact.c PROPERTIES COMPILE_OPTIONS -fcx-limited-range)
+# The property must be set in the directory of the target (libstv is made at
+# the top): set here alone, it was silently ignored.
+set_source_files_properties(road_exact.c DIRECTORY ${PROJECT_SOURCE_DIR}
+  PROPERTIES COMPILE_OPTIONS -fcx-limited-range)
