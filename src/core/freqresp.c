@@ -1,62 +1,38 @@
 /* freqresp.c: harmonic steady state X(ω), amplitude/phase grids and refined peaks. */
 #include "stv/freqresp.h"
 
-#include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/clu.h"
+
 /* D(ω) = K − ω²M + iωC factored by complex LU, for one or more solves. */
-typedef struct frf_lu {
-    int n;
-    double D[2 * STV_MAX_DOF * STV_MAX_DOF]; /* interleaved re/im, row-major n×n */
-    size_t perm_data[STV_MAX_DOF];
-    gsl_permutation perm;
-} frf_lu;
+typedef stv_clu frf_lu;
 
 static int lu_factor(const stv_model *m, double omega, frf_lu *lu)
 {
     const int n = m->n;
+    const double w2 = omega * omega;
     double scale = 0;
     lu->n = n;
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++) {
-            double re = m->K[i][j] - omega * omega * m->M[i][j];
-            double im = omega * m->C[i][j];
-            lu->D[2 * (i * n + j)] = re;
-            lu->D[2 * (i * n + j) + 1] = im;
+            const double re = m->K[i][j] - w2 * m->M[i][j], im = omega * m->C[i][j];
+            lu->re[i][j] = re;
+            lu->im[i][j] = im;
             scale = fmax(scale, fabs(re) + fabs(im)); /* cheaper than hypot, same role */
         }
-    gsl_matrix_complex_view A = gsl_matrix_complex_view_array(lu->D, (size_t)n, (size_t)n);
-    lu->perm = (gsl_permutation){(size_t)n, lu->perm_data};
-    int signum;
-    if (gsl_linalg_complex_LU_decomp(&A.matrix, &lu->perm, &signum)) return STV_ERR_NUMERIC;
     /* A pivot at rounding level of the matrix means D is singular: an
-     * undamped resonance. GSL would return inf/NaN or EDOM; say so plainly. */
-    for (int i = 0; i < n; i++) {
-        gsl_complex u = gsl_matrix_complex_get(&A.matrix, (size_t)i, (size_t)i);
-        if (!(fabs(GSL_REAL(u)) + fabs(GSL_IMAG(u)) > 64 * GSL_DBL_EPSILON * scale))
-            return STV_ERR_NUMERIC;
-    }
-    return 0;
+     * undamped resonance. Say so plainly rather than return inf or NaN. */
+    return stv__clu_factor(lu, 64 * DBL_EPSILON * scale);
 }
 
-static int lu_solve(frf_lu *lu, const double complex *F, double complex *X)
+static int lu_solve(const frf_lu *lu, const double complex *F, double complex *X)
 {
-    const int n = lu->n;
-    double b[2 * STV_MAX_DOF], x[2 * STV_MAX_DOF];
-    for (int i = 0; i < n; i++) {
-        b[2 * i] = creal(F[i]);
-        b[2 * i + 1] = cimag(F[i]);
-    }
-    gsl_matrix_complex_view A = gsl_matrix_complex_view_array(lu->D, (size_t)n, (size_t)n);
-    gsl_vector_complex_view bv = gsl_vector_complex_view_array(b, (size_t)n);
-    gsl_vector_complex_view xv = gsl_vector_complex_view_array(x, (size_t)n);
-    if (gsl_linalg_complex_LU_solve(&A.matrix, &lu->perm, &bv.vector, &xv.vector))
-        return STV_ERR_NUMERIC;
-    for (int i = 0; i < n; i++) X[i] = x[2 * i] + I * x[2 * i + 1];
+    stv__clu_solve(lu, F, X);
     return 0;
 }
 
@@ -180,11 +156,27 @@ int stv_frf_grid(double wmax, size_t points, const double *extra, size_t nextra,
         return stv_error_set(err, STV_ERR_INPUT, "frequency grid needs >= 2 points and max > 0");
     double *g = malloc((points + nextra) * sizeof *g);
     if (!g) return stv_error_set(err, STV_ERR_NOMEM, "out of memory for frequency grid");
-    size_t n = 0;
-    for (size_t i = 0; i < points; i++) g[n++] = wmax * (double)i / (double)(points - 1);
+    /* The uniform points are in order already: sort the few extras and
+     * merge them in from the top (a qsort of the whole grid was 3 % of a study). */
+    double ex[2 * STV_MAX_STATE];
+    size_t ne = 0;
     for (size_t i = 0; i < nextra; i++)
-        if (extra[i] > 0 && extra[i] < wmax && isfinite(extra[i])) g[n++] = extra[i];
-    qsort(g, n, sizeof *g, cmp_double);
+        if (extra[i] > 0 && extra[i] < wmax && isfinite(extra[i])) {
+            if (ne == sizeof ex / sizeof ex[0]) {
+                free(g);
+                return stv_error_set(err, STV_ERR_INPUT, "frequency grid: too many extra points");
+            }
+            ex[ne++] = extra[i];
+        }
+    qsort(ex, ne, sizeof *ex, cmp_double);
+    size_t n = points + ne, u = points, e = ne;
+    for (size_t k = n; k-- > 0;) {
+        const double gu = u ? wmax * (double)(u - 1) / (double)(points - 1) : -INFINITY;
+        if (e && ex[e - 1] > gu)
+            g[k] = ex[--e];
+        else
+            g[k] = gu, u--;
+    }
     /* Drop near-duplicates so the curve never has a zero-width step. */
     size_t k = 1;
     for (size_t i = 1; i < n; i++)
