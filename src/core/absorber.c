@@ -306,8 +306,10 @@ static void band_peak(const stv_model *m, double w0, double w1, size_t points, s
                 ap = prev;
                 wp = wm;
             }
-            if (ap > *peak) {
-                *peak = ap;
+            /* A min-max optimum has equal peaks: within 1e-9 the higher
+             * frequency wins, so rounding cannot flip which one is named. */
+            if (ap >= *peak * (1 - 1e-9)) {
+                *peak = fmax(ap, *peak);
                 *at = wp;
             }
         }
