@@ -167,6 +167,11 @@ typedef struct stv_study {
  * ranges overlap, the higher one. */
 const char *stv_comfort_reaction(double aw);
 
+/* The first stage only: the models and their modes (the vehicle's and with
+ * the absorber), the excitation, the axis and ride.band_note; what `stv
+ * modes` and `stv check` print. Free with stv_study_free. */
+int stv_study_modes(const stv_config *cfg, stv_study *out, stv_error *err);
+
 /* Runs every stage. On failure everything allocated is freed. */
 int stv_study_run(const stv_config *cfg, stv_study *out, stv_error *err);
 void stv_study_free(stv_study *s);

@@ -16,14 +16,15 @@
 #include "stv/study.h"
 #include "stv/thesis_check.h"
 
-/* Runs the study of -c (or the thesis). Returns an exit code. */
-static int run_study(const stv_cli_opts *o, stv_study *s)
+/* Runs the study of -c (or the thesis): every stage, or with modes_only the
+ * models and modes alone (all that modes and check print). Returns an exit code. */
+static int run_study(const stv_cli_opts *o, int modes_only, stv_study *s)
 {
     stv_config cfg;
     int rc = stv_cli_config(o, &cfg);
     if (rc) return rc;
     stv_error err = {0};
-    if (stv_study_run(&cfg, s, &err)) {
+    if (modes_only ? stv_study_modes(&cfg, s, &err) : stv_study_run(&cfg, s, &err)) {
         fprintf(stderr, "stv: analysis failed: %s\n", err.msg);
         return 1;
     }
@@ -94,7 +95,7 @@ int stv_cmd_modes(int argc, char **argv)
     stv_cli_opts o;
     stv_study s;
     int rc = stv_cli_parse(argc, argv, &o);
-    if (rc || o.help || (rc = run_study(&o, &s))) return rc;
+    if (rc || o.help || (rc = run_study(&o, 1, &s))) return rc;
     printf("Modes of %s\n", s.cfg.vehicle.name);
     printf("vehicle (bounce y, pitch theta; ISO 8855, pitch positive nose-down):\n");
     print_modal(&s.modal);
@@ -136,7 +137,9 @@ int stv_cmd_check(int argc, char **argv)
     stv_cli_opts o;
     stv_study s;
     int rc = stv_cli_parse(argc, argv, &o);
-    if (rc || o.help || (rc = run_study(&o, &s))) return rc;
+    /* The JUnit file has a test case per flag (wheel lift-off, travel, ...):
+     * only then the whole study. */
+    if (rc || o.help || (rc = run_study(&o, !o.junit, &s))) return rc;
     stv_check c;
     stv_thesis_check(&s, &c);
     printf("Thesis check (Berner 2013, ch. 3) for %s\n", s.cfg.vehicle.name);

@@ -39,6 +39,13 @@ int stv_ride_band_check(const stv_modal *md, double f_min, double f_max, char *n
     return count;
 }
 
+void stv__ride_band_note(const stv_study *s, char *note, size_t n)
+{
+    if (n) note[0] = '\0';
+    if (!ride_obstacle(&s->modal))
+        stv_ride_band_check(&s->modal, s->cfg.road.f_min, s->cfg.road.f_max, note, n);
+}
+
 int stv__ride_run(stv_study *s, stv_error *err)
 {
     stv_ride *r = &s->ride;
@@ -103,7 +110,7 @@ int stv__ride_run(stv_study *s, stv_error *err)
         r->over_travel[i] =
             travel[i] > 0 && 3 * r->response.rms[STV_ROAD_STROKE_FRONT + i] > travel[i];
     }
-    stv_ride_band_check(&s->modal, c->road.f_min, c->road.f_max, r->band_note, sizeof r->band_note);
+    stv__ride_band_note(s, r->band_note, sizeof r->band_note);
     r->ok = 1;
     return 0;
 }

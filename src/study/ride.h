@@ -11,6 +11,10 @@
 int stv__ride_run(stv_study *s, stv_error *err);
 void stv__ride_free(stv_ride *r);
 
+/* The body modes outside the road band (ride.band_note), "" when none or
+ * when the ride does not apply. */
+void stv__ride_band_note(const stv_study *s, char *note, size_t n);
+
 /* Fills s->reference[]: the built-in thesis vehicle and every study file of
  * templates/vehicles/ (compiled in), except the study's own vehicle. */
 int stv__references_run(stv_study *s, stv_error *err);

@@ -137,7 +137,8 @@ static void free_param_sweep(stv_param_sweep *ps)
     memset(ps, 0, sizeof *ps);
 }
 
-int stv_study_run(const stv_config *cfg, stv_study *out, stv_error *err)
+/* Models and modes, the vehicle's and with the absorber. */
+static int modes_stage(const stv_config *cfg, stv_study *out, stv_error *err)
 {
     memset(out, 0, sizeof *out);
     out->cfg = *cfg;
@@ -146,7 +147,7 @@ int stv_study_run(const stv_config *cfg, stv_study *out, stv_error *err)
     int rc;
 
     stv_model_vehicle(&out->model, &c->vehicle, F0);
-    if ((rc = stv_modal_analyze(&out->model, &out->modal, err))) goto fail;
+    if ((rc = stv_modal_analyze(&out->model, &out->modal, err))) return rc;
     resolve_excitation(out);
 
     out->absorber = (stv_absorber){
@@ -158,8 +159,25 @@ int stv_study_run(const stv_config *cfg, stv_study *out, stv_error *err)
                                   ? stv_absorber_tuned_stiffness(out->absorber.mass, out->omega)
                                   : c->absorber.stiffness;
     stv_model_with_absorber(&out->model_abs, &c->vehicle, &out->absorber, F0);
-    if ((rc = stv_modal_analyze(&out->model_abs, &out->modal_abs, err))) goto fail;
+    if ((rc = stv_modal_analyze(&out->model_abs, &out->modal_abs, err))) return rc;
     resolve_axis(out);
+    return 0;
+}
+
+int stv_study_modes(const stv_config *cfg, stv_study *out, stv_error *err)
+{
+    int rc = modes_stage(cfg, out, err);
+    if (rc) return rc;
+    stv__ride_band_note(out, out->ride.band_note, sizeof out->ride.band_note);
+    return 0;
+}
+
+int stv_study_run(const stv_config *cfg, stv_study *out, stv_error *err)
+{
+    const stv_config *c = &out->cfg;
+    const double F0 = cfg->excitation.force;
+    int rc;
+    if ((rc = modes_stage(cfg, out, err))) goto fail;
 
     if ((rc = stv_study_frf(&out->model, &out->modal, out->wmax, c->frequency.points, &out->frf,
                             err)) ||
