@@ -1,5 +1,9 @@
 /* test_core_freqresp.c: complex vs block solve, peaks, phase, the absorber's cancellation. */
+#include <gsl/gsl_linalg.h>
+#include <gsl/gsl_rng.h>
+
 #include "check.h"
+#include "core/clu.h"
 #include "stv/freqresp.h"
 #include "stv/modal.h"
 
@@ -113,9 +117,61 @@ static void zero_damping_should_give_an_unbounded_peak(void)
     stv_frf_free(&f);
 }
 
+/* core/clu.c against GSL's complex LU (an independent implementation) on
+ * random systems of every size up to the largest state, with the residual
+ * checked too; a rank-deficient matrix is refused. */
+static void small_complex_lu_should_agree_with_gsl_and_refuse_singular(void)
+{
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    for (int n = 1; n <= STV_MAX_STATE; n++)
+        for (int trial = 0; trial < 20; trial++) {
+            stv_clu lu = {.n = n};
+            double g[2 * STV_MAX_STATE * STV_MAX_STATE], gb[2 * STV_MAX_STATE],
+                gx[2 * STV_MAX_STATE];
+            double complex A[STV_MAX_STATE][STV_MAX_STATE], b[STV_MAX_STATE], x[STV_MAX_STATE];
+            for (int i = 0; i < n; i++) {
+                for (int j = 0; j < n; j++) {
+                    A[i][j] = (gsl_rng_uniform(r) - 0.5) + I * (gsl_rng_uniform(r) - 0.5);
+                    lu.re[i][j] = g[2 * (i * n + j)] = creal(A[i][j]);
+                    lu.im[i][j] = g[2 * (i * n + j) + 1] = cimag(A[i][j]);
+                }
+                b[i] = gsl_rng_uniform(r) + I * gsl_rng_uniform(r);
+                gb[2 * i] = creal(b[i]), gb[2 * i + 1] = cimag(b[i]);
+            }
+            CHECK(stv__clu_factor(&lu, 0) == 0);
+            stv__clu_solve(&lu, b, x);
+            gsl_matrix_complex_view Av = gsl_matrix_complex_view_array(g, (size_t)n, (size_t)n);
+            gsl_vector_complex_view bv = gsl_vector_complex_view_array(gb, (size_t)n);
+            gsl_vector_complex_view xv = gsl_vector_complex_view_array(gx, (size_t)n);
+            size_t pd[STV_MAX_STATE];
+            gsl_permutation perm = {(size_t)n, pd};
+            int signum;
+            gsl_linalg_complex_LU_decomp(&Av.matrix, &perm, &signum);
+            gsl_linalg_complex_LU_solve(&Av.matrix, &perm, &bv.vector, &xv.vector);
+            double xmax = 0, dmax = 0, rmax = 0;
+            for (int i = 0; i < n; i++) {
+                double complex res = -b[i];
+                for (int j = 0; j < n; j++) res += A[i][j] * x[j];
+                rmax = fmax(rmax, cabs(res));
+                xmax = fmax(xmax, cabs(x[i]));
+                dmax = fmax(dmax, cabs(x[i] - (gx[2 * i] + I * gx[2 * i + 1])));
+            }
+            CHECK_MSG(dmax <= 1e-10 * xmax, "n %d: |x - x_gsl| %g of %g", n, dmax, xmax);
+            CHECK_MSG(rmax <= 1e-12 * (1 + xmax) * n, "n %d: residual %g", n, rmax);
+        }
+    /* Row 3 = row 1 + row 2: singular, refused at the tolerance the FRF uses. */
+    stv_clu lu = {.n = 3};
+    const double v[3][3] = {{1, 2, 3}, {4, 5, 6.5}, {5, 7, 9.5}};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) lu.re[i][j] = v[i][j], lu.im[i][j] = 0.5 * v[i][j];
+    CHECK(stv__clu_factor(&lu, 64 * 2.220446049250313e-16 * 10) != 0);
+    gsl_rng_free(r);
+}
+
 int main(void)
 {
     stv_gsl_quiet();
+    RUN(small_complex_lu_should_agree_with_gsl_and_refuse_singular);
     RUN(complex_solve_should_equal_the_thesis_block_system);
     RUN(complex_solution_should_satisfy_the_dynamic_equation);
     RUN(peaks_should_be_refined_independently_of_the_grid);

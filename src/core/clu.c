@@ -3,6 +3,15 @@
 
 #include <math.h>
 
+/* re + i im exactly (no CMPLX: glibc defines it for gcc only). */
+static inline double complex cx(double re, double im)
+{
+    double complex z;
+    ((double *)&z)[0] = re; /* C11 6.2.5p13: laid out as double[2] */
+    ((double *)&z)[1] = im;
+    return z;
+}
+
 int stv__clu_factor(stv_clu *lu, double tol)
 {
     const int n = lu->n;
@@ -32,7 +41,7 @@ int stv__clu_factor(stv_clu *lu, double tol)
             const double r = a / b, d = a * r + b;
             ir = r / d, ii = -1 / d;
         }
-        lu->u[j] = CMPLX(a, b);
+        lu->u[j] = cx(a, b);
         lu->ur[j] = ir, lu->ui[j] = ii;
         for (int i = j + 1; i < n; i++) {
             const double xr = lu->re[i][j], xi = lu->im[i][j];
@@ -76,5 +85,5 @@ void stv__clu_solve(const stv_clu *lu, const double complex *b, double complex *
         xr[i] = sr * lu->ur[i] - si * lu->ui[i];
         xi[i] = sr * lu->ui[i] + si * lu->ur[i];
     }
-    for (int i = 0; i < n; i++) x[i] = CMPLX(xr[i], xi[i]);
+    for (int i = 0; i < n; i++) x[i] = cx(xr[i], xi[i]);
 }
