@@ -2,7 +2,7 @@
 target_sources(libstv PRIVATE template.c template_value.c)
 target_sources(libstv PRIVATE results_json.c)
 target_link_libraries(libstv PUBLIC PkgConfig::CJSON)
-target_sources(libstv PRIVATE report.c drift.c drift_units.c junit.c)
+target_sources(libstv PRIVATE report.c render_figures.c drift.c drift_units.c junit.c)
 
 # The HTML report (report_html*.c, report_tables*.c) and its template and
 # stylesheet, compiled in at build time like templates/study.ini: the files in

@@ -1,0 +1,190 @@
+/* render_figures.c: a pool of rendering threads, one GL context each, that takes figures one at
+ * a time from a list, builds each through the caller's builder and writes its PNG and CSV. */
+#include "report/render_figures.h"
+
+#include <pthread.h>
+#include <signal.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "stv/progress.h"
+#include "stv/render.h"
+
+typedef struct render_pool {
+    stv__render_request *rq;
+    const stv_outdir *od;
+    atomic_int next; /* next figure to take */
+    atomic_int done;
+    atomic_int failed;    /* stop taking work once one fails */
+    pthread_mutex_t lock; /* progress lines, the summed timings, the start gate */
+    pthread_cond_t gate;  /* workers wait here with their GL context until the folder is begun */
+    int ready, go;        /* contexts opened (or failed); 1 go, -1 give up */
+} render_pool;
+
+static int render_one(render_pool *p, stv_renderer *r, int i, stv_buf *csv)
+{
+    const stv__render_request *rq = p->rq;
+    STV_ASSERT(i >= 0 && i < rq->njobs);
+    stv__figure_job *j = &rq->jobs[i];
+    stv_figure *fig = NULL;
+    stv_buf_reset(csv);
+    int rc = rq->build(rq->ctx, j->figure, &rq->style, &fig, csv, &j->err);
+    if (!rc) rc = stv_figure_status(fig, &j->err);
+    if (!rc) rc = stv_render_png_buf(r, fig, &j->png, &j->err);
+    if (!rc) rc = stv_outdir_write(p->od, j->src, j->png.data, j->png.len, &j->err);
+    if (!rc) rc = stv_outdir_write(p->od, j->csv, csv->data ? csv->data : "", csv->len, &j->err);
+    if (!rc && stv_buf_failed(csv)) rc = stv_error_set(&j->err, STV_ERR_NOMEM, "out of memory");
+    stv_figure_free(fig);
+    if (rc) stv_error_wrap(&j->err, "%s", j->base);
+    if (!rq->keep_png) stv_buf_free(&j->png);
+    return rc;
+}
+
+static void *render_worker(void *arg)
+{
+    render_pool *p = arg;
+    stv__render_request *rq = p->rq;
+    stv_renderer *r = NULL;
+    stv_error err = {0};
+    stv_buf csv = {0};
+    /* One GL context per thread, created once and reused for every figure it
+     * takes -- and before the output folder is begun, so a GL failure (or a
+     * crash in the driver under a memory limit) leaves no temporary folder. */
+    int opened = stv_renderer_open(&r, NULL, &err) == 0;
+    if (!opened) {
+        int i = atomic_fetch_add(&p->next, 1);
+        if (i < rq->njobs) {
+            rq->jobs[i].rc = err.code ? err.code : STV_ERR_GL;
+            rq->jobs[i].err = err;
+        }
+        atomic_store(&p->failed, 1);
+    }
+    pthread_mutex_lock(&p->lock);
+    p->ready++;
+    pthread_cond_broadcast(&p->gate);
+    while (!p->go) pthread_cond_wait(&p->gate, &p->lock);
+    int go = p->go > 0;
+    pthread_mutex_unlock(&p->lock);
+    for (; opened && go;) {
+        if (atomic_load(&p->failed) || stv_interrupted()) break;
+        int i = atomic_fetch_add(&p->next, 1);
+        if (i >= rq->njobs) break;
+        if ((rq->jobs[i].rc = render_one(p, r, i, &csv))) {
+            atomic_store(&p->failed, 1);
+            break;
+        }
+        stv_render_stats st = stv_renderer_stats(r);
+        pthread_mutex_lock(&p->lock);
+        rq->render_ms += st.layout_ms + st.draw_ms + st.readback_ms;
+        rq->encode_ms += st.encode_ms;
+        int done = atomic_fetch_add(&p->done, 1) + 1;
+        stv_progress("figures %d/%d: %s.png", done, rq->njobs, rq->jobs[i].base);
+        pthread_mutex_unlock(&p->lock);
+    }
+    stv_buf_free(&csv);
+    stv_renderer_close(r);
+    return NULL;
+}
+
+/* Memory of one rendering thread per pixel of its figure (measured: about
+ * 0.5 GB at 8000 x 8000 with llvmpipe). */
+#define STV_RENDER_BYTES_PER_PIXEL 8.0
+
+static int cores(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n > 0 ? (int)n : 1;
+}
+
+typedef struct render_threads {
+    pthread_t th[256];
+    int started;
+} render_threads;
+
+/* Starts the workers; each opens its GL context and waits at the gate. They
+ * run with the stop signals blocked, so a signal reaches the main thread
+ * (the commit blocks them there) and never a worker or a GL driver thread. */
+static int start_workers(render_pool *p, render_threads *t, stv_error *err)
+{
+    const stv__render_request *rq = p->rq;
+    int nthreads = rq->threads > 0 ? rq->threads : cores();
+    if (nthreads > rq->njobs) nthreads = rq->njobs;
+    if (nthreads > 256) nthreads = 256;
+    /* Each rendering thread holds its framebuffers, readback and PNG of one
+     * figure: ~8 bytes a pixel (0.5 GB at 8000 x 8000). Refused up front,
+     * before any GL context or folder exists. */
+    const double px = (double)rq->style.width * rq->style.height;
+    const double need = rq->study_bytes + nthreads * px * STV_RENDER_BYTES_PER_PIXEL;
+    if (need > rq->memory_limit)
+        return stv_error_set(err, STV_ERR_INPUT,
+                             "-j %d with figures of %dx%d px (--size or [report] width, height) "
+                             "needs about %.1f GiB, over [report] memory_limit = %.0f MiB; use "
+                             "fewer jobs, a smaller size, or raise memory_limit",
+                             nthreads, rq->style.width, rq->style.height, need / 1073741824.0,
+                             rq->memory_limit / 1048576.0);
+    sigset_t saved;
+    stv_outdir_block_signals(&saved);
+    for (t->started = 0; t->started < nthreads; t->started++)
+        if (pthread_create(&t->th[t->started], NULL, render_worker, p)) break;
+    pthread_sigmask(SIG_SETMASK, &saved, NULL);
+    if (rq->njobs > 0 && t->started == 0)
+        return stv_error_set(err, STV_ERR_NOMEM, "cannot start a rendering thread");
+    pthread_mutex_lock(&p->lock);
+    while (p->ready < t->started) pthread_cond_wait(&p->gate, &p->lock);
+    pthread_mutex_unlock(&p->lock);
+    return 0;
+}
+
+/* The first failure of a job, in figure order. */
+static int job_failure(const render_pool *p, stv_error *err)
+{
+    for (int i = 0; i < p->rq->njobs; i++)
+        if (p->rq->jobs[i].rc) {
+            *err = p->rq->jobs[i].err;
+            return p->rq->jobs[i].rc;
+        }
+    return 0;
+}
+
+/* Opens the gate (go 1: render; -1: give up) and joins the workers. */
+static int finish_workers(render_pool *p, render_threads *t, int go, stv_error *err)
+{
+    pthread_mutex_lock(&p->lock);
+    p->go = go;
+    pthread_cond_broadcast(&p->gate);
+    pthread_mutex_unlock(&p->lock);
+    for (int i = 0; i < t->started; i++) pthread_join(t->th[i], NULL);
+    t->started = 0;
+    if (go < 0) return 0;
+    int rc = job_failure(p, err);
+    if (rc) return rc;
+    if (stv_interrupted())
+        return stv_error_set(err, STV_ERR_IO, "interrupted by signal %d", stv_interrupted());
+    if (atomic_load(&p->done) != p->rq->njobs)
+        return stv_error_set(err, STV_ERR_GL, "rendering stopped after %d of %d figures",
+                             atomic_load(&p->done), p->rq->njobs);
+    return 0;
+}
+
+int stv__render_figures(stv__render_request *rq, stv_outdir *od, const char *dir, stv_error *err)
+{
+    render_pool pool = {.rq = rq, .od = od};
+    render_threads threads = {.started = 0};
+    rq->done = 0;
+    rq->render_ms = rq->encode_ms = 0;
+    pthread_mutex_init(&pool.lock, NULL);
+    pthread_cond_init(&pool.gate, NULL);
+    int rc;
+    /* GL contexts first, the output folder second: see render_worker. */
+    if ((rc = start_workers(&pool, &threads, err)) || (rc = job_failure(&pool, err)) ||
+        (rc = stv_outdir_begin(od, dir, err)))
+        finish_workers(&pool, &threads, -1, NULL);
+    else
+        rc = finish_workers(&pool, &threads, 1, err);
+    rq->done = atomic_load(&pool.done);
+    pthread_cond_destroy(&pool.gate);
+    pthread_mutex_destroy(&pool.lock);
+    return rc;
+}

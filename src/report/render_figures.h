@@ -1,0 +1,48 @@
+/* render_figures.h: figures built by a callback, rendered by a pool of threads (one GL context
+ * each) into an output folder: shared by `stv report` and `stv compare`. */
+#ifndef STV_REPORT_RENDER_FIGURES_H
+#define STV_REPORT_RENDER_FIGURES_H
+
+#include "stv/buf.h"
+#include "stv/error.h"
+#include "stv/figures.h"
+#include "stv/outdir.h"
+
+/* Builds figure `figure` (the caller's numbering) into *fig and its CSV;
+ * called from several threads at once, so it must only read ctx. */
+typedef int (*stv__figure_builder)(const void *ctx, int figure, const stv_figure_style *st,
+                                   stv_figure **fig, stv_buf *csv, stv_error *err);
+
+/* One figure's output, filled by whichever thread rendered it. */
+typedef struct stv__figure_job {
+    int figure;              /* passed to the builder */
+    char base[96];           /* figNN-slug */
+    char src[128], csv[128]; /* paths relative to the report */
+    stv_buf png;             /* kept only with keep_png */
+    char *data_uri;          /* --embed (the caller's) */
+    int rc;
+    stv_error err;
+} stv__figure_job;
+
+typedef struct stv__render_request {
+    stv__figure_builder build;
+    const void *ctx;
+    stv_figure_style style;
+    int threads;                      /* 0: all cores */
+    int keep_png;                     /* keep each job's PNG in memory (--embed) */
+    double memory_limit, study_bytes; /* bytes: the budget and the studies' estimate */
+    stv__figure_job *jobs;            /* figure, base, src and csv set by the caller */
+    int njobs;
+    /* Filled by stv__render_figures. */
+    int done;
+    double render_ms, encode_ms; /* summed over threads */
+} stv__render_request;
+
+/* Opens one GL context per thread first, then begins the output folder od
+ * at dir (so a GL failure leaves no temporary folder), renders every job
+ * into it (PNG and CSV) and joins the threads. The caller commits or aborts
+ * od. Refuses up front (STV_ERR_INPUT) when the threads' framebuffers and
+ * the studies would need more than memory_limit. */
+int stv__render_figures(stv__render_request *rq, stv_outdir *od, const char *dir, stv_error *err);
+
+#endif
