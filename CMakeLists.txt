@@ -65,7 +65,7 @@ add_subdirectory(src/study)
 add_subdirectory(src/plot)
 add_subdirectory(src/report)
 
-add_executable(stv src/cli/main.c src/cli/options.c src/cli/help.c src/cli/cmd_analysis.c src/cli/cmd_report.c src/cli/cmd_optimize.c)
+add_executable(stv src/cli/main.c src/cli/options.c src/cli/help.c src/cli/cmd_analysis.c src/cli/cmd_report.c src/cli/cmd_optimize.c src/cli/cmd_compare.c)
 target_include_directories(stv PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(stv PRIVATE libstv)
 

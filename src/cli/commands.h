@@ -21,6 +21,7 @@ int stv_cmd_check(int argc, char **argv);
 int stv_cmd_results(int argc, char **argv);
 int stv_cmd_init(int argc, char **argv);
 int stv_cmd_optimize(int argc, char **argv);
+int stv_cmd_compare(int argc, char **argv);
 
 /* A sub-command, its options and its help text: the one source of
  * `stv CMD --help`, `stv --help`, the man page and the shell completions. */
@@ -28,7 +29,8 @@ typedef struct stv_cli_command {
     const char *name;
     int (*run)(int argc, char **argv);
     const char *options;  /* letters of stv_cli_option.letter it accepts */
-    const char *operand;  /* "[FILE]" for a positional argument, or NULL */
+    const char *operand;  /* "[FILE]" for a positional argument, "BASE.ini PROPOSAL.ini" for
+                             two (one word each), or NULL */
     const char *summary;  /* one line */
     const char *details;  /* paragraph(s) */
     const char *examples; /* lines */
@@ -57,22 +59,24 @@ const char *stv_cli_suggest(const char *word, const char *const *candidates, int
 
 /* Options every command shares. */
 typedef struct stv_cli_opts {
-    const char *config;   /* -c */
-    const char *outdir;   /* -o */
-    int jobs;             /* -j, 0 = number of cores */
-    int width, height;    /* --size, 0 = from the config */
-    int embed;            /* --embed */
-    int quiet;            /* -q */
-    int progress;         /* --progress */
-    const char *baseline; /* --baseline */
-    const char *junit;    /* --junit */
-    int optimize;         /* --optimize: [optimize] in_report = true */
-    int force;            /* --force */
-    int json;             /* --json: machine-readable output on stdout */
-    const char *operand;  /* the positional argument, when the command takes one */
-    int help;             /* -h/--help was given: help printed, exit 0 */
-    const char *figures;  /* --figures 11-14,40: [report] figures (checked) */
-    int no_titles;        /* --no-titles: [report] titles = false */
+    const char *config;      /* -c */
+    const char *outdir;      /* -o */
+    int jobs;                /* -j, 0 = number of cores */
+    int width, height;       /* --size, 0 = from the config */
+    int embed;               /* --embed */
+    int quiet;               /* -q */
+    int progress;            /* --progress */
+    const char *baseline;    /* --baseline */
+    const char *junit;       /* --junit */
+    int optimize;            /* --optimize: [optimize] in_report = true */
+    int force;               /* --force */
+    int json;                /* --json: machine-readable output on stdout */
+    const char *operand;     /* the first positional argument, when the command takes one */
+    const char *operands[2]; /* every positional argument (stv compare BASE PROPOSAL) */
+    int noperands;
+    int help;            /* -h/--help was given: help printed, exit 0 */
+    const char *figures; /* --figures 11-14,40: [report] figures (checked) */
+    int no_titles;       /* --no-titles: [report] titles = false */
 } stv_cli_opts;
 
 /* Parses argv for command argv[0] (its options from the table). Returns 0;

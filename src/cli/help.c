@@ -60,6 +60,16 @@ static const stv_cli_command commands[] = {
      "constraints (docs/ride.md). Reports every parameter on a bound and each constraint's\n"
      "margin (0 when active); exit 1 when no point meets them.\n",
      "stv optimize -c my-bike.ini\nstv optimize --json -c my-bike.ini\n"},
+    {"compare", stv_cmd_compare, "ojsTpgq", "BASE.ini PROPOSAL.ini",
+     "compare two vehicles: a report of the differences, ranked, figures overlaid",
+     "Runs the study of both study files and writes DIR/compare.html: the study-file keys\n"
+     "that differ, then the key results of both side by side with the change and the\n"
+     "relative change, ranked by size, and the frequency response, poles, ride and (when\n"
+     "modelled) stability figures of both overlaid (base dashed grey, proposal in colour);\n"
+     "DIR/compare.json holds every number (both values, change, relative change). -o DIR\n"
+     "is required; DIR is replaced as a report folder is (docs/compare.md).\n",
+     "stv compare thesis.ini stiffer.ini -o cmp\n"
+     "stv compare templates/vehicles/yamaha-mt07.ini my-bike.ini -o cmp -j 0 --size=1200x800\n"},
     {"init", stv_cmd_init, "f", "[FILE]", "write the commented study template (stdout or FILE)",
      "Every key of the study file with its unit, meaning, range and default. With FILE,\n"
      "writes it there, and refuses to overwrite an existing file without --force.\n",
@@ -304,6 +314,7 @@ static void zsh_completion(FILE *f)
                 fprintf(f, " '%s[%s]%s'", o->longs, h, act);
         }
         if (commands[i].operand) fputs(" '1:file:_files'", f);
+        if (commands[i].operand && strchr(commands[i].operand, ' ')) fputs(" '2:file:_files'", f);
         fputs(" '(-h --help)'{-h,--help}'[help]'\n    ;;\n", f);
     }
     fputs("esac\n", f);

@@ -63,6 +63,19 @@ static void suggest_option(const stv_cli_command *cmd, const char *a)
     if (s) fprintf(stderr, "stv %s: did you mean '%s'?\n", cmd->name, s);
 }
 
+/* Positional arguments the command takes: the words of its operand ("[FILE]": 1,
+ * "BASE.ini PROPOSAL.ini": 2). */
+static int operand_count(const stv_cli_command *cmd)
+{
+    int n = 0;
+    for (const char *s = cmd->operand; s && *s; n++) {
+        s += strspn(s, " ");
+        s += strcspn(s, " ");
+        s += strspn(s, " ");
+    }
+    return n > 2 ? 2 : n;
+}
+
 int stv_cli_parse(int argc, char **argv, stv_cli_opts *o)
 {
     memset(o, 0, sizeof *o);
@@ -75,8 +88,9 @@ int stv_cli_parse(int argc, char **argv, stv_cli_opts *o)
             return 0;
         }
         const stv_cli_option *op = a[0] == '-' && a[1] ? lookup(a, &val) : NULL;
-        if (!op && a[0] != '-' && cmd->operand && !o->operand) {
-            o->operand = a;
+        if (!op && a[0] != '-' && o->noperands < operand_count(cmd)) {
+            o->operands[o->noperands++] = a;
+            o->operand = o->operands[0];
             continue;
         }
         if (!op || !strchr(cmd->options, op->letter)) {

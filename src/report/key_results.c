@@ -78,10 +78,13 @@ static void key_modes(const stv_report_input *in, stv__key_rows *k)
         char id[48], label[96];
         snprintf(id, sizeof id, "mode%d-f", m + 1);
         snprintf(label, sizeof label, "mode %d frequency", m + 1);
-        key_num(k, "Modes", "#modal", id, label, stv__rpt_freq(s, p->wn), unit, 4, NULL);
+        stv__key_row *r =
+            key_num(k, "Modes", "#modal", id, label, stv__rpt_freq(s, p->wn), unit, 4, NULL);
+        if (r) r->tag = stv_mode_kind_name(p->kind);
         snprintf(id, sizeof id, "mode%d-zeta", m + 1);
         snprintf(label, sizeof label, "mode %d damping ratio ζ", m + 1);
-        key_num(k, "Modes", "#modal", id, label, p->zeta, "", 3, NULL);
+        r = key_num(k, "Modes", "#modal", id, label, p->zeta, "", 3, NULL);
+        if (r) r->tag = stv_mode_kind_name(p->kind);
     }
 }
 
@@ -254,6 +257,18 @@ static void key_stability(const stv_report_input *in, stv__key_rows *k)
     }
     key_badge(k, "Verdicts", "#stability-speeds", "self-stable",
               "self-stable: weave to capsize speed", st->stable ? "pass" : "fail", text);
+    /* The speeds themselves, for `stv compare` (NaN: none in 0 .. speed_max). */
+    static const char *const id[2] = {"weave-speed", "capsize-speed"};
+    static const char *const label[2] = {"weave speed (weave turns stable)",
+                                         "capsize speed (capsize turns unstable)"};
+    const double v[2] = {st->weave_speed, st->capsize_speed};
+    for (int j = 0; j < 2; j++) {
+        stv__key_row *r = isnan(v[j]) ? key_badge(k, "Verdicts", "#stability-speeds", id[j],
+                                                  label[j], "na", "none in range")
+                                      : key_num(k, "Verdicts", "#stability-speeds", id[j], label[j],
+                                                v[j], "m/s", 4, NULL);
+        if (r) r->detail = 1;
+    }
 }
 
 typedef void (*key_builder)(const stv_report_input *in, stv__key_rows *k);
@@ -284,9 +299,12 @@ void stv__key_value_text(const stv__key_row *r, char *buf, size_t n)
 void stv__key_results_values(const stv__key_rows *k, stv_tval *root)
 {
     stv_tval *groups = stv_tval_set_list(root, "keys"), *rows = NULL;
+    const char *last = NULL; /* the group of the last row shown */
     for (int i = 0; i < k->n; i++) {
         const stv__key_row *r = &k->row[i];
-        if (i == 0 || strcmp(r->group, k->row[i - 1].group) != 0) {
+        if (r->detail) continue;
+        if (!last || strcmp(r->group, last) != 0) {
+            last = r->group;
             stv_tval *g = stv_tval_list_push_object(groups);
             stv_tval_set_str(g, "group", r->group);
             rows = stv_tval_set_list(g, "rows");

@@ -22,6 +22,9 @@ typedef struct stv__key_row {
     char note[160];   /* after the value, "" for none */
     char cls[8];      /* "", "pass", "fail", "na": a badge's colour */
     const char *href; /* the section or table it summarizes: "#modal", "#ride-rms" */
+    const char *tag;  /* compare only: what the row is about, "bounce", "front wheel hop" */
+    int detail;       /* 1: left out of the box (which must fit a phone's first screen), listed
+                         by `stv compare` (the weave and capsize speeds) */
 } stv__key_row;
 
 typedef struct stv__key_rows {
@@ -36,7 +39,7 @@ void stv__key_results(const stv_report_input *in, stv__key_rows *out);
 void stv__key_value_text(const stv__key_row *r, char *buf, size_t n);
 
 /* The box into the template context: root.keys = [{group, rows: [{label, value, note, cls,
- * href}]}], consecutive rows of one group under one heading. */
+ * href}]}], consecutive rows of one group under one heading; detail rows left out. */
 void stv__key_results_values(const stv__key_rows *k, stv_tval *root);
 
 #endif

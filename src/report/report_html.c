@@ -248,15 +248,11 @@ static stv_tval *build_context(const stv_report_input *in)
     return root;
 }
 
-int stv_report_html(const stv_report_input *in, stv_buf *out, stv_error *err)
+int stv__rpt_render(const char *tpl, size_t len, const char *name, stv_tval *ctx, stv_buf *out,
+                    stv_error *err)
 {
-    if (!in || !in->study || !out)
-        return stv_error_set(err, STV_ERR_INPUT, "stv_report_html: no study or no output buffer");
-    stv_tval *ctx = build_context(in);
-    if (stv_tval_failed(ctx)) {
-        stv_tval_free(ctx);
-        return stv_error_set(err, STV_ERR_NOMEM, "report.html: out of memory building the page");
-    }
+    if (stv_tval_failed(ctx))
+        return stv_error_set(err, STV_ERR_NOMEM, "%s: out of memory building the page", name);
     /* Strict: a name the template asks for and the context lacks is our bug. */
     /* Every section lays out its facts, tables and figures alike: partials. */
     const stv_template_partial partials[] = {
@@ -264,11 +260,19 @@ int stv_report_html(const stv_report_input *in, stv_buf *out, stv_error *err)
         {"tables", stv__report_tables, stv__report_tables_len},
         {"figures", stv__report_figures, stv__report_figures_len},
     };
-    const stv_template_opts opts = {.name = "report.html",
+    const stv_template_opts opts = {.name = name,
                                     .strict = 1,
                                     .partials = partials,
                                     .npartials = sizeof partials / sizeof partials[0]};
-    int rc = stv_template_render_opts(stv__report_html, stv__report_html_len, ctx, &opts, out, err);
+    return stv_template_render_opts(tpl, len, ctx, &opts, out, err);
+}
+
+int stv_report_html(const stv_report_input *in, stv_buf *out, stv_error *err)
+{
+    if (!in || !in->study || !out)
+        return stv_error_set(err, STV_ERR_INPUT, "stv_report_html: no study or no output buffer");
+    stv_tval *ctx = build_context(in);
+    int rc = stv__rpt_render(stv__report_html, stv__report_html_len, "report.html", ctx, out, err);
     stv_tval_free(ctx);
     return rc;
 }

@@ -60,6 +60,11 @@ void stv__rpt_cell_pct(stv_tval *cells, double fraction);
 void stv__rpt_cell_val(stv_tval *cells, double x, int sig);    /* given value: zeros trimmed */
 void stv__rpt_cell_numtext(stv_tval *cells, const char *text); /* preformatted number */
 
+/* Renders a page template with the partials every page shares ({{>body}}: a section's facts,
+ * tables and figures; {{>tables}}; {{>figures}}), strictly (report_html.c). */
+int stv__rpt_render(const char *tpl, size_t len, const char *name, stv_tval *ctx, stv_buf *out,
+                    stv_error *err);
+
 /* A paragraph list item: {text, cls}. */
 void stv__rpt_para(stv_tval *list, const char *cls, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));

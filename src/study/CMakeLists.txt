@@ -27,4 +27,5 @@ stv_embed(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/reference_vehicles.c INDEX stv__veh
 target_sources(libstv PRIVATE study.c sweeps.c thesis_check.c ride.c optimize_stage.c optimize_problem.c stability_stage.c)
 
 # The 41 study figures: catalogue and builders (figures*.c).
-target_sources(libstv PRIVATE figures.c figures_background.c figures_modal.c figures_frequency.c figures_absorber.c figures_sensitivity.c figures_ride.c figures_stability.c)
+target_sources(libstv PRIVATE figures.c figures_background.c figures_modal.c figures_frequency.c figures_absorber.c figures_sensitivity.c figures_ride.c figures_stability.c
+  figures_compare.c)

@@ -233,6 +233,7 @@ static int stv_file(const char *sub, const char *name)
     if (!sub)
         return !strcmp(name, STV_OUTDIR_MARKER) || !strcmp(name, "report.html") ||
                !strcmp(name, "results.json") || !strcmp(name, "drift.json") ||
+               !strcmp(name, "compare.html") || !strcmp(name, "compare.json") ||
                !strncmp(name, ".results.json.tmp-", 18);
     return ends_with(name, strcmp(sub, "figures") == 0 ? ".png" : ".csv");
 }
