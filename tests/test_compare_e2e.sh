@@ -134,6 +134,18 @@ echo "the same inputs give the same bytes"
 "$STV" compare -q "$work/thesis.ini" "$work/stiff.ini" -o "$work/b" -j1 --size=400x250
 diff -r "$work/a" "$work/b"
 
+echo "a base in Hz: frequencies compared in the base's unit"
+sed 's/^unit = rad\/s/unit = Hz/' "$work/thesis.ini" > "$work/hz.ini"
+"$STV" compare -q "$work/hz.ini" "$work/stiff.ini" -o "$work/hz" -j2 --size=400x250
+"$PY" - "$work/a/compare.json" "$work/hz/compare.json" <<'PY'
+import json, math, sys
+rad, hz = ({r["key"]: r for r in json.load(open(f))["results"]} for f in sys.argv[1:3])
+a, b = rad["mode1-f"], hz["mode1-f"]
+assert b["unit"] == "Hz" and abs(b["base"] * 2 * math.pi - a["base"]) < 1e-12 * a["base"], b
+assert abs(b["proposal"] * 2 * math.pi - a["proposal"]) < 1e-12 * a["proposal"], b
+assert abs(b["relative"] - a["relative"]) < 1e-12, (a, b)
+PY
+
 echo "headless Chromium loads every figure"
 stv_probe_page "$work/a/compare.html" "$work/a/probe.html"
 probe=$(stv_probe_result "$work/a/probe.html")

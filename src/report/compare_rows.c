@@ -121,9 +121,27 @@ static void fill_side(stv__cmp_row *r, int s, const stv__key_row *k)
         snprintf(r->text[s], sizeof r->text[s], "—");
 }
 
+/* A frequency of a file in the other [frequency] unit, in the base's (rad/s against Hz), so
+ * the two can be subtracted; NULL for anything else. */
+static const stv__key_row *in_unit_of(const stv__key_row *a, const stv__key_row *b,
+                                      stv__key_row *tmp)
+{
+    const double two_pi = 6.283185307179586;
+    double scale = 0;
+    if (!strcmp(a->unit, "Hz") && !strcmp(b->unit, "rad/s")) scale = 1 / two_pi;
+    if (!strcmp(a->unit, "rad/s") && !strcmp(b->unit, "Hz")) scale = two_pi;
+    if (!scale) return NULL;
+    *tmp = *b;
+    tmp->value = b->value * scale;
+    snprintf(tmp->unit, sizeof tmp->unit, "%s", a->unit);
+    return tmp;
+}
+
 static void pair_row(stv__compare *c, const stv__key_row *a, const stv__key_row *b)
 {
     if (c->nrows >= STV__CMP_MAX_ROWS) return;
+    stv__key_row converted;
+    if (a && b && in_unit_of(a, b, &converted)) b = &converted;
     const stv__key_row *any = a ? a : b;
     stv__cmp_row *r = &c->rows[c->nrows++];
     memset(r, 0, sizeof *r);
@@ -260,6 +278,10 @@ static cJSON *row_json(const stv__cmp_row *r, int with_label)
     cJSON_AddStringToObject(o, "unit", r->unit);
     cJSON_AddItemToObject(o, "base", side_value(r, 0));
     cJSON_AddItemToObject(o, "proposal", side_value(r, 1));
+    if (with_label && (r->note[0][0] || r->note[1][0])) { /* the mode's kind, "RMS 12 of 40 mm" */
+        cJSON_AddStringToObject(o, "base_note", r->note[0]);
+        cJSON_AddStringToObject(o, "proposal_note", r->note[1]);
+    }
     cJSON_AddItemToObject(o, "delta", num_or_null(r->delta));
     cJSON_AddItemToObject(o, "relative", num_or_null(r->rel));
     cJSON_AddBoolToObject(o, "changed", r->changed);

@@ -52,8 +52,8 @@ static int cmp_new(cmp_ctx *x, int rows, int cols)
         snprintf(footer, sizeof footer, "base: %.200s · proposal: %.200s", cb->vehicle.name,
                  cp->vehicle.name);
     else
-        snprintf(footer, sizeof footer, "%.200s · base: %.200s · proposal: %.200s",
-                 cb->vehicle.name, file_name(cb->source), file_name(cp->source));
+        snprintf(footer, sizeof footer, "base: %.200s · proposal: %.200s", file_name(cb->source),
+                 file_name(cp->source));
     return stv_figure_create(&c->fig,
                              &(stv_figure_desc){.width = c->st->width,
                                                 .height = c->st->height,
@@ -82,6 +82,22 @@ static int fig_frf(cmp_ctx *x)
     int rc = cmp_new(x, 2, 1);
     if (rc) return rc;
     double wmax = fmax(x->side[0]->wmax, x->side[1]->wmax);
+    /* Two vehicles an order of magnitude apart (a bicycle and a car, a soft thesis bike and a
+     * road bike) share no linear scale: on one the other is a flat line. Then both axes are
+     * logarithmic, from below the lowest mode. */
+    double wn[2], peak[2][2];
+    for (int k = 0; k < 2; k++) {
+        const stv_pole *p0 = stv_modal_mode(&x->side[k]->modal, 0);
+        wn[k] = p0 ? p0->wn : NAN;
+        for (int j = 0; j < 2; j++) {
+            const stv_peak *pk = stv_frf_highest_peak(&x->side[k]->frf, j);
+            peak[k][j] = pk ? pk->amplitude : NAN;
+        }
+    }
+    const int logs = fmax(wn[0], wn[1]) > 3 * fmin(wn[0], wn[1]) ||
+                     fmax(peak[0][0], peak[1][0]) > 10 * fmin(peak[0][0], peak[1][0]) ||
+                     fmax(peak[0][1], peak[1][1]) > 10 * fmin(peak[0][1], peak[1][1]);
+    const double wmin = logs ? 0.3 * fmin(wn[0], wn[1]) : 0;
     stv__csv_text(x->c.csv, 0, "vehicle [text]");
     stv__csv_text(x->c.csv, 1, stv__freq_csv_header(b));
     for (int j = 0; j < 2; j++) {
@@ -90,10 +106,15 @@ static int fig_frf(cmp_ctx *x)
         snprintf(title, sizeof title, "%s amplitude under the force F_0 at the CG", ci->name);
         stv_axes *ax = stv_fig_axes(
             x->c.fig, j, 0,
-            &(stv_axes_desc){.title = title,
-                             .x = {.label = stv__freq_axis_label(b), .fixed = 1, .max = wmax * kf},
-                             .y = {.label = ci->amp_label},
-                             .legend = STV_LEGEND_UPPER_RIGHT});
+            &(stv_axes_desc){
+                .title = title,
+                .x = {.label = stv__freq_axis_label(b),
+                      .scale = logs ? STV_SCALE_LOG : STV_SCALE_LINEAR,
+                      .fixed = 1,
+                      .min = wmin * kf,
+                      .max = wmax * kf},
+                .y = {.label = ci->amp_label, .scale = logs ? STV_SCALE_LOG : STV_SCALE_LINEAR},
+                .legend = logs ? STV_LEGEND_BEST : STV_LEGEND_UPPER_RIGHT});
         stv__csv_text(x->c.csv, 2 + j, ci->amp_csv);
         stv__ylimit l = {0};
         for (int k = 0; k < 2; k++) {
@@ -113,10 +134,17 @@ static int fig_frf(cmp_ctx *x)
         double top = stv__ylimit_top(&l, &clipped);
         stv__ylimit_free(&l);
         if (!isfinite(top) || top <= 0) top = 1;
-        stv_axes_ylim(ax, 0, top * (clipped ? 1.0 : 1.08));
+        if (!logs)
+            stv_axes_ylim(ax, 0, top * (clipped ? 1.0 : 1.08));
+        else if (clipped)
+            stv_axes_ylim(ax, NAN, top);
         if (clipped)
             stv__fig_note(ax, 0.01, 0.97, STV_ALIGN_LEFT, STV_ALIGN_TOP,
                           "unbounded peak (zero damping): curve clipped");
+        else if (logs && j == 0)
+            stv__fig_note(ax, 0.01, 0.03, STV_ALIGN_LEFT, STV_ALIGN_BOTTOM,
+                          "log scales: the two vehicles differ by more than 3× in frequency or "
+                          "10× in amplitude");
     }
     stv__csv_end(x->c.csv);
     for (int k = 0; k < 2; k++) {
@@ -134,16 +162,61 @@ static int fig_frf(cmp_ctx *x)
 
 /* ---- 2: poles in the s-plane ------------------------------------------------------------ */
 
+static stv_color kind_color(stv_dof_kind k)
+{
+    static const stv_color c[] = {STV_GREEN, STV_BLUE, STV_ORANGE, STV_BROWN, STV_RED};
+    return k < sizeof c / sizeof c[0] ? c[k] : STV_PURPLE;
+}
+
+/* The modes as points (ω_n, ζ) on a log frequency axis, which holds two vehicles of any
+ * sizes (on the s-plane a bicycle's poles sit at the origin of a car's); the proposal's
+ * coloured by what each mode moves (bounce, pitch, a wheel). */
+static int mode_map(cmp_ctx *x, stv_axes *ax)
+{
+    const double kf = stv__freq_scale(x->side[0]);
+    for (int k = 0; k < 2; k++) {
+        const stv_modal *md = &x->side[k]->modal;
+        for (int kind = 0; kind < STV_NCOORDS; kind++) {
+            double wn[STV_MAX_STATE], zeta[STV_MAX_STATE];
+            size_t n = 0;
+            for (int m = 0; m < md->nmodes; m++) {
+                const stv_pole *p = stv_modal_mode(md, m);
+                if (k == 0 ? kind > 0 : (int)p->kind != kind) continue;
+                wn[n] = p->wn * kf;
+                zeta[n++] = p->zeta;
+            }
+            if (!n) continue;
+            /* Short entries: a legend of long ones leaves the panel. */
+            char label[64];
+            snprintf(label, sizeof label, "%s", stv_mode_kind_name((stv_dof_kind)kind));
+            stv_fig_scatter(ax, wn, zeta, n,
+                            k == 0 ? &(stv_scatter_desc){.label = "base, all",
+                                                         .color = BASE_COLOR,
+                                                         .marker = STV_MARKER_CIRCLE,
+                                                         .hollow = 1,
+                                                         .size = 11,
+                                                         .edge_width = 1.5f,
+                                                         .z = 4}
+                                   : &(stv_scatter_desc){.label = label,
+                                                         .color = kind_color((stv_dof_kind)kind),
+                                                         .marker = STV_MARKER_DIAMOND,
+                                                         .size = 8,
+                                                         .z = 5});
+        }
+    }
+    return 0;
+}
+
 static int fig_poles(cmp_ctx *x)
 {
     const stv_study *b = x->side[0];
     const double kf = stv__freq_scale(b);
     const int hz = b->cfg.frequency.unit == STV_UNIT_HZ;
-    int rc = cmp_new(x, 1, 1);
+    int rc = cmp_new(x, 1, 2);
     if (rc) return rc;
     stv_axes *ax = stv_fig_axes(
         x->c.fig, 0, 0,
-        &(stv_axes_desc){.title = "poles of both vehicles (the absorber left out)",
+        &(stv_axes_desc){.title = "poles (the absorber left out)",
                          .x = {.label = hz ? "Re s/2π [Hz]" : "Re s [rad/s]", .include_zero = 1},
                          .y = {.label = hz ? "Im s/2π [Hz]" : "Im s [rad/s]", .include_zero = 1},
                          .legend = STV_LEGEND_BEST});
@@ -181,7 +254,14 @@ static int fig_poles(cmp_ctx *x)
                                                      .edge_width = 2.0f,
                                                      .z = 5});
     }
-    return 0;
+    return mode_map(x, stv_fig_axes(x->c.fig, 0, 1,
+                                    &(stv_axes_desc){.title = "each mode's ζ against ω_n",
+                                                     .x = {.label = hz ? "f_n [Hz]" : "ω_n [rad/s]",
+                                                           .scale = STV_SCALE_LOG,
+                                                           .margin = 0.1},
+                                                     .y = {.label = "ζ [-]", .include_zero = 1},
+                                                     .legend = STV_LEGEND_BEST,
+                                                     .legend_title = "modes"}));
 }
 
 /* ---- 3: ride on the road: comfort and stroke against speed ------------------------------ */
@@ -322,7 +402,7 @@ typedef struct cmp_row {
 
 static const cmp_row catalogue[] = {
     {{1, "frequency-response", "Frequency Responses to the Harmonic Force", "frequency"}, fig_frf},
-    {{2, "poles", "Poles in the S-Plane", "modal"}, fig_poles},
+    {{2, "poles", "Poles in the S-Plane and the Damping of Each Mode", "modal"}, fig_poles},
     {{3, "ride", "Ride Comfort and Suspension Stroke against Speed", "ride"}, fig_ride},
     {{4, "stability", "Out-of-Plane Stability against Speed", "stability"}, fig_stability},
 };
