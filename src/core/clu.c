@@ -12,9 +12,13 @@ static inline double complex cx(double re, double im)
     return z;
 }
 
-int stv__clu_factor(stv_clu *lu, double tol)
+/* The bodies are inlined with n a constant for each small size (the FRF's
+ * 2..5, the first-order 4..10), so the compiler unrolls the loops: a 3×3
+ * solve took ~1,100 instructions through the general loops. */
+#define STV_INLINE static inline __attribute__((always_inline))
+
+STV_INLINE int factor_n(stv_clu *lu, double tol, const int n)
 {
-    const int n = lu->n;
     for (int j = 0; j < n; j++) {
         int p = j;
         double best = fabs(lu->re[j][j]) + fabs(lu->im[j][j]);
@@ -57,9 +61,8 @@ int stv__clu_factor(stv_clu *lu, double tol)
     return 0;
 }
 
-void stv__clu_solve(const stv_clu *lu, const double complex *b, double complex *x)
+STV_INLINE void solve_n(const stv_clu *lu, const double complex *b, double complex *x, const int n)
 {
-    const int n = lu->n;
     double xr[STV_MAX_STATE], xi[STV_MAX_STATE];
     for (int i = 0; i < n; i++) xr[i] = creal(b[i]), xi[i] = cimag(b[i]);
     for (int j = 0; j < n; j++) {
@@ -86,4 +89,35 @@ void stv__clu_solve(const stv_clu *lu, const double complex *b, double complex *
         xi[i] = sr * lu->ui[i] + si * lu->ur[i];
     }
     for (int i = 0; i < n; i++) x[i] = cx(xr[i], xi[i]);
+}
+
+/* One specialised body per size; the switch costs one branch. */
+_Static_assert(STV_MAX_STATE == 10, "STV_CLU_SIZES lists 1..STV_MAX_STATE");
+#define STV_CLU_SIZES(X) X(1) X(2) X(3) X(4) X(5) X(6) X(7) X(8) X(9) X(10)
+
+int stv__clu_factor(stv_clu *lu, double tol)
+{
+    switch (lu->n) {
+#define X(k)                                                                                       \
+    case k:                                                                                        \
+        return factor_n(lu, tol, k);
+        STV_CLU_SIZES(X)
+#undef X
+    default:
+        return STV_ERR_NUMERIC;
+    }
+}
+
+void stv__clu_solve(const stv_clu *lu, const double complex *b, double complex *x)
+{
+    switch (lu->n) {
+#define X(k)                                                                                       \
+    case k:                                                                                        \
+        solve_n(lu, b, x, k);                                                                      \
+        return;
+        STV_CLU_SIZES(X)
+#undef X
+    default:
+        return;
+    }
 }

@@ -23,7 +23,8 @@ static int lu_factor(const stv_model *m, double omega, frf_lu *lu)
             const double re = m->K[i][j] - w2 * m->M[i][j], im = omega * m->C[i][j];
             lu->re[i][j] = re;
             lu->im[i][j] = im;
-            scale = fmax(scale, fabs(re) + fabs(im)); /* cheaper than hypot, same role */
+            const double a = fabs(re) + fabs(im); /* cheaper than hypot, same role */
+            scale = a > scale ? a : scale;        /* fmax is a libm call here */
         }
     /* A pivot at rounding level of the matrix means D is singular: an
      * undamped resonance. Say so plainly rather than return inf or NaN. */
@@ -266,6 +267,11 @@ int stv_frf_refine_peak(const stv_model *m, int j, double lo, double guess, doub
             dx_old = dx;
             dx = step;
             x = xn;
+            /* Quadratic convergence: after a step of 1e-9 x the error is
+             * ~1e-18 x / ζ, below rounding. Waiting for a step at rounding
+             * level instead meets g' noise, rejects the step and bisects the
+             * far end of the bracket for ~40 more solves. */
+            if (fabs(step) <= 1e-9 * x) break;
         } else {
             dx_old = dx;
             dx = 0.5 * (b - a);
@@ -327,8 +333,8 @@ static void find_peaks(const stv_model *m, stv_frf *f, int j)
     }
 }
 
-int stv_frf_compute(const stv_model *m, const double *omega, size_t points, stv_frf *out,
-                    stv_error *err)
+static int frf_compute(const stv_model *m, const double *omega, size_t points, int phases,
+                       stv_frf *out, stv_error *err)
 {
     memset(out, 0, sizeof *out);
     out->n = m->n;
@@ -337,8 +343,8 @@ int stv_frf_compute(const stv_model *m, const double *omega, size_t points, stv_
     int ok = out->omega != NULL;
     for (int j = 0; j < m->n && ok; j++) {
         out->amp[j] = malloc(points * sizeof(double));
-        out->phase_deg[j] = malloc(points * sizeof(double));
-        ok = out->amp[j] && out->phase_deg[j];
+        out->phase_deg[j] = phases ? malloc(points * sizeof(double)) : NULL;
+        ok = out->amp[j] && (out->phase_deg[j] || !phases);
     }
     if (!ok) {
         stv_frf_free(out);
@@ -352,14 +358,26 @@ int stv_frf_compute(const stv_model *m, const double *omega, size_t points, stv_
         for (int j = 0; j < m->n; j++) {
             out->amp[j][k] = bad ? INFINITY : cabs(X[j]);
             /* x = Im(X e^{iωt}) = |X| sin(ωt + arg X). */
-            out->phase_deg[j][k] = bad ? NAN : carg(X[j]) * (180.0 / M_PI);
+            if (phases) out->phase_deg[j][k] = bad ? NAN : carg(X[j]) * (180.0 / M_PI);
         }
     }
     for (int j = 0; j < m->n; j++) {
-        unwrap_degrees(out->phase_deg[j], points);
+        if (phases) unwrap_degrees(out->phase_deg[j], points);
         find_peaks(m, out, j);
     }
     return 0;
+}
+
+int stv_frf_compute(const stv_model *m, const double *omega, size_t points, stv_frf *out,
+                    stv_error *err)
+{
+    return frf_compute(m, omega, points, 1, out, err);
+}
+
+int stv_frf_compute_peaks(const stv_model *m, const double *omega, size_t points, stv_frf *out,
+                          stv_error *err)
+{
+    return frf_compute(m, omega, points, 0, out, err);
 }
 
 const stv_peak *stv_frf_highest_peak(const stv_frf *f, int j)
