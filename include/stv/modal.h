@@ -46,6 +46,12 @@ typedef struct stv_modal {
 /* Poles from A = [[0, I], [−M⁻¹K, −M⁻¹C]] with GSL's nonsymmetric solver. */
 int stv_modal_analyze(const stv_model *m, stv_modal *out, stv_error *err);
 
+/* The 2n poles alone (no vectors, no order), parts under 1e-9 max |s| set
+ * to zero as stv_modal_analyze does; *unstable = 1 when one has Re s > 0.
+ * For searches that only place grid points at the poles: a quarter of the
+ * cost. Returns 0 or STV_ERR_*. */
+int stv_modal_poles(const stv_model *m, double complex *s, int *unstable);
+
 /* "bounce", "pitch", "front wheel hop", "rear wheel hop", "absorber". */
 const char *stv_mode_kind_name(stv_dof_kind kind);
 

@@ -26,14 +26,20 @@ double stv_absorber_highest_peak(const stv_vehicle *v, const stv_absorber *a, do
                                  double w1, size_t points, double *at)
 {
     stv_model m;
-    stv_modal md;
+    double complex s[STV_MAX_STATE];
+    int unstable;
     stv_model_with_absorber(&m, v, a, force);
     /* (An undamped mode the force does not reach is no obstacle: only a
-     * singular solve on the grid, an unbounded peak, is.) */
-    if (stv_modal_analyze(&m, &md, NULL) || (md.flags & STV_MODAL_UNSTABLE)) return INFINITY;
-    double *g;
-    size_t n;
-    if (stv_frf_modal_grid(&md, w1, points, &g, &n, NULL)) return NAN;
+     * singular solve on the grid, an unbounded peak, is.) The grid carries
+     * each pole's |s| and ωd, as stv_frf_modal_grid's does. */
+    if (stv_modal_poles(&m, s, &unstable) || unstable) return INFINITY;
+    double extra[2 * STV_MAX_STATE], *g;
+    size_t n, ne = 0;
+    for (int k = 0; k < 2 * m.n; k++) {
+        extra[ne++] = cabs(s[k]);
+        extra[ne++] = fabs(cimag(s[k]));
+    }
+    if (stv_frf_grid(w1, points, extra, ne, &g, &n, NULL)) return NAN;
     const int j = STV_DOF_BOUNCE;
     double best = stv_frf_amplitude(&m, j, g[0]), a0 = best, a1 = stv_frf_amplitude(&m, j, g[1]);
     double where = g[0];

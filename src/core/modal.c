@@ -57,13 +57,10 @@ static int undamped_frequencies(const stv_model *m, double *wn, stv_error *err)
     return 0;
 }
 
-int stv_modal_analyze(const stv_model *m, stv_modal *out, stv_error *err)
+/* A = [[0, I], [−M⁻¹K, −M⁻¹C]], row-major 2n × 2n. */
+static int state_matrix(const stv_model *m, double *A, stv_error *err)
 {
-    memset(out, 0, sizeof *out);
     const int n = m->n, nn = 2 * n;
-    out->n = n;
-    out->npoles = nn;
-
     /* M⁻¹K and M⁻¹C through an LU of M (M is diagonal here, but nothing relies on it). */
     double Mc[STV_MAX_DOF * STV_MAX_DOF], col[STV_MAX_DOF], sol[STV_MAX_DOF];
     size_t pd[STV_MAX_DOF];
@@ -76,7 +73,7 @@ int stv_modal_analyze(const stv_model *m, stv_modal *out, stv_error *err)
         gsl_linalg_LU_det(&Mv.matrix, signum) == 0)
         return stv_error_set(err, STV_ERR_NUMERIC, "mass matrix is singular");
 
-    double A[STV_MAX_STATE * STV_MAX_STATE] = {0};
+    memset(A, 0, sizeof(double) * (size_t)(nn * nn));
     for (int i = 0; i < n; i++) A[i * nn + n + i] = 1.0;
     for (int which = 0; which < 2; which++) {
         for (int j = 0; j < n; j++) {
@@ -88,6 +85,53 @@ int stv_modal_analyze(const stv_model *m, stv_modal *out, stv_error *err)
             for (int i = 0; i < n; i++) A[(n + i) * nn + (which ? n + j : j)] = -sol[i];
         }
     }
+
+    return 0;
+}
+
+/* max |s| (at least 1e-300). Rounding leaves a rigid-body pole at ~1e-16
+ * of it: a part under 1e-9 of it is called zero, so no 1e-17 s⁻¹
+ * instability is claimed. */
+static double pole_scale(const double *eval, int nn)
+{
+    double smax = 0;
+    for (int k = 0; k < nn; k++) smax = fmax(smax, hypot(eval[2 * k], eval[2 * k + 1]));
+    return fmax(smax, 1e-300);
+}
+
+int stv_modal_poles(const stv_model *m, double complex *s, int *unstable)
+{
+    const int nn = 2 * m->n;
+    double A[STV_MAX_STATE * STV_MAX_STATE], eval[2 * STV_MAX_STATE];
+    if (state_matrix(m, A, NULL)) return STV_ERR_NUMERIC;
+    gsl_matrix_view Av = gsl_matrix_view_array(A, (size_t)nn, (size_t)nn);
+    gsl_vector_complex_view ev = gsl_vector_complex_view_array(eval, (size_t)nn);
+    gsl_eigen_nonsymm_workspace *w = gsl_eigen_nonsymm_alloc((size_t)nn);
+    if (!w) return STV_ERR_NOMEM;
+    int rc = gsl_eigen_nonsymm(&Av.matrix, &ev.vector, w);
+    gsl_eigen_nonsymm_free(w);
+    if (rc) return STV_ERR_NUMERIC;
+    const double tol = 1e-9 * pole_scale(eval, nn);
+    *unstable = 0;
+    for (int k = 0; k < nn; k++) {
+        const double re = fabs(eval[2 * k]) < tol ? 0 : eval[2 * k];
+        const double im = fabs(eval[2 * k + 1]) < tol ? 0 : eval[2 * k + 1];
+        s[k] = re + I * im;
+        *unstable |= re > 0;
+    }
+    return 0;
+}
+
+int stv_modal_analyze(const stv_model *m, stv_modal *out, stv_error *err)
+{
+    memset(out, 0, sizeof *out);
+    const int n = m->n, nn = 2 * n;
+    out->n = n;
+    out->npoles = nn;
+
+    double A[STV_MAX_STATE * STV_MAX_STATE];
+    int st0 = state_matrix(m, A, err);
+    if (st0) return st0;
 
     double eval[2 * STV_MAX_STATE], evec[2 * STV_MAX_STATE * STV_MAX_STATE];
     gsl_matrix_view Av = gsl_matrix_view_array(A, (size_t)nn, (size_t)nn);
@@ -111,14 +155,10 @@ int stv_modal_analyze(const stv_model *m, stv_modal *out, stv_error *err)
             order[j - 1] = t;
         }
 
-    double smax = 0;
-    for (int k = 0; k < nn; k++) smax = fmax(smax, hypot(eval[2 * k], eval[2 * k + 1]));
-    const double zero_tol = 1e-9 * fmax(smax, 1e-300);
+    const double scale = pole_scale(eval, nn), zero_tol = 1e-9 * scale;
     for (int k = 0; k < nn; k++) {
         int src = order[k];
         double re = eval[2 * src], im = eval[2 * src + 1];
-        /* Rounding leaves a rigid-body pole at ~1e-16 |s|max: call it zero so the
-         * report does not claim a 1e-17 s⁻¹ instability. */
         if (fabs(re) < zero_tol) re = 0;
         if (fabs(im) < zero_tol) im = 0;
         stv_pole *p = &out->pole[k];
@@ -155,7 +195,7 @@ int stv_modal_analyze(const stv_model *m, stv_modal *out, stv_error *err)
     }
     for (int i = 0; i < nn; i++)
         for (int j = i + 1; j < nn; j++)
-            if (cabs(out->pole[i].s - out->pole[j].s) <= 1e-7 * fmax(smax, 1e-300))
+            if (cabs(out->pole[i].s - out->pole[j].s) <= 1e-7 * scale)
                 out->flags |= STV_MODAL_REPEATED;
     return undamped_frequencies(m, out->undamped_wn, err);
 }
