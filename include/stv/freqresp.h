@@ -52,6 +52,10 @@ int stv_frf_modal_grid(const stv_modal *md, double wmax, size_t points, double *
 
 int stv_frf_compute(const stv_model *m, const double *omega, size_t points, stv_frf *out,
                     stv_error *err);
+/* The same amplitudes and peaks without the phases (phase_deg NULL): for
+ * searches that read only the peaks, a third cheaper. */
+int stv_frf_compute_peaks(const stv_model *m, const double *omega, size_t points, stv_frf *out,
+                          stv_error *err);
 
 /* The highest finite peak of coordinate j, or NULL (none, or all unbounded). */
 const stv_peak *stv_frf_highest_peak(const stv_frf *f, int j);

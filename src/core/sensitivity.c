@@ -168,18 +168,14 @@ static int peak_near(const stv_model *m, int j, double w0, double *w_out, double
     return rc ? -1 : 0;
 }
 
-/* Highest finite refined peak of coordinate j on the grid; -1 if none. */
-static int highest_peak(const stv_model *m, const double *grid, size_t npts, int j, double *w,
-                        double *amp)
+/* Highest finite refined peak of coordinate j of the response f; -1 if none. */
+static int highest_peak(const stv_frf *f, int j, double *w, double *amp)
 {
-    stv_frf f;
-    if (stv_frf_compute(m, grid, npts, &f, NULL)) return -1;
-    const stv_peak *best = stv_frf_highest_peak(&f, j);
+    const stv_peak *best = stv_frf_highest_peak(f, j);
     if (best) {
         *w = best->omega;
         *amp = best->amplitude;
     }
-    stv_frf_free(&f);
     return best ? 0 : -1;
 }
 
@@ -220,12 +216,16 @@ static int define_results(const stv_vehicle *v, double force, const double *grid
         defs[n] = (result_def){STV_RESULT_ZETA, k, 0};
         values[n++] = stv_modal_mode(&md, k)->zeta;
     }
+    /* One response gives both coordinates' peaks. */
+    stv_frf f;
+    if (stv_frf_compute_peaks(&m, grid, npts, &f, NULL)) return n;
     for (int j = 0; j < 2 && n < max; j++) {
         double w, a;
-        if (highest_peak(&m, grid, npts, j, &w, &a) || !isfinite(a)) continue;
+        if (highest_peak(&f, j, &w, &a) || !isfinite(a)) continue;
         defs[n] = (result_def){STV_RESULT_PEAK, j, w};
         values[n++] = a;
     }
+    stv_frf_free(&f);
     return n;
 }
 
@@ -246,6 +246,9 @@ static void evaluate(const stv_vehicle *v, double force, const result_def *defs,
     if (grid && npts >= 2 && modal_ok &&
         stv_frf_modal_grid(&md, grid[npts - 1], npts, &own, &nown, NULL))
         own = NULL;
+    /* The response on v's own grid, made once for every peak asked for. */
+    stv_frf f;
+    int have_f = 0;
     for (int i = 0; i < nres; i++) {
         const stv_pole *p = modal_ok ? stv_modal_mode(&md, defs[i].index) : NULL;
         double w, a;
@@ -257,12 +260,15 @@ static void evaluate(const stv_vehicle *v, double force, const result_def *defs,
             values[i] = p ? p->zeta : NAN;
             break;
         default:
-            if (grid)
-                values[i] = own && !highest_peak(&m, own, nown, defs[i].index, &w, &a) ? a : NAN;
-            else
+            if (grid) {
+                if (own && !have_f)
+                    have_f = stv_frf_compute_peaks(&m, own, nown, &f, NULL) ? -1 : 1;
+                values[i] = have_f > 0 && !highest_peak(&f, defs[i].index, &w, &a) ? a : NAN;
+            } else
                 values[i] = peak_near(&m, defs[i].index, defs[i].w_peak, &w, &a) ? NAN : a;
         }
     }
+    if (have_f > 0) stv_frf_free(&f);
     free(own);
 }
 
