@@ -2,8 +2,14 @@
 #include "stv/study.h"
 
 #include <math.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
+
+#include "stv/outdir.h"
 
 #include "study/optimize_stage.h"
 #include "study/ride.h"
@@ -172,46 +178,106 @@ int stv_study_modes(const stv_config *cfg, stv_study *out, stv_error *err)
     return 0;
 }
 
-int stv_study_run(const stv_config *cfg, stv_study *out, stv_error *err)
+/* ---- The stages after the modes, as independent tasks -------------------
+ * Each task writes its own fields of the study and reads only the modes
+ * stage (and, within a task, what the task made before), so two threads
+ * can take them in any order and the results are the same bits as in one.
+ * Heaviest first, so the two threads end together. */
+enum { T_RIDE, T_SENS, T_SWEEP0, T_TIME = T_SWEEP0 + STV_NSWEEPS, T_FRF_ABS, T_STAB, NTASKS };
+
+static int time_task(stv_study *out, stv_error *err)
 {
     const stv_config *c = &out->cfg;
-    const double F0 = cfg->excitation.force;
-    int rc;
-    if ((rc = modes_stage(cfg, out, err))) goto fail;
-
-    if ((rc = stv_study_frf(&out->model, &out->modal, out->wmax, c->frequency.points, &out->frf,
-                            err)) ||
-        (rc = stv_study_frf(&out->model_abs, &out->modal_abs, out->wmax, c->frequency.points,
-                            &out->frf_abs, err)))
-        goto fail;
-
     stv_time_case tc = {.omega = out->omega,
                         .x0 = {c->time.bounce0, c->time.pitch0},
                         .v0 = {c->time.bounce_rate0, c->time.pitch_rate0}};
-    if ((rc = time_response(&out->model, &out->modal, &tc, c, &out->time, err))) goto fail;
+    int rc = time_response(&out->model, &out->modal, &tc, c, &out->time, err);
+    if (rc || stv_model_absorber_dof(&out->model_abs) < 0) return rc;
     /* The absorber starts unstretched and at rest: xA(0) = y0 − e θ0. */
-    if (stv_model_absorber_dof(&out->model_abs) >= 0)
-        tc.x0[stv_model_absorber_dof(&out->model_abs)] =
-            c->time.bounce0 - out->absorber.position * c->time.pitch0;
-    if (stv_model_absorber_dof(&out->model_abs) >= 0 &&
-        (rc = time_response(&out->model_abs, &out->modal_abs, &tc, c, &out->time_abs, err)))
-        goto fail;
+    tc.x0[stv_model_absorber_dof(&out->model_abs)] =
+        c->time.bounce0 - out->absorber.position * c->time.pitch0;
+    return time_response(&out->model_abs, &out->modal_abs, &tc, c, &out->time_abs, err);
+}
 
-    for (int k = 0; k < STV_NSWEEPS; k++)
-        if ((rc = stv_sweep_run(out, (stv_sweep_kind)k, &out->sweep[k], err))) goto fail;
+static int run_task(stv_study *out, int t, stv_error *err)
+{
+    const stv_config *c = &out->cfg;
+    int rc;
+    switch (t) {
+    case T_RIDE: /* the optimization reads the ride */
+        if ((rc = stv__ride_run(out, err)) || (rc = stv__references_run(out, err))) return rc;
+        return stv__optimize_run(out, err);
+    case T_SENS:
+        if ((rc = stv_study_frf(&out->model, &out->modal, out->wmax, c->frequency.points, &out->frf,
+                                err)))
+            return rc;
+        /* The nominal peaks are located on the figure grid (which carries the
+         * nominal poles); the central differences track them from there. */
+        if ((rc = stv_sensitivity_compute(&c->vehicle, c->excitation.force, out->frf.omega,
+                                          out->frf.points, c->sensitivity.uncertainty, &out->sens,
+                                          err)))
+            return rc;
+        if ((rc = param_sweep(out, STV_P_KF, &out->psweep[0], err))) return rc;
+        return param_sweep(out, STV_P_MASS, &out->psweep[1], err);
+    case T_TIME:
+        return time_task(out, err);
+    case T_FRF_ABS:
+        return stv_study_frf(&out->model_abs, &out->modal_abs, out->wmax, c->frequency.points,
+                             &out->frf_abs, err);
+    case T_STAB:
+        return stv__stability_run(out, err);
+    default:
+        return stv_sweep_run(out, (stv_sweep_kind)(t - T_SWEEP0), &out->sweep[t - T_SWEEP0], err);
+    }
+}
 
-    /* The nominal peaks are located on the figure grid (which carries the
-     * nominal poles); the central differences track them from there. */
-    if ((rc = stv_sensitivity_compute(&c->vehicle, F0, out->frf.omega, out->frf.points,
-                                      c->sensitivity.uncertainty, &out->sens, err)))
+typedef struct task_pool {
+    stv_study *out;
+    atomic_int next;
+    int rc[NTASKS];
+    stv_error err[NTASKS];
+} task_pool;
+
+static void *task_worker(void *p_)
+{
+    task_pool *p = p_;
+    for (int t; (t = atomic_fetch_add(&p->next, 1)) < NTASKS;)
+        p->rc[t] = run_task(p->out, t, &p->err[t]);
+    return NULL;
+}
+
+int stv_study_run(const stv_config *cfg, stv_study *out, stv_error *err)
+{
+    int rc = modes_stage(cfg, out, err);
+    if (rc) goto fail;
+    task_pool *p = calloc(1, sizeof *p);
+    if (!p) {
+        rc = stv_error_set(err, STV_ERR_NOMEM, "out of memory for the study");
         goto fail;
-    if ((rc = param_sweep(out, STV_P_KF, &out->psweep[0], err)) ||
-        (rc = param_sweep(out, STV_P_MASS, &out->psweep[1], err)))
-        goto fail;
-    if ((rc = stv__ride_run(out, err)) || (rc = stv__references_run(out, err))) goto fail;
-    if ((rc = stv__optimize_run(out, err))) goto fail;
-    if ((rc = stv__stability_run(out, err))) goto fail;
-    return 0;
+    }
+    p->out = out;
+    atomic_init(&p->next, 0);
+    /* The second core takes tasks too; signals stay with the main thread
+     * (docs/limits.md: Ctrl-C ends a run), and no thread means one core. */
+    pthread_t th;
+    int threaded = 0;
+    if (sysconf(_SC_NPROCESSORS_ONLN) > 1) {
+        sigset_t saved;
+        stv_outdir_block_signals(&saved);
+        threaded = pthread_create(&th, NULL, task_worker, p) == 0;
+        pthread_sigmask(SIG_SETMASK, &saved, NULL);
+    }
+    task_worker(p);
+    if (threaded) pthread_join(th, NULL);
+    /* The first failure in the order the stages ran in one thread before
+     * (figure grid, time, sweeps, sensitivities, ride), whichever thread met it. */
+    static const int order[NTASKS] = {T_SENS,       T_FRF_ABS,    T_TIME,       T_SWEEP0,
+                                      T_SWEEP0 + 1, T_SWEEP0 + 2, T_SWEEP0 + 3, T_SWEEP0 + 4,
+                                      T_RIDE,       T_STAB};
+    for (int k = 0; k < NTASKS && !rc; k++)
+        if ((rc = p->rc[order[k]]) && err) *err = p->err[order[k]];
+    free(p);
+    if (!rc) return 0;
 fail:
     stv_study_free(out);
     return rc;
