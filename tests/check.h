@@ -57,9 +57,14 @@ static const char *check_current_ = "";
         CHECK_NEAR(ra_, rb_, (rel)*rs_);                                                           \
     } while (0)
 
+/* hay goes through a pointer first: an array argument would make a NULL
+ * test on it always true (-Waddress). */
 #define CHECK_STR_CONTAINS(hay, needle)                                                            \
-    CHECK_MSG((hay) && strstr((hay), (needle)), "\"%s\" does not contain \"%s\"",                  \
-              (hay) ? (hay) : "(null)", (needle))
+    do {                                                                                           \
+        const char *hay_ = (hay), *needle_ = (needle);                                             \
+        CHECK_MSG(hay_ &&strstr(hay_, needle_), "\"%s\" does not contain \"%s\"",                  \
+                  hay_ ? hay_ : "(null)", needle_);                                                \
+    } while (0)
 
 #define RUN(fn)                                                                                    \
     do {                                                                                           \

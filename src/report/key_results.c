@@ -246,7 +246,7 @@ static void key_stability(const stv_report_input *in, stv__key_rows *k)
     const stv_study_stability *sb = &in->study->stab;
     if (!sb->run) return;
     const stv_stability *st = &sb->st;
-    char text[96], a[STV__RPT_NUM], b[STV__RPT_NUM];
+    char text[128], a[STV__RPT_NUM], b[STV__RPT_NUM];
     if (st->stable) {
         stv__rpt_fmt_num(a, sizeof a, st->stable_lo, 4);
         stv__rpt_fmt_num(b, sizeof b, st->stable_hi, 4);

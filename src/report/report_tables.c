@@ -71,7 +71,7 @@ void stv__rpt_fmt_val(char *buf, size_t n, double x, int sig)
 
 void stv__rpt_fmt_pct(char *buf, size_t n, double fraction)
 {
-    char v[STV__RPT_NUM];
+    char v[STV__RPT_NUM - 8]; /* room left in an STV__RPT_NUM buffer for the sign and " %" */
     stv__rpt_fmt_num(v, sizeof v, 100 * fraction, 3);
     snprintf(buf, n, "%s%s\u00a0%%", fraction > 0 ? "+" : "", v);
     if (isnan(fraction)) snprintf(buf, n, "—");

@@ -175,7 +175,7 @@ int stv__fig_stability_locus(stv__figctx *c)
          * neighbours so each track stays one unbroken curve. */
         int i0 = (int)((long long)(n - 1) * b / BANDS),
             i1 = (int)((long long)(n - 1) * (b + 1) / BANDS);
-        char lab[64], lo[32], hi[32];
+        char lab[72], lo[32], hi[32]; /* "lo–hi": two numbers and a 3-byte dash */
         stv__fmt_value(lo, sizeof lo, st->speed[i0]);
         stv__fmt_value(hi, sizeof hi, st->speed[i1]);
         snprintf(lab, sizeof lab, "%s–%s", lo, hi);
