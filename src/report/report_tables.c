@@ -10,53 +10,15 @@
 #include <string.h>
 
 #include "report/drift.h"
+#include "stv/fmt_num.h"
 #include "stv/freqresp.h"
 #include "stv/sensitivity.h"
 
 /* ---- Numbers --------------------------------------------------------------- */
 
-/* Exponent as Unicode superscripts, so a number stays plain (escapable) text. */
-static void superscript(char *buf, size_t n, int e)
-{
-    static const char *const digit[10] = {"⁰", "¹", "²", "³", "⁴", "⁵", "⁶", "⁷", "⁸", "⁹"};
-    char dec[16];
-    snprintf(dec, sizeof dec, "%d", e);
-    buf[0] = '\0';
-    for (const char *p = dec; *p; p++) {
-        size_t len = strlen(buf);
-        snprintf(buf + len, n - len, "%s", *p == '-' ? "⁻" : digit[*p - '0']);
-    }
-}
-
 void stv__rpt_fmt_num(char *buf, size_t n, double x, int sig)
 {
-    if (isnan(x)) {
-        snprintf(buf, n, "—");
-        return;
-    }
-    if (isinf(x)) {
-        snprintf(buf, n, x < 0 ? "-∞" : "∞");
-        return;
-    }
-    if (x == 0) {
-        snprintf(buf, n, "0");
-        return;
-    }
-    sig = sig < 1 ? 1 : sig > 15 ? 15 : sig;
-    /* Round first, then read the exponent: 9.9996 to 4 digits is 10.00. */
-    char e[48];
-    snprintf(e, sizeof e, "%.*e", sig - 1, x);
-    char *mark = strchr(e, 'e');
-    int ex = mark ? atoi(mark + 1) : 0;
-    if (ex >= -4 && ex < 6) {
-        int dec = sig - 1 - ex;
-        snprintf(buf, n, "%.*f", dec < 0 ? 0 : dec, x);
-        return;
-    }
-    char sup[48];
-    superscript(sup, sizeof sup, ex);
-    if (mark) *mark = '\0';
-    snprintf(buf, n, "%s×10%s", e, sup);
+    stv_fmt_num(buf, n, x, sig, STV_FMT_TABLE);
 }
 
 void stv__rpt_fmt_val(char *buf, size_t n, double x, int sig)

@@ -2,6 +2,8 @@
  * their builders, and the helpers they share. */
 #include "study/figures_internal.h"
 
+#include "stv/fmt_num.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -312,36 +314,18 @@ const char *stv__freq_csv_header(const stv_study *s)
     return s->cfg.frequency.unit == STV_UNIT_HZ ? "frequency [Hz]" : "frequency [rad/s]";
 }
 
-static void typographic_minus(char *buf, size_t size)
-{
-    if (buf[0] == '-' && size > 4) {
-        size_t n = strlen(buf);
-        if (n + 3 < size) {
-            memmove(buf + 3, buf + 1, n);
-            memcpy(buf, "\xE2\x88\x92", 3);
-        }
-    }
-}
-
 void stv__fmt_value(char *buf, size_t size, double v)
 {
-    if (!isfinite(v))
-        snprintf(buf, size, "%s", isnan(v) ? "n/a" : v > 0 ? "∞" : "−∞");
-    else if (fabs(v) >= 100)
-        snprintf(buf, size, "%.0f", v);
+    /* Whole numbers up to 10⁶ in full (a spring of 21780 N/m), else 4 digits. */
+    if (isfinite(v) && fabs(v) >= 100 && fabs(v) < 1e6)
+        stv_fmt_num(buf, size, v, (int)floor(log10(fabs(v))) + 1, STV_FMT_FIGURE);
     else
-        snprintf(buf, size, "%.4g", v);
-    /* A typographic minus, as the tick labels use. */
-    typographic_minus(buf, size);
+        stv_fmt_num(buf, size, v, 4, STV_FMT_FIGURE);
 }
 
 void stv__fmt_sig(char *buf, size_t size, double v, int digits)
 {
-    if (!isfinite(v))
-        snprintf(buf, size, "%s", isnan(v) ? "n/a" : v > 0 ? "∞" : "−∞");
-    else
-        snprintf(buf, size, "%.*g", digits, v == 0 ? 0.0 : v); /* no "−0" */
-    typographic_minus(buf, size);
+    stv_fmt_num(buf, size, v, digits, STV_FMT_FIGURE);
 }
 
 /* ------------------------------------------------------------ families */

@@ -332,11 +332,15 @@ int stv__fig_schematic(stv__figctx *c)
     stv_fig_text(ax, tx, ty - dy * 8.9, buf,
                  &(stv_text_desc){.size = 9, .color = STV_RGB(0x555555)});
     if (stv_model_absorber_dof(&s->model_abs) >= 0) {
-        snprintf(buf, sizeof buf, "absorber (not drawn): m_A = %.4g kg,", s->absorber.mass);
+        char m[32], k[32], cA[32], e[32];
+        stv__fmt_sig(m, sizeof m, s->absorber.mass, 4);
+        stv__fmt_sig(k, sizeof k, s->absorber.stiffness, 4);
+        stv__fmt_sig(cA, sizeof cA, s->absorber.damping, 4);
+        stv__fmt_sig(e, sizeof e, s->absorber.position, 3);
+        snprintf(buf, sizeof buf, "absorber (not drawn): m_A = %s kg,", m);
         stv_fig_text(ax, tx, ty - dy * 9.7, buf,
                      &(stv_text_desc){.size = 9, .color = STV_RGB(0x555555)});
-        snprintf(buf, sizeof buf, "k_A = %.4g N/m, c_A = %.4g N s/m, e = %.3g m",
-                 s->absorber.stiffness, s->absorber.damping, s->absorber.position);
+        snprintf(buf, sizeof buf, "k_A = %s N/m, c_A = %s N s/m, e = %s m", k, cA, e);
         stv_fig_text(ax, tx, ty - dy * 10.5, buf,
                      &(stv_text_desc){.size = 9, .color = STV_RGB(0x555555)});
     }

@@ -101,7 +101,7 @@ static void label_peak(const stv_study *s, stv_axes *ax, const stv_peak *p, cons
     const double x = p->omega * stv__freq_scale(s);
     char w[32], a[32], label[96];
     stv__fmt_value(w, sizeof w, x);
-    snprintf(a, sizeof a, "%.3g", p->amplitude);
+    stv__fmt_sig(a, sizeof a, p->amplitude, 3);
     /* Spaces and dy keep the text off the marker (text has no pixel offset). */
     if (side < 0)
         snprintf(label, sizeof label, "%s %s, %s %s  ", w, stv__freq_unit(s), a, unit);

@@ -350,9 +350,8 @@ int stv__fig_poles(stv__figctx *c)
 static void fmt_complex(char *buf, size_t size, double complex z)
 {
     char re[48], im[48];
-    snprintf(re, sizeof re, "%.4g", creal(z));
-    snprintf(im, sizeof im, "%.4g", fabs(cimag(z)));
-    if (re[0] == '-') snprintf(re, sizeof re, "−%.4g", -creal(z));
+    stv__fmt_sig(re, sizeof re, creal(z), 4);
+    stv__fmt_sig(im, sizeof im, fabs(cimag(z)), 4);
     if (cimag(z) == 0)
         snprintf(buf, size, "%s", re);
     else
@@ -378,11 +377,13 @@ int stv__fig_mode(stv__figctx *c)
     fmt_complex(sv, sizeof sv, p->s * stv__freq_scale(s));
     snprintf(pole, sizeof pole, "s_%d%s", k + 1, s->cfg.frequency.unit == STV_UNIT_HZ ? "/2π" : "");
     stv__fmt_value(w, sizeof w, p->wn * stv__freq_scale(s));
-    if (cimag(p->s) != 0)
-        snprintf(title, sizeof title, "pole %s = %s %s:  %s = %s %s,  ζ = %.3g", pole, sv,
+    if (cimag(p->s) != 0) {
+        char z[32];
+        stv__fmt_sig(z, sizeof z, p->zeta, 3);
+        snprintf(title, sizeof title, "pole %s = %s %s:  %s = %s %s,  ζ = %s", pole, sv,
                  stv__freq_unit(s), s->cfg.frequency.unit == STV_UNIT_HZ ? "f_n" : "ω_n", w,
-                 stv__freq_unit(s), p->zeta);
-    else
+                 stv__freq_unit(s), z);
+    } else
         snprintf(title, sizeof title, "pole %s = %s %s: %s", pole, sv, stv__freq_unit(s),
                  creal(p->s) == 0 ? "zero pole, a rigid-body mode (no oscillation)"
                                   : "real, no such mode (over-damped)");
@@ -400,13 +401,7 @@ int stv__fig_mode(stv__figctx *c)
         if (fabs(cimag(p->shape)) > 1e-3 * cabs(p->shape))
             fmt_complex(r, sizeof r, p->shape);
         else
-            snprintf(r, sizeof r, "%.4g", creal(p->shape));
-        if (r[0] == '-') {
-            char t[72];
-            snprintf(t, sizeof t, "−%s", r + 1);
-            memcpy(r, t, sizeof r - 1);
-            r[sizeof r - 1] = '\0';
-        }
+            stv__fmt_sig(r, sizeof r, creal(p->shape), 4);
         snprintf(xlabel, sizeof xlabel, "eigenvector component   (mode shape r_y/r_θ = %s m/rad)",
                  r);
     }
