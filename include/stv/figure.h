@@ -478,17 +478,29 @@ typedef struct stv_axes_layout {
     stv_rect cell;      /* the grid cell(s) this panel occupies */
     stv_rect plot;      /* the plot area (inside the frame) */
     stv_rect title_box; /* w = 0 if none */
+    float title_px;     /* its font size: 1.2 × the font, less if it would not fit */
     stv_axis_layout x, y, y2;
     stv_rect legend_box; /* w = 0 if no legend */
 } stv_axes_layout;
+
+/* Where an annotation (stv_fig_text, stv_fig_figtext) is drawn: its ink box
+ * (with the white box behind, if any), as the renderer places it. */
+typedef struct stv_text_layout {
+    stv_rect box;
+    int axes;    /* panel index, -1 for a figure-level text */
+    int clipped; /* 1: clipped to the panel's plot area */
+} stv_text_layout;
 
 typedef struct stv_figure_layout {
     int width, height;
     float dpi, px_per_pt;
     stv_rect title_box;  /* w = 0 if none */
+    float title_px;      /* its font size: 1.4 × the font, less if it would not fit */
     stv_rect footer_box; /* w = 0 if none */
     size_t n_axes;       /* panels in creation order */
     stv_axes_layout *axes;
+    size_t n_texts; /* annotations, panels' in order, then the figure's */
+    stv_text_layout *texts;
 } stv_figure_layout;
 
 /* Computes where everything goes, with text measured by the font (a
@@ -507,5 +519,13 @@ double stv_axis_from_px(const stv_axes_layout *a, char which, double px);
 /* 1 if any two tick labels of any axis (and the axis labels, titles) of the
  * layout overlap; used by tests, cheap. */
 int stv_figure_layout_has_overlap(const stv_figure_layout *l);
+
+/* Every layout rule a figure must keep, for any vehicle: no text outside the
+ * canvas, no two texts (titles, tick and axis labels, legends, annotations)
+ * overlapping, a legend inside its plot area unless placed outside it, and
+ * no annotation over a marker of its panel. Returns the number of problems
+ * and describes the first in why (may be NULL). */
+int stv_figure_layout_check(const stv_figure *f, const stv_figure_layout *l, char *why,
+                            size_t n);
 
 #endif

@@ -2,7 +2,6 @@
  * plot areas, legend), computed from the spec and text metrics alone, so it
  * can be tested without rendering and the renderer just draws it. */
 #include <math.h>
-#include <stdlib.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -499,6 +498,27 @@ typedef struct panel_work {
     float title_h;
 } panel_work;
 
+/* Room right of the plot for annotations placed there (axes x >= 1, left
+ * aligned, unrotated, unclipped): the margin labels of a scale. */
+static float right_annotations(const ctx *c, const panel_work *p)
+{
+    float need = 0;
+    const stv_axes *ax = p->ax;
+    for (size_t i = 0; i < ax->n_shapes; i++) {
+        const stv__shape *s = &ax->shapes[i];
+        if (s->kind != STV__TEXT || s->t.coord != STV_COORD_AXES || s->p[0] < 1 || s->t.clip ||
+            s->t.rotation != 0 ||
+            (s->t.halign != STV_ALIGN_DEFAULT && s->t.halign != STV_ALIGN_LEFT))
+            continue;
+        float px = (s->t.size > 0 ? s->t.size : c->f->font_size) * c->ppt;
+        stv__text_ext e = measure(c, s->text, px, s->t.raw);
+        float w =
+            (float)(s->p[0] - 1) * p->al->plot.w + e.w + (s->t.box ? px * 0.6f : 0) + c->fs * 0.3f;
+        if (w > need) need = w;
+    }
+    return need;
+}
+
 static void decorations(const ctx *c, panel_work *p)
 {
     float tick = STV__TICK_LEN_PT * c->ppt, pad = STV__TICK_PAD_PT * c->ppt,
@@ -531,6 +551,8 @@ static void decorations(const ctx *c, panel_work *p)
     if (expo) top = fmaxf(top, expo + fs * 0.3f);
     if (p->title_h) top = (expo ? expo + fs * 0.3f : 0) + p->title_h + STV__TITLE_PAD_PT * c->ppt;
     p->dt = top;
+    float margin = right_annotations(c, p);
+    if (margin > p->dr) p->dr = margin;
     if (p->legend == STV_LEGEND_OUTSIDE_RIGHT && p->n_legend) p->dr += fs * 0.8f + p->lm.w;
     if (p->legend == STV_LEGEND_OUTSIDE_BOTTOM && p->n_legend) p->db += fs * 0.8f + p->lm.h;
 }
@@ -584,6 +606,318 @@ static void place_axis(const ctx *c, panel_work *p, axis_work *w, float tick_px)
     (void)tick_px;
 }
 
+/* A title at px (the figure's 1.4 em, a panel's 1.2 em), shrunk to fit
+ * `room` px but not below 0.8 em: a long title shrinks instead of clipping
+ * (the layout check still fails one that needs more). */
+static float fit_title(const ctx *c, const char *s, float px, float room)
+{
+    stv__text_ext e = measure(c, s, px, 0);
+    if (e.w <= room || e.w <= 0) return px;
+    float fit = px * room / e.w;
+    return fit > c->fs * 0.8f ? fit : c->fs * 0.8f;
+}
+
+/* The figure title on top and the footer at the bottom; *top and *bottom
+ * return the band left for the panels. */
+static void place_figure_text(const ctx *c, stv_figure_layout *L, float pad, float *top,
+                              float *bottom)
+{
+    const stv_figure *f = c->f;
+    float W = (float)f->width, fs = c->fs;
+    *top = pad;
+    *bottom = (float)f->height - pad;
+    if (f->title) {
+        L->title_px = fit_title(c, f->title, fs * 1.4f, W - 2 * pad);
+        stv__text_ext e = measure(c, f->title, L->title_px, 0);
+        L->title_box = rect((W - e.w) * 0.5f, *top, e.w, e.ascent + e.descent);
+        *top += L->title_box.h + fs * 0.6f;
+    }
+    if (f->footer) {
+        stv__text_ext e = measure(c, f->footer, fs * 0.85f, 1);
+        float h = e.ascent + e.descent;
+        L->footer_box = rect(W - pad - e.w, *bottom - h, e.w, h);
+        *bottom -= h + fs * 0.5f;
+    }
+}
+
+/* Cell, limits, label heights, title size and legend size of panel p: all
+ * that does not depend on the plot area. */
+static void init_panel(const ctx *c, panel_work *p, const stv_axes *ax, stv_axes_layout *al,
+                       stv_rect cell)
+{
+    float fs = c->fs;
+    p->ax = ax;
+    p->al = al;
+    al->cell = cell;
+    p->x = (axis_work){&ax->x, 'x', &al->x, 0, 0, 0, 0, 0};
+    p->y = (axis_work){&ax->y, 'y', &al->y, 0, 0, 0, 0, 0};
+    p->y2 = (axis_work){&ax->y2, '2', &al->y2, 0, 0, 0, 0, 0};
+    al->x.present = al->y.present = !ax->frameless;
+    al->y2.present = !ax->frameless && ax->y2.enabled;
+    axis_limits(ax, 'x', &al->x.lo, &al->x.hi);
+    axis_limits(ax, 'y', &al->y.lo, &al->y.hi);
+    axis_limits(ax, '2', &al->y2.lo, &al->y2.hi);
+    al->x.log = ax->x.scale == STV_SCALE_LOG;
+    al->y.log = ax->y.scale == STV_SCALE_LOG;
+    al->y2.log = ax->y2.scale == STV_SCALE_LOG;
+    if (!ax->frameless) {
+        axis_work *w[3] = {&p->x, &p->y, &p->y2};
+        for (int k = 0; k < 3; k++)
+            if (w[k]->spec->label) {
+                stv__text_ext e = measure(c, w[k]->spec->label, fs, 0);
+                w[k]->label_h = e.ascent + e.descent;
+            }
+    }
+    if (ax->title) {
+        al->title_px = fit_title(c, ax->title, fs * 1.2f, cell.w);
+        stv__text_ext e = measure(c, ax->title, al->title_px, 0);
+        p->title_h = e.ascent + e.descent;
+    }
+    p->legend = ax->legend;
+    p->n_legend =
+        stv__legend_measure(c->font, ax, c->ppt, c->f->font_size, ax->legend_columns, &p->lm);
+}
+
+/* Ticks for the current plot area, an outside-bottom legend's columns, and
+ * the decorations they need around the plot. */
+static void size_panel(const ctx *c, panel_work *p, int first_pass)
+{
+    const float fs = c->fs, tick_px = fs;
+    stv_axes_layout *al = p->al;
+    if (first_pass)
+        al->plot =
+            rect(al->cell.x + fs * 4, al->cell.y + fs, al->cell.w - fs * 5, al->cell.h - fs * 4);
+    if (p->ax->frameless) {
+        p->x.tick_w = p->x.tick_h = p->y.tick_w = p->y.tick_h = 0;
+        al->x.n_ticks = al->y.n_ticks = al->y2.n_ticks = 0;
+    } else {
+        fill_ticks(c, &p->x, al->plot.w, tick_px);
+        fill_ticks(c, &p->y, al->plot.h, tick_px);
+        if (al->y2.present) fill_ticks(c, &p->y2, al->plot.h, tick_px);
+    }
+    if (p->legend == STV_LEGEND_OUTSIDE_BOTTOM && p->n_legend && p->ax->legend_columns < 1) {
+        /* as many columns as fit the cell */
+        int cols = p->n_legend;
+        for (; cols > 1; cols--) {
+            stv__legend_measure(c->font, p->ax, c->ppt, c->f->font_size, cols, &p->lm);
+            if (p->lm.w <= al->cell.w) break;
+        }
+        stv__legend_measure(c->font, p->ax, c->ppt, c->f->font_size, cols, &p->lm);
+    }
+    decorations(c, p);
+}
+
+/* Equal scales on x and y: the longer data range sets the scale, the other
+ * axis widens around its middle. */
+static void equal_aspect(const stv_axes *ax, stv_axes_layout *al)
+{
+    axis_limits(ax, 'x', &al->x.lo, &al->x.hi);
+    axis_limits(ax, 'y', &al->y.lo, &al->y.hi);
+    double sx = al->plot.w / fabs(al->x.hi - al->x.lo), sy = al->plot.h / fabs(al->y.hi - al->y.lo);
+    if (sx > sy) {
+        double mid = (al->x.lo + al->x.hi) / 2, half = (al->x.hi - al->x.lo) / 2 * sx / sy;
+        al->x.lo = mid - half;
+        al->x.hi = mid + half;
+    } else {
+        double mid = (al->y.lo + al->y.hi) / 2, half = (al->y.hi - al->y.lo) / 2 * sy / sx;
+        al->y.lo = mid - half;
+        al->y.hi = mid + half;
+    }
+}
+
+/* Plot areas from the decorations, the edges aligned across each grid
+ * column and row (frameless panels keep their own). */
+static void align_plots(const stv_figure *f, panel_work *pw)
+{
+    float colL[8] = {0}, colR[8] = {0}, rowT[8] = {0}, rowB[8] = {0};
+    for (size_t i = 0; i < f->n_axes; i++) {
+        const stv_axes *ax = pw[i].ax;
+        int cr = ax->col + ax->colspan - 1, rb = ax->row + ax->rowspan - 1;
+        colL[ax->col] = fmaxf(colL[ax->col], pw[i].dl);
+        colR[cr] = fmaxf(colR[cr], pw[i].dr);
+        rowT[ax->row] = fmaxf(rowT[ax->row], pw[i].dt);
+        rowB[rb] = fmaxf(rowB[rb], pw[i].db);
+    }
+    for (size_t i = 0; i < f->n_axes; i++) {
+        panel_work *p = &pw[i];
+        const stv_axes *ax = p->ax;
+        stv_axes_layout *al = p->al;
+        float l = colL[ax->col], r = colR[ax->col + ax->colspan - 1];
+        float t = rowT[ax->row], b = rowB[ax->row + ax->rowspan - 1];
+        if (ax->frameless) {
+            l = p->dl;
+            r = p->dr;
+            t = p->dt;
+            b = p->db;
+        }
+        al->plot = rect(al->cell.x + l, al->cell.y + t, al->cell.w - l - r, al->cell.h - t - b);
+        if (al->plot.w < 4) al->plot.w = 4;
+        if (al->plot.h < 4) al->plot.h = 4;
+        if (ax->equal_aspect && !al->x.log && !al->y.log) equal_aspect(ax, al);
+    }
+}
+
+/* Legend "best", decided once the plot areas are final: a legend that
+ * would hide data wherever it goes, or is too big for the plot, moves
+ * outside. Returns 1 if one moved (the plots must be sized again). */
+static int resolve_best_legends(const ctx *c, const stv_figure *f, panel_work *pw)
+{
+    int again = 0;
+    for (size_t i = 0; i < f->n_axes; i++) {
+        panel_work *p = &pw[i];
+        if (!p->n_legend || p->ax->legend != STV_LEGEND_BEST || p->legend != STV_LEGEND_BEST)
+            continue;
+        stv_axes_layout *al = p->al;
+        set_axis_px(al, &al->x, 'x');
+        int bk;
+        double best = best_spot(p->ax, al, p->lm.w, p->lm.h, c->fs, &bk);
+        if (best > 0.5 * (p->lm.w + p->lm.h) || p->lm.w > al->plot.w * 0.6f ||
+            p->lm.h > al->plot.h * 0.7f) {
+            p->legend = (al->cell.w > 3.5f * p->lm.w) ? STV_LEGEND_OUTSIDE_RIGHT
+                                                      : STV_LEGEND_OUTSIDE_BOTTOM;
+            again = 1;
+        }
+    }
+    return again;
+}
+
+/* Iterates: ticks depend on the plot size, decorations on the ticks. */
+static void size_plots(const ctx *c, panel_work *pw)
+{
+    const stv_figure *f = c->f;
+    int pass_limit = 4;
+    for (int pass = 0; pass < pass_limit; pass++) {
+        for (size_t i = 0; i < f->n_axes; i++) size_panel(c, &pw[i], pass == 0);
+        align_plots(f, pw);
+        if (pass == pass_limit - 2 && resolve_best_legends(c, f, pw) && pass_limit < 6)
+            pass_limit++;
+    }
+}
+
+/* Final placement of one panel's ticks, labels, title and legend. */
+static void place_panel(const ctx *c, panel_work *p)
+{
+    const float fs = c->fs, tick_px = fs;
+    stv_axes_layout *al = p->al;
+    const stv_axes *ax = p->ax;
+    if (!ax->frameless) {
+        place_axis(c, p, &p->x, tick_px);
+        place_axis(c, p, &p->y, tick_px);
+        if (al->y2.present) place_axis(c, p, &p->y2, tick_px);
+        for (int k = 0; k < 3; k++) {
+            stv_axis_layout *o = k == 0 ? &al->x : k == 1 ? &al->y : &al->y2;
+            char which = k == 0 ? 'x' : k == 1 ? 'y' : '2';
+            for (size_t m = 0; m < o->n_minor; m++)
+                o->minor_pos[m] = (float)stv_axis_to_px(al, which, o->minor_pos[m]);
+        }
+    }
+    if (ax->title) {
+        stv__text_ext e = measure(c, ax->title, al->title_px, 0);
+        float expo = fmaxf(p->y.exp_h, p->y2.exp_h);
+        float y =
+            al->plot.y - STV__TITLE_PAD_PT * c->ppt - (expo ? expo + fs * 0.3f : 0) - p->title_h;
+        /* panels of one row share the top decoration: titles line up */
+        if (!ax->frameless && y > al->cell.y) y = al->cell.y;
+        /* centred over the plot, but inside the cell */
+        float x = al->plot.x + (al->plot.w - e.w) * 0.5f;
+        if (x + e.w > al->cell.x + al->cell.w) x = al->cell.x + al->cell.w - e.w;
+        if (x < al->cell.x) x = al->cell.x;
+        al->title_box = rect(x, y, e.w, p->title_h);
+    }
+    if (p->n_legend) {
+        float w = p->lm.w, h = p->lm.h;
+        if (p->legend == STV_LEGEND_OUTSIDE_RIGHT) {
+            float x = al->plot.x + al->plot.w + p->dr - w - fs * 0.2f;
+            al->legend_box = rect(x, al->plot.y, w, h);
+        } else if (p->legend == STV_LEGEND_OUTSIDE_BOTTOM) {
+            /* centred under the plot, but inside the cell */
+            float x = al->plot.x + (al->plot.w - w) * 0.5f;
+            if (x + w > al->cell.x + al->cell.w) x = al->cell.x + al->cell.w - w;
+            if (x < al->cell.x) x = al->cell.x;
+            al->legend_box = rect(x, al->plot.y + al->plot.h + p->db - h, w, h);
+        } else if (p->legend == STV_LEGEND_BEST) {
+            int bk;
+            best_spot(ax, al, w, h, fs, &bk);
+            al->legend_box = legend_at(STV_LEGEND_BEST, bk, al->plot, w, h, fs * 0.5f);
+        } else {
+            al->legend_box = legend_at(p->legend, 0, al->plot, w, h, fs * 0.5f);
+        }
+    }
+}
+
+/* The box of one annotation as the renderer draws it: anchored, aligned,
+ * rotated, an unrotated one kept inside the figure, with its white box. */
+static int annotation_box(const ctx *c, const stv_axes_layout *al, const stv__shape *s,
+                          stv_rect *out)
+{
+    double x, y;
+    const stv_text_desc *t = &s->t;
+    if (t->coord == STV_COORD_PIXEL) {
+        x = s->p[0];
+        y = s->p[1];
+    } else if (t->coord == STV_COORD_AXES) {
+        x = al->plot.x + s->p[0] * al->plot.w;
+        y = al->plot.y + (1 - s->p[1]) * al->plot.h;
+    } else {
+        x = stv_axis_to_px(al, 'x', s->p[0]);
+        y = stv_axis_to_px(al, t->y2 ? '2' : 'y', s->p[1]);
+    }
+    if (!isfinite(x) || !isfinite(y) || !s->text || !*s->text) return 0;
+    float px = (t->size > 0 ? t->size : c->f->font_size) * c->ppt;
+    stv__text_ext e = measure(c, s->text, px, t->raw);
+    stv_align ha = t->halign == STV_ALIGN_DEFAULT ? STV_ALIGN_LEFT : t->halign;
+    stv_align va = t->valign == STV_ALIGN_DEFAULT ? STV_ALIGN_MIDDLE : t->valign;
+    float dx = ha == STV_ALIGN_CENTER ? -e.w * 0.5f : ha == STV_ALIGN_RIGHT ? -e.w : 0;
+    float dy = va == STV_ALIGN_TOP      ? e.ascent
+               : va == STV_ALIGN_BOTTOM ? -e.descent
+                                        : (e.ascent - e.descent) * 0.5f;
+    float X = (float)x, Y = (float)y, W = (float)c->f->width, H = (float)c->f->height;
+    float a = t->rotation * (float)(3.14159265358979323846 / 180.0), cs = cosf(a), sn = sinf(a);
+    if (t->rotation == 90) cs = 0, sn = 1;
+    if (t->rotation == 0) { /* as the renderer: kept inside the figure */
+        float pad = px * 0.35f;
+        if (X + dx + e.w + pad > W) dx = W - pad - e.w - X;
+        if (X + dx < pad) dx = pad - X;
+        if (Y + dy - e.ascent < pad) dy = pad + e.ascent - Y;
+        if (Y + dy + e.descent + pad > H) dy = H - pad - e.descent - Y;
+    }
+    float bp = t->box ? px * 0.3f : 0;
+    float lx[2] = {dx - bp, dx + e.w + bp}, ly[2] = {dy - e.ascent - bp, dy + e.descent + bp};
+    float x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    for (int i = 0; i < 4; i++) {
+        float u = lx[i & 1], v = ly[i >> 1];
+        float qx = X + u * cs + v * sn, qy = Y - u * sn + v * cs;
+        x0 = fminf(x0, qx), x1 = fmaxf(x1, qx), y0 = fminf(y0, qy), y1 = fmaxf(y1, qy);
+    }
+    *out = rect(x0, y0, x1 - x0, y1 - y0);
+    return 1;
+}
+
+/* The boxes of all annotations, panels' first (in order), then the figure's. */
+static int place_annotations(const ctx *c, stv_figure_layout *L)
+{
+    const stv_figure *f = c->f;
+    size_t n = f->n_texts;
+    for (size_t i = 0; i < f->n_axes; i++) n += f->axes[i]->n_shapes;
+    L->texts = n ? calloc(n, sizeof *L->texts) : NULL;
+    if (n && !L->texts) return -1;
+    stv_axes_layout whole = {.plot = {0, 0, (float)f->width, (float)f->height}};
+    for (size_t i = 0; i <= f->n_axes; i++) {
+        const int fig = i == f->n_axes;
+        const stv__shape *sh = fig ? f->texts : f->axes[i]->shapes;
+        const size_t ns = fig ? f->n_texts : f->axes[i]->n_shapes;
+        for (size_t k = 0; k < ns; k++) {
+            if (sh[k].kind != STV__TEXT) continue;
+            stv_text_layout *t = &L->texts[L->n_texts];
+            if (!annotation_box(c, fig ? &whole : &L->axes[i], &sh[k], &t->box)) continue;
+            t->axes = fig ? -1 : (int)i;
+            t->clipped = sh[k].t.clip != 0;
+            L->n_texts++;
+        }
+    }
+    return 0;
+}
+
 int stv__layout(const stv_figure *f, stv__font *font, stv_figure_layout **out, stv_error *err)
 {
     *out = NULL;
@@ -606,208 +940,27 @@ int stv__layout(const stv_figure *f, stv__font *font, stv_figure_layout **out, s
     L->px_per_pt = c.ppt;
     L->n_axes = f->n_axes;
     L->axes = als;
-    float W = (float)f->width, H = (float)f->height, fs = c.fs;
-    float pad = fs * 0.7f;
-    float top = pad, bottom = H - pad;
-    if (f->title) {
-        stv__text_ext e = measure(&c, f->title, fs * 1.4f, 0);
-        L->title_box = rect((W - e.w) * 0.5f, top, e.w, e.ascent + e.descent);
-        top += L->title_box.h + fs * 0.6f;
-    }
-    if (f->footer) {
-        stv__text_ext e = measure(&c, f->footer, fs * 0.85f, 1);
-        float h = e.ascent + e.descent;
-        L->footer_box = rect(W - pad - e.w, bottom - h, e.w, h);
-        bottom -= h + fs * 0.5f;
-    }
-    float gap = fs * 0.8f;
-    float cw = (W - 2 * pad - gap * (float)(f->cols - 1)) / (float)f->cols;
+    const float fs = c.fs, pad = fs * 0.7f, gap = fs * 0.8f;
+    float top, bottom;
+    place_figure_text(&c, L, pad, &top, &bottom);
+    float cw = ((float)f->width - 2 * pad - gap * (float)(f->cols - 1)) / (float)f->cols;
     float ch = (bottom - top - gap * (float)(f->rows - 1)) / (float)f->rows;
     if (cw < 8) cw = 8;
     if (ch < 8) ch = 8;
-    float tick_px = fs;
     for (size_t i = 0; i < f->n_axes; i++) {
         const stv_axes *ax = f->axes[i];
-        panel_work *p = &pw[i];
-        p->ax = ax;
-        p->al = &als[i];
-        stv_axes_layout *al = p->al;
-        al->cell = rect(pad + (float)ax->col * (cw + gap), top + (float)ax->row * (ch + gap),
+        init_panel(&c, &pw[i], ax, &als[i],
+                   rect(pad + (float)ax->col * (cw + gap), top + (float)ax->row * (ch + gap),
                         cw * (float)ax->colspan + gap * (float)(ax->colspan - 1),
-                        ch * (float)ax->rowspan + gap * (float)(ax->rowspan - 1));
-        p->x = (axis_work){&ax->x, 'x', &al->x, 0, 0, 0, 0, 0};
-        p->y = (axis_work){&ax->y, 'y', &al->y, 0, 0, 0, 0, 0};
-        p->y2 = (axis_work){&ax->y2, '2', &al->y2, 0, 0, 0, 0, 0};
-        al->x.present = al->y.present = !ax->frameless;
-        al->y2.present = !ax->frameless && ax->y2.enabled;
-        axis_limits(ax, 'x', &al->x.lo, &al->x.hi);
-        axis_limits(ax, 'y', &al->y.lo, &al->y.hi);
-        axis_limits(ax, '2', &al->y2.lo, &al->y2.hi);
-        al->x.log = ax->x.scale == STV_SCALE_LOG;
-        al->y.log = ax->y.scale == STV_SCALE_LOG;
-        al->y2.log = ax->y2.scale == STV_SCALE_LOG;
-        if (!ax->frameless) {
-            if (ax->x.label) {
-                stv__text_ext e = measure(&c, ax->x.label, fs, 0);
-                p->x.label_h = e.ascent + e.descent;
-            }
-            if (ax->y.label) {
-                stv__text_ext e = measure(&c, ax->y.label, fs, 0);
-                p->y.label_h = e.ascent + e.descent;
-            }
-            if (ax->y2.label) {
-                stv__text_ext e = measure(&c, ax->y2.label, fs, 0);
-                p->y2.label_h = e.ascent + e.descent;
-            }
-        }
-        if (ax->title) {
-            stv__text_ext e = measure(&c, ax->title, fs * 1.2f, 0);
-            p->title_h = e.ascent + e.descent;
-        }
-        p->legend = ax->legend;
-        p->n_legend =
-            stv__legend_measure(font, ax, c.ppt, f->font_size, ax->legend_columns, &p->lm);
+                        ch * (float)ax->rowspan + gap * (float)(ax->rowspan - 1)));
     }
-    /* Iterate: ticks depend on the plot size, decorations on the ticks. */
-    int pass_limit = 4;
-    for (int pass = 0; pass < pass_limit; pass++) {
-        for (size_t i = 0; i < f->n_axes; i++) {
-            panel_work *p = &pw[i];
-            stv_axes_layout *al = p->al;
-            if (pass == 0) {
-                al->plot = rect(al->cell.x + fs * 4, al->cell.y + fs, al->cell.w - fs * 5,
-                                al->cell.h - fs * 4);
-            }
-            if (p->ax->frameless) {
-                p->x.tick_w = p->x.tick_h = p->y.tick_w = p->y.tick_h = 0;
-                al->x.n_ticks = al->y.n_ticks = al->y2.n_ticks = 0;
-            } else {
-                fill_ticks(&c, &p->x, al->plot.w, tick_px);
-                fill_ticks(&c, &p->y, al->plot.h, tick_px);
-                if (al->y2.present) fill_ticks(&c, &p->y2, al->plot.h, tick_px);
-            }
-            if (p->legend == STV_LEGEND_OUTSIDE_BOTTOM && p->n_legend &&
-                p->ax->legend_columns < 1) {
-                /* as many columns as fit the cell */
-                int cols = p->n_legend;
-                for (; cols > 1; cols--) {
-                    stv__legend_measure(font, p->ax, c.ppt, f->font_size, cols, &p->lm);
-                    if (p->lm.w <= al->cell.w) break;
-                }
-                stv__legend_measure(font, p->ax, c.ppt, f->font_size, cols, &p->lm);
-            }
-            decorations(&c, p);
-        }
-        /* align plot edges across each grid column and row */
-        float colL[8] = {0}, colR[8] = {0}, rowT[8] = {0}, rowB[8] = {0};
-        for (size_t i = 0; i < f->n_axes; i++) {
-            const stv_axes *ax = pw[i].ax;
-            int cr = ax->col + ax->colspan - 1, rb = ax->row + ax->rowspan - 1;
-            colL[ax->col] = fmaxf(colL[ax->col], pw[i].dl);
-            colR[cr] = fmaxf(colR[cr], pw[i].dr);
-            rowT[ax->row] = fmaxf(rowT[ax->row], pw[i].dt);
-            rowB[rb] = fmaxf(rowB[rb], pw[i].db);
-        }
-        for (size_t i = 0; i < f->n_axes; i++) {
-            panel_work *p = &pw[i];
-            const stv_axes *ax = p->ax;
-            stv_axes_layout *al = p->al;
-            float l = colL[ax->col], r = colR[ax->col + ax->colspan - 1];
-            float t = rowT[ax->row], b = rowB[ax->row + ax->rowspan - 1];
-            if (ax->frameless) {
-                l = p->dl;
-                r = p->dr;
-                t = p->dt;
-                b = p->db;
-            }
-            al->plot = rect(al->cell.x + l, al->cell.y + t, al->cell.w - l - r, al->cell.h - t - b);
-            if (al->plot.w < 4) al->plot.w = 4;
-            if (al->plot.h < 4) al->plot.h = 4;
-            if (ax->equal_aspect && !al->x.log && !al->y.log) {
-                axis_limits(ax, 'x', &al->x.lo, &al->x.hi);
-                axis_limits(ax, 'y', &al->y.lo, &al->y.hi);
-                double sx = al->plot.w / fabs(al->x.hi - al->x.lo),
-                       sy = al->plot.h / fabs(al->y.hi - al->y.lo);
-                if (sx > sy) {
-                    double mid = (al->x.lo + al->x.hi) / 2,
-                           half = (al->x.hi - al->x.lo) / 2 * sx / sy;
-                    al->x.lo = mid - half;
-                    al->x.hi = mid + half;
-                } else {
-                    double mid = (al->y.lo + al->y.hi) / 2,
-                           half = (al->y.hi - al->y.lo) / 2 * sy / sx;
-                    al->y.lo = mid - half;
-                    al->y.hi = mid + half;
-                }
-            }
-        }
-        /* legend "best": decided once the plot areas are final */
-        if (pass == pass_limit - 2) {
-            int again = 0;
-            for (size_t i = 0; i < f->n_axes; i++) {
-                panel_work *p = &pw[i];
-                if (!p->n_legend || p->ax->legend != STV_LEGEND_BEST ||
-                    p->legend != STV_LEGEND_BEST)
-                    continue;
-                stv_axes_layout *al = p->al;
-                set_axis_px(al, &al->x, 'x');
-                int bk;
-                double best = best_spot(p->ax, al, p->lm.w, p->lm.h, fs, &bk);
-                /* every spot hides a curve: move it out of the way */
-                if (best > 0.5 * (p->lm.w + p->lm.h) || p->lm.w > al->plot.w * 0.6f ||
-                    p->lm.h > al->plot.h * 0.7f) {
-                    p->legend = (al->cell.w > 3.5f * p->lm.w) ? STV_LEGEND_OUTSIDE_RIGHT
-                                                              : STV_LEGEND_OUTSIDE_BOTTOM;
-                    again = 1;
-                }
-            }
-            if (again) pass_limit++;
-            if (pass_limit > 6) pass_limit = 6;
-        }
-    }
-    /* final placement of ticks, labels, titles and legends */
-    for (size_t i = 0; i < f->n_axes; i++) {
-        panel_work *p = &pw[i];
-        stv_axes_layout *al = p->al;
-        const stv_axes *ax = p->ax;
-        if (!ax->frameless) {
-            place_axis(&c, p, &p->x, tick_px);
-            place_axis(&c, p, &p->y, tick_px);
-            if (al->y2.present) place_axis(&c, p, &p->y2, tick_px);
-            for (int k = 0; k < 3; k++) {
-                stv_axis_layout *o = k == 0 ? &al->x : k == 1 ? &al->y : &al->y2;
-                char which = k == 0 ? 'x' : k == 1 ? 'y' : '2';
-                for (size_t m = 0; m < o->n_minor; m++)
-                    o->minor_pos[m] = (float)stv_axis_to_px(al, which, o->minor_pos[m]);
-            }
-        }
-        if (ax->title) {
-            stv__text_ext e = measure(&c, ax->title, fs * 1.2f, 0);
-            float expo = fmaxf(p->y.exp_h, p->y2.exp_h);
-            float y =
-                al->plot.y - STV__TITLE_PAD_PT * c.ppt - (expo ? expo + fs * 0.3f : 0) - p->title_h;
-            /* panels of one row share the top decoration: titles line up */
-            if (!ax->frameless && y > al->cell.y) y = al->cell.y;
-            al->title_box = rect(al->plot.x + (al->plot.w - e.w) * 0.5f, y, e.w, p->title_h);
-        }
-        if (p->n_legend) {
-            float w = p->lm.w, h = p->lm.h;
-            if (p->legend == STV_LEGEND_OUTSIDE_RIGHT) {
-                float x = al->plot.x + al->plot.w + p->dr - w - fs * 0.2f;
-                al->legend_box = rect(x, al->plot.y, w, h);
-            } else if (p->legend == STV_LEGEND_OUTSIDE_BOTTOM) {
-                al->legend_box = rect(al->plot.x + (al->plot.w - w) * 0.5f,
-                                      al->plot.y + al->plot.h + p->db - h, w, h);
-            } else if (p->legend == STV_LEGEND_BEST) {
-                int bk;
-                best_spot(ax, al, w, h, fs, &bk);
-                al->legend_box = legend_at(STV_LEGEND_BEST, bk, al->plot, w, h, fs * 0.5f);
-            } else {
-                al->legend_box = legend_at(p->legend, 0, al->plot, w, h, fs * 0.5f);
-            }
-        }
-    }
+    size_plots(&c, pw);
+    for (size_t i = 0; i < f->n_axes; i++) place_panel(&c, &pw[i]);
     free(pw);
+    if (place_annotations(&c, L)) {
+        stv_figure_layout_free(L);
+        return stv_error_set(err, STV_ERR_NOMEM, "layout: out of memory");
+    }
     *out = L;
     return 0;
 }
@@ -816,6 +969,7 @@ void stv_figure_layout_free(stv_figure_layout *l)
 {
     if (!l) return;
     free(l->axes);
+    free(l->texts);
     free(l);
 }
 

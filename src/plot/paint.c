@@ -1005,7 +1005,7 @@ int stv__paint(stv__painter *p, const stv_figure *f, const stv_figure_layout *L,
             if (al->y2.present) paint_axis_text(&c, &ax->y2, &al->y2, '2');
         }
         if (ax->title && al->title_box.w > 0)
-            text_at_box(&c, ax->title, c.fs * 1.2f, 0, al->title_box.x, al->title_box.y, 0,
+            text_at_box(&c, ax->title, al->title_px, 0, al->title_box.x, al->title_box.y, 0,
                         STV__INK);
         const stv__shape **so = ax->n_shapes ? malloc(ax->n_shapes * sizeof *so) : NULL;
         if (ax->n_shapes && !so) return stv_error_set(err, STV_ERR_NOMEM, "render: out of memory");
@@ -1017,7 +1017,7 @@ int stv__paint(stv__painter *p, const stv_figure *f, const stv_figure_layout *L,
     }
     clip_full(&c);
     if (f->title && L->title_box.w > 0)
-        text_at_box(&c, f->title, c.fs * 1.4f, 0, L->title_box.x, L->title_box.y, 0, STV__INK);
+        text_at_box(&c, f->title, L->title_px, 0, L->title_box.x, L->title_box.y, 0, STV__INK);
     if (f->footer && L->footer_box.w > 0)
         text_at_box(&c, f->footer, c.fs * 0.85f, 1, L->footer_box.x, L->footer_box.y, 0,
                     STV_RGB(0x606060));

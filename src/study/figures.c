@@ -328,6 +328,97 @@ void stv__fmt_sig(char *buf, size_t size, double v, int digits)
     stv_fmt_num(buf, size, v, digits, STV_FMT_FIGURE);
 }
 
+/* ------------------------------------------------------------ label placer */
+
+void stv__placer_init(stv__placer *p, const stv__figctx *c, double x0, double x1, double y0,
+                      double y1, double frac_w, double frac_h)
+{
+    memset(p, 0, sizeof *p);
+    p->x0 = x0, p->x1 = x1, p->y0 = y0, p->y1 = y1;
+    p->sx = frac_w * c->st->width / (x1 - x0);
+    p->sy = frac_h * c->st->height / (y1 - y0);
+    p->dpi = fmin(c->st->width / 8.0, c->st->height / 5.0); /* the figures' dpi (figure.c) */
+}
+
+static void take(stv__placer *p, double bx0, double by0, double bx1, double by1)
+{
+    if (p->n >= (int)(sizeof p->box / sizeof p->box[0])) return;
+    double *b = p->box[p->n++];
+    b[0] = bx0, b[1] = by0, b[2] = bx1, b[3] = by1;
+}
+
+void stv__placer_block(stv__placer *p, double x, double y, double pt)
+{
+    double r = 0.5 * pt * p->dpi / 72.0, px = (x - p->x0) * p->sx, py = (y - p->y0) * p->sy;
+    take(p, px - r, py - r, px + r, py + r);
+}
+
+static int free_at(const stv__placer *p, double bx0, double by0, double bx1, double by1)
+{
+    if (bx0 < 0 || by0 < 0 || bx1 > (p->x1 - p->x0) * p->sx || by1 > (p->y1 - p->y0) * p->sy)
+        return 0;
+    for (int i = 0; i < p->n; i++) {
+        const double *b = p->box[i];
+        if (bx0 < b[2] && b[0] < bx1 && by0 < b[3] && b[1] < by1) return 0;
+    }
+    return 1;
+}
+
+static int utf8_chars(const char *s)
+{
+    int n = 0;
+    for (; *s; s++) n += ((unsigned char)*s & 0xC0) != 0x80;
+    return n;
+}
+
+void stv__placer_block_text(stv__placer *p, double x, double y, const char *text, float pt,
+                            stv_align ha, stv_align va)
+{
+    const double em = pt * p->dpi / 72.0, w = utf8_chars(text) * 0.6 * em, h = 1.3 * em;
+    double px = (x - p->x0) * p->sx, py = (y - p->y0) * p->sy;
+    double bx = ha == STV_ALIGN_CENTER ? px - w / 2 : ha == STV_ALIGN_RIGHT ? px - w : px;
+    double by = va == STV_ALIGN_TOP ? py - h : va == STV_ALIGN_BOTTOM ? py : py - h / 2;
+    take(p, bx, by, bx + w, by + h);
+}
+
+int stv__placer_text(stv__placer *p, stv_axes *ax, double x, double y, const char *text, float pt,
+                     stv_color color)
+{
+    const int nchar = utf8_chars(text);
+    const double em = pt * p->dpi / 72.0;
+    /* 0.6 em a character and 1.3 em a line: a little more than DejaVu Sans
+     * needs, for the estimate's error */
+    const double w = nchar * 0.6 * em, h = 1.3 * em, g = 0.5 * em;
+    const double px = (x - p->x0) * p->sx, py = (y - p->y0) * p->sy;
+    for (int ring = 1; ring <= 6; ring++) {
+        const double d = g * ring;
+        /* below, above, right, left, then the four diagonals: box corners
+         * in px (y up) */
+        const double cand[8][4] = {{px - w / 2, py - d - h, px + w / 2, py - d},
+                                   {px - w / 2, py + d, px + w / 2, py + d + h},
+                                   {px + d, py - h / 2, px + d + w, py + h / 2},
+                                   {px - d - w, py - h / 2, px - d, py + h / 2},
+                                   {px + d, py - d - h, px + d + w, py - d},
+                                   {px - d - w, py - d - h, px - d, py - d},
+                                   {px + d, py + d, px + d + w, py + d + h},
+                                   {px - d - w, py + d, px - d, py + d + h}};
+        for (int k = 0; k < 8; k++) {
+            const double *b = cand[k];
+            if (!free_at(p, b[0], b[1], b[2], b[3])) continue;
+            take(p, b[0], b[1], b[2], b[3]);
+            const double cx = p->x0 + (b[0] + b[2]) / 2 / p->sx,
+                         cy = p->y0 + (b[1] + b[3]) / 2 / p->sy;
+            stv_fig_text(ax, cx, cy, text,
+                         &(stv_text_desc){.size = pt,
+                                          .halign = STV_ALIGN_CENTER,
+                                          .valign = STV_ALIGN_MIDDLE,
+                                          .color = color});
+            return 1;
+        }
+    }
+    return 0;
+}
+
 /* ------------------------------------------------------------ families */
 
 int stv__level_is_nominal(const stv_study *s, const stv_sweep *sw, int i)

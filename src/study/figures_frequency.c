@@ -181,9 +181,11 @@ int stv__fig_frf_nominal(stv__figctx *c)
             const stv_peak *pk = &f->peaks[j][p];
             if (!isfinite(pk->amplitude)) continue;
             /* Two or more peaks: labels of the lower ones to the left, so
-             * neighbouring labels grow apart; one peak: to the right unless
-             * it sits in the right third. */
-            int side = nfin > 1 ? (k < nfin - 1 ? -1 : 1) : (pk->omega > 0.7 * s->wmax ? -1 : 1);
+             * neighbouring labels grow apart, but only where a label has room
+             * (a label is about a quarter of the axis wide); a peak in the
+             * right third is labelled to its left. */
+            const double at = pk->omega / s->wmax;
+            int side = at > 0.7 ? -1 : nfin > 1 && k < nfin - 1 && at > 0.3 ? -1 : 1;
             label_peak(s, ax, pk, ci->unit, side, 0.012 * ytop);
             k++;
         }

@@ -75,6 +75,33 @@ int stv__fig_key(stv__figctx *c, const char *text);
 /* A whole figure that only says why it is empty (one frameless panel). */
 int stv__fig_empty(stv__figctx *c, const char *why);
 
+/* ---- labels that avoid markers and each other
+ * A builder does not know pixels, but a panel with fixed limits maps data to
+ * pixels nearly linearly: the placer estimates boxes from the figure size
+ * and the share of it the plot takes, keeps every marker and label placed so
+ * far, and puts each new label on the first free side of its point (the
+ * layout check then verifies the real boxes). */
+typedef struct stv__placer {
+    double x0, x1, y0, y1; /* data limits of the panel */
+    double sx, sy;         /* estimated px per data unit */
+    double dpi;
+    int n;
+    double box[96][4]; /* taken boxes, px from the plot's bottom-left: x0, y0, x1, y1 */
+} stv__placer;
+void stv__placer_init(stv__placer *p, const stv__figctx *c, double x0, double x1, double y0,
+                      double y1, double frac_w, double frac_h);
+/* A marker of `pt` points at (x, y) that labels must not cover. */
+void stv__placer_block(stv__placer *p, double x, double y, double pt);
+/* A text drawn elsewhere (anchor, alignment as stv_fig_text) that labels
+ * must not cover. */
+void stv__placer_block_text(stv__placer *p, double x, double y, const char *text, float pt,
+                            stv_align ha, stv_align va);
+/* Places text of size pt next to (x, y) (below, above, right, left, then
+ * farther out) clear of everything taken and inside the limits; draws it and
+ * returns 1, or draws nothing and returns 0 when no spot is free. */
+int stv__placer_text(stv__placer *p, stv_axes *ax, double x, double y, const char *text, float pt,
+                     stv_color color);
+
 /* ---- frequency axis: SI rad/s inside, the configured unit at the edge */
 double stv__freq_scale(const stv_study *s);           /* 1 or 1/(2π) */
 const char *stv__freq_axis_label(const stv_study *s); /* "ω [rad/s]" / "f [Hz]" */

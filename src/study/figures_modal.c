@@ -125,7 +125,7 @@ static double border_pos(const view *v, double x, double y)
     return 1 + (v->y1 - y) / h;                              /* left: 1..2 */
 }
 
-static void guide_zeta(stv_axes *ax, const view *v)
+static void guide_zeta(stv_axes *ax, const view *v, stv__placer *pl)
 {
     static const double zetas[] = {0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7};
     double kept[16];
@@ -149,18 +149,35 @@ static void guide_zeta(stv_axes *ax, const view *v)
             &(stv_line_desc){.color = guide, .width = 0.8f, .dash = STV_DASH_DASHED, .z = -2});
         char label[32];
         snprintf(label, sizeof label, "ζ = %g", z);
-        /* Just inside the border, along the ray. */
-        double lx = ex * 0.97, ly = ey * 0.97;
+        /* Inside the border by 1.5 % of the view, on the ray, clear of the
+         * frame: right of the ray under the top, above it at the left. */
         int top = fabs(ey - v->y1) <= 1e-9 * (v->y1 - v->y0);
-        stv_fig_text(ax, lx, ly, label,
-                     &(stv_text_desc){.size = 7.5f,
-                                      .color = STV_RGB(0x666666),
-                                      .halign = top ? STV_ALIGN_RIGHT : STV_ALIGN_LEFT,
-                                      .valign = top ? STV_ALIGN_TOP : STV_ALIGN_BOTTOM});
+        double lx, ly;
+        if (top) {
+            ly = v->y1 - 0.015 * (v->y1 - v->y0);
+            lx = dx / dy * ly - 0.004 * (v->x1 - v->x0);
+            /* near the left corner: keep the label's left end inside */
+            const double wl = 7 * 0.6 * 7.5 * pl->dpi / 72.0 / pl->sx;
+            if (lx - wl < v->x0 + 0.01 * (v->x1 - v->x0)) lx = v->x0 + 0.01 * (v->x1 - v->x0) + wl;
+        } else {
+            lx = v->x0 + 0.01 * (v->x1 - v->x0);
+            ly = dy / dx * lx + 0.01 * (v->y1 - v->y0);
+            /* near the top corner: keep the label's top inside */
+            const double hl = 1.3 * 7.5 * pl->dpi / 72.0 / pl->sy;
+            if (ly + hl > v->y1 - 0.015 * (v->y1 - v->y0))
+                ly = v->y1 - 0.015 * (v->y1 - v->y0) - hl;
+        }
+        const stv_align ha = top ? STV_ALIGN_RIGHT : STV_ALIGN_LEFT,
+                        va = top ? STV_ALIGN_TOP : STV_ALIGN_BOTTOM;
+        stv_fig_text(
+            ax, lx, ly, label,
+            &(stv_text_desc){.size = 7.5f, .color = STV_RGB(0x666666), .halign = ha, .valign = va});
+        stv__placer_block_text(pl, lx, ly, label, 7.5f, ha, va);
     }
 }
 
-static void guide_wn(const stv_study *s, stv_axes *ax, const view *v, double wn_max)
+static void guide_wn(const stv_study *s, stv_axes *ax, const view *v, double wn_max,
+                     stv__placer *pl)
 {
     /* The view is in the frequency unit already (see stv__fig_poles). */
     stv_ticks t;
@@ -202,6 +219,8 @@ static void guide_wn(const stv_study *s, stv_axes *ax, const view *v, double wn_
         stv_fig_text(
             ax, lx, -ly, label,
             &(stv_text_desc){.size = 7.5f, .color = STV_RGB(0x666666), .valign = STV_ALIGN_TOP});
+        stv__placer_block_text(pl, lx, ly, label, 7.5f, STV_ALIGN_LEFT, STV_ALIGN_BOTTOM);
+        stv__placer_block_text(pl, lx, -ly, label, 7.5f, STV_ALIGN_LEFT, STV_ALIGN_TOP);
     }
     free(xs);
 }
@@ -224,9 +243,8 @@ static void add_poles(stv_axes *ax, const stv_modal *md, double unit, const char
 }
 
 static void label_poles(const stv_study *s, stv_axes *ax, const stv_modal *md, int upper,
-                        stv_color col, const view *v)
+                        stv_color col, const view *v, stv__placer *pl)
 {
-    const double dy = 0.03 * (v->y1 - v->y0);
     double done[STV_MAX_STATE][2];
     int nd = 0;
     const double unit = stv__freq_scale(s);
@@ -251,10 +269,7 @@ static void label_poles(const stv_study *s, stv_axes *ax, const stv_modal *md, i
         stv__fmt_sig(z, sizeof z, fabs(p->zeta) < 1e-12 ? 0.0 : p->zeta, 3);
         snprintf(label, sizeof label, "%s %s, ζ %s", w, stv__freq_unit(s),
                  isfinite(p->zeta) ? z : "n/a");
-        stv_fig_text(
-            ax, creal(ps), cimag(ps) - dy, label,
-            &(stv_text_desc){
-                .size = 7.5f, .halign = STV_ALIGN_CENTER, .valign = STV_ALIGN_TOP, .color = col});
+        stv__placer_text(pl, ax, creal(ps), cimag(ps), label, 7.5f, col);
     }
 }
 
@@ -307,8 +322,16 @@ int stv__fig_poles(stv__figctx *c)
                  &(stv_line_desc){.color = STV_RGB(0x444444), .width = 0.8f, .z = -1});
     stv_fig_line(ax, zero, ax_y, 2,
                  &(stv_line_desc){.color = STV_RGB(0x444444), .width = 0.8f, .z = -1});
-    guide_zeta(ax, &v);
-    guide_wn(s, ax, &v, wn_max * 1.15);
+    /* The plot takes about 0.87 of the width and 0.6 of the height (title
+     * above; ticks, label, legend and footer below). */
+    stv__placer pl;
+    stv__placer_init(&pl, c, v.x0, v.x1, v.y0, v.y1, 0.87, 0.6);
+    for (int m = 0; m < 2; m++)
+        for (int k = 0; mds[m] && k < mds[m]->npoles; k++)
+            stv__placer_block(&pl, creal(mds[m]->pole[k].s) * unit, cimag(mds[m]->pole[k].s) * unit,
+                              m ? 11 : 13);
+    guide_zeta(ax, &v, &pl);
+    guide_wn(s, ax, &v, wn_max * 1.15, &pl);
     add_poles(ax, &s->modal, unit, "vehicle", STV_BLACK, 11);
     if (mds[1]) {
         char lab[96];
@@ -318,8 +341,8 @@ int stv__fig_poles(stv__figctx *c)
     /* Each pole pair labelled once, just below its marker: the vehicle's in
      * the upper half, the absorber model's in the lower, so the two sets,
      * whose poles sit close together, never share a neighbourhood. */
-    label_poles(s, ax, &s->modal, 1, STV_BLACK, &v);
-    if (mds[1]) label_poles(s, ax, mds[1], 0, STV_ABSORBER, &v);
+    label_poles(s, ax, &s->modal, 1, STV_BLACK, &v, &pl);
+    if (mds[1]) label_poles(s, ax, mds[1], 0, STV_ABSORBER, &v, &pl);
     if (s->modal.flags & STV_MODAL_UNSTABLE)
         stv__fig_note(ax, 0.99, 0.98, STV_ALIGN_RIGHT, STV_ALIGN_TOP,
                       "unstable: a pole with Re s > 0");

@@ -364,6 +364,39 @@ static void class_csv(const stv_study *s, stv_buf *csv, double *(*y)[STV_ROAD_CL
     csv_columns(csv, s->ride.sweep.nspeeds, nc, head, col);
 }
 
+/* The names of the comfort bands in the right margin, each level with its
+ * lower limit (and "not uncomfortable" below the first), at the heights the
+ * log axis gives them: from the data range as the layout will widen it. */
+static void ax_band_labels(stv_axes *ax, double *const *y, int n)
+{
+    double lo = INFINITY, hi = -INFINITY;
+    for (int k = 0; k < STV_ROAD_CLASSES; k++)
+        for (int i = 0; i < n; i++)
+            if (y[k][i] > 0 && isfinite(y[k][i])) lo = fmin(lo, y[k][i]), hi = fmax(hi, y[k][i]);
+    /* the hlines are data too */
+    lo = fmin(lo, comfort_bands[1].lo);
+    hi = fmax(hi, comfort_bands[NBANDS - 1].lo);
+    stv_auto_limits(&lo, &hi, 0.05, 1);
+    stv_axes_ylim(ax, lo, hi);
+    const double span = log10(hi / lo);
+    for (int k = 0; k < NBANDS; k++) {
+        char lab[80];
+        if (k == 0)
+            snprintf(lab, sizeof lab, "%s (< %g)", comfort_bands[0].label, comfort_bands[0].hi);
+        else
+            snprintf(lab, sizeof lab, isfinite(comfort_bands[k].hi) ? "%s (%g–%g)" : "%s (> %g)",
+                     comfort_bands[k].label, comfort_bands[k].lo, comfort_bands[k].hi);
+        /* "not uncomfortable" half a band below the first limit */
+        const double at = k == 0 ? comfort_bands[1].lo / 1.6 : comfort_bands[k].lo;
+        if (at < lo || at > hi) continue;
+        stv_fig_text(ax, 1.012, log10(at / lo) / span, lab,
+                     &(stv_text_desc){.coord = STV_COORD_AXES,
+                                      .size = 7.0f,
+                                      .valign = STV_ALIGN_MIDDLE,
+                                      .color = STV_RGB(0x333333)});
+    }
+}
+
 int stv__fig_comfort_speed(stv__figctx *c)
 {
     const stv_study *s = c->s;
@@ -382,13 +415,15 @@ int stv__fig_comfort_speed(stv__figctx *c)
                                             .min = 0,
                                             .max = s->ride.sweep.speed[s->ride.sweep.nspeeds - 1]},
                                       .y = {.label = "a_w [m/s²]", .scale = STV_SCALE_LOG},
-                                      .legend = STV_LEGEND_OUTSIDE_RIGHT,
+                                      .legend = STV_LEGEND_OUTSIDE_BOTTOM,
                                       .legend_title = "road class"});
     double *const *y = s->ride.sweep.rms_wk;
     class_curves(s, ax, y, 1);
     /* Comfort reactions: each band's lower limit solid, its upper limit
      * dotted (the ranges overlap), the name just above the lower limit. */
-    const double xr = 0.985 * s->ride.sweep.speed[s->ride.sweep.nspeeds - 1];
+    /* Comfort reactions: each band's lower limit solid, its upper limit
+     * dotted (the ranges overlap); the names in the right margin, level with
+     * each lower limit, where no curve runs (the legend goes below). */
     for (int k = 1; k < NBANDS; k++) {
         stv_fig_hline(ax, comfort_bands[k].lo,
                       &(stv_line_desc){.color = STV_RGB(0x555555), .width = 0.9f, .z = 1});
@@ -398,25 +433,8 @@ int stv__fig_comfort_speed(stv__figctx *c)
                 ax, comfort_bands[k].hi,
                 &(stv_line_desc){
                     .color = STV_RGB(0x999999), .width = 0.8f, .dash = STV_DASH_DOTTED, .z = 1});
-        char lab[80];
-        snprintf(lab, sizeof lab, isfinite(comfort_bands[k].hi) ? "%s (%g–%g)" : "%s (> %g)",
-                 comfort_bands[k].label, comfort_bands[k].lo, comfort_bands[k].hi);
-        /* Boxed: the class curves cross the labels. */
-        stv_fig_text(ax, xr, comfort_bands[k].lo * 1.04, lab,
-                     &(stv_text_desc){.size = 7.0f,
-                                      .halign = STV_ALIGN_RIGHT,
-                                      .valign = STV_ALIGN_BOTTOM,
-                                      .color = STV_RGB(0x333333),
-                                      .clip = 1,
-                                      .box = 1});
     }
-    stv_fig_text(ax, xr, 0.315 / 1.04, "not uncomfortable (< 0.315)",
-                 &(stv_text_desc){.size = 7.0f,
-                                  .halign = STV_ALIGN_RIGHT,
-                                  .valign = STV_ALIGN_TOP,
-                                  .color = STV_RGB(0x333333),
-                                  .clip = 1,
-                                  .box = 1});
+    ax_band_labels(ax, y, s->ride.sweep.nspeeds);
     stv__fig_key(c, "comfort reactions: ISO 2631-1:1997 Annex C, a_w in m/s² (ranges overlap)");
     double *sets[1][STV_ROAD_CLASSES];
     for (int k = 0; k < STV_ROAD_CLASSES; k++) sets[0][k] = y[k];
@@ -494,26 +512,34 @@ int stv__fig_absorber_damped(stv__figctx *c)
     stv__fmt_sig(ka, sizeof ka, t->absorber.stiffness, 3);
     stv__fmt_sig(ca, sizeof ca, t->absorber.damping, 3);
     snprintf(title, sizeof title,
-             "Den Hartog on mode 1: μ = %s, f = %s, ζ = %s; k_A = %s N/m, c_A = %s N s/m", mu, f, z,
+             "Den Hartog on mode 1: μ = %s, f = %s, ζ = %s, k_A = %s N/m, c_A = %s N s/m", mu, f, z,
              ka, ca);
     const double kf = stv__freq_scale(s);
+    /* Up to 4 × the highest of the four peaks: past it all curves are the
+     * same roll-off, and the resonances would be squeezed into a corner. */
+    double wtop = 0;
+    const stv_band_stats *sts[4] = {&a->none_stats, &a->undamped_stats, &a->tuned_stats,
+                                    &a->optimum_stats};
+    for (int k = 0; k < 4; k++)
+        if (isfinite(sts[k]->peak_omega)) wtop = fmax(wtop, 4 * sts[k]->peak_omega);
+    if (!(wtop > a->omega[0]) || wtop > a->omega[a->points - 1]) wtop = a->omega[a->points - 1];
     stv_axes *ax = stv_fig_axes(c->fig, 0, 0,
                                 &(stv_axes_desc){.title = title,
                                                  .x = {.label = stv__freq_axis_label(s),
                                                        .fixed = 1,
                                                        .min = a->omega[0] * kf,
-                                                       .max = a->omega[a->points - 1] * kf},
+                                                       .max = wtop * kf},
                                                  .y = {.label = "|y| [m]", .include_zero = 1},
-                                                 .legend = STV_LEGEND_UPPER_RIGHT});
+                                                 .legend = STV_LEGEND_BEST});
     double *x = malloc(a->points * sizeof *x);
     if (!x) return stv_error_set(c->err, STV_ERR_NOMEM, "out of memory");
     for (size_t i = 0; i < a->points; i++) x[i] = a->omega[i] * kf;
     const double *amp[4] = {a->amp_none, a->amp_undamped, a->amp_tuned, a->amp_optimum};
     const stv_band_stats *st[4] = {&a->none_stats, &a->undamped_stats, &a->tuned_stats,
                                    &a->optimum_stats};
-    static const char *const name[4] = {"no absorber", "undamped absorber (thesis), k_A = m_A ω²",
-                                        "tuned mass damper (Den Hartog)",
-                                        "min–max damper (numerical)"};
+    /* Short names: the legend must fit beside the resonances of any vehicle. */
+    static const char *const name[4] = {"no absorber", "undamped, k_A = m_A ω² (thesis)",
+                                        "Den Hartog TMD", "min–max damper"};
     const stv_color col[4] = {STV_GRAY, STV_BLUE, STV_RED, STV_PURPLE};
     static const stv_dash dash[4] = {STV_DASH_DASHED, STV_DASH_SOLID, STV_DASH_SOLID,
                                      STV_DASH_DASHED};
@@ -526,7 +552,7 @@ int stv__fig_absorber_damped(stv__figctx *c)
         if (k == 3) { /* the relative gain over Den Hartog's */
             char g[32];
             stv__fmt_sig(g, sizeof g, 100 * (st[3]->peak / st[2]->peak - 1), 3);
-            snprintf(gain, sizeof gain, " (peak %s %% vs Den Hartog)", g);
+            snprintf(gain, sizeof gain, " (%s %% vs TMD)", g);
         }
         snprintf(lab, sizeof lab, "%s: peak %s m at %s %s, band RMS %s m%s", name[k], pk, pw,
                  stv__freq_unit(s), rms, gain);
