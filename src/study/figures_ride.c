@@ -464,17 +464,22 @@ int stv__fig_stroke_speed(stv__figctx *c)
                       .min = 0,
                       .max = s->ride.sweep.speed[s->ride.sweep.nspeeds - 1]},
                 .y = {.label = q ? "s_R RMS [m]" : "s_F RMS [m]", .scale = STV_SCALE_LOG},
-                .legend = q ? STV_LEGEND_NONE : STV_LEGEND_UPPER_LEFT,
-                .legend_title = "road class",
-                .legend_columns = 2});
+                /* Below the plots: ten entries are wider than one panel. */
+                .legend = q ? STV_LEGEND_NONE : STV_LEGEND_OUTSIDE_BOTTOM,
+                .legend_title = "road class"});
         class_curves(s, ax, sets[q], q == 0);
-        /* The same headroom on both panels, for the legend's five rows. */
-        double top = 0;
+        /* One y range for both panels, so front and rear compare by eye. */
+        double lo = s->cfg.optimize.stroke_limit, hi = lo;
         for (int k = 0; k < STV_ROAD_CLASSES; k++)
             for (size_t i = 0; i < s->ride.sweep.nspeeds; i++)
-                top = fmax(top, fmax(s->ride.sweep.rms[k][STV_ROAD_STROKE_FRONT][i],
-                                     s->ride.sweep.rms[k][STV_ROAD_STROKE_REAR][i]));
-        if (top > 0 && isfinite(top)) stv_axes_ylim(ax, NAN, 300 * top);
+                for (int r = 0; r < 2; r++) {
+                    const double y = s->ride.sweep.rms[k][STV_ROAD_STROKE_FRONT + r][i];
+                    if (y > 0 && isfinite(y)) lo = fmin(lo, y), hi = fmax(hi, y);
+                }
+        if (lo > 0 && hi > lo) {
+            stv_auto_limits(&lo, &hi, 0.05, 1);
+            stv_axes_ylim(ax, lo, hi);
+        }
         char lab[64], v[32];
         stv__fmt_value(v, sizeof v, s->cfg.optimize.stroke_limit);
         snprintf(lab, sizeof lab, "limit %s m", v);

@@ -110,10 +110,17 @@ int stv__fig_stability_speed(stv__figctx *c)
             char t[48], v[32];
             stv__fmt_value(v, sizeof v, marks[j]);
             snprintf(t, sizeof t, "%s = %s m/s", names[j], v);
-            stv_fig_text(
-                ax, marks[j], lim * (j ? 0.86 : 0.95), t,
-                &(stv_text_desc){
-                    .size = 8.0f, .halign = STV_ALIGN_LEFT, .valign = STV_ALIGN_TOP, .box = 1});
+            /* v_w left of its line and v_c right of its own, where there is
+             * room (v_w < v_c), else one above the other: close speeds must
+             * not stack their boxes. */
+            const int left =
+                j == 0 && isfinite(marks[1]) && marks[0] < marks[1] && marks[0] > 0.25 * vmax;
+            const int low = j == 1 && isfinite(marks[0]) && !(marks[0] > 0.25 * vmax);
+            stv_fig_text(ax, marks[j], lim * (low ? 0.78 : 0.95), t,
+                         &(stv_text_desc){.size = 8.0f,
+                                          .halign = left ? STV_ALIGN_RIGHT : STV_ALIGN_LEFT,
+                                          .valign = STV_ALIGN_TOP,
+                                          .box = 1});
         }
         char wv[64], cv[64], key[200];
         speed_text(wv, sizeof wv, st->weave_speed, vmax);
@@ -160,12 +167,29 @@ int stv__fig_stability_locus(stv__figctx *c)
     char title[96], vm[32];
     stv__fmt_value(vm, sizeof vm, vmax);
     snprintf(title, sizeof title, "Root locus, speed 0 to %s m/s", vm);
-    stv_axes *ax = stv_fig_axes(c->fig, 0, 0,
-                                &(stv_axes_desc){.title = title,
-                                                 .x = {.label = "Re λ [1/s]"},
-                                                 .y = {.label = "Im λ [1/s]"},
-                                                 .legend = STV_LEGEND_OUTSIDE_RIGHT,
-                                                 .legend_title = "speed [m/s]"});
+    /* Fixed limits (the data's, 5 % wider, as the layout would choose), so
+     * the mode names can be placed off the tracks' start markers. */
+    double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+    for (int k = 0; k < STV_STABILITY_TRACKS; k++)
+        for (int i = 0; i < n; i++)
+            if (isfinite(creal(st->ev[k][i])) && isfinite(cimag(st->ev[k][i]))) {
+                x0 = fmin(x0, creal(st->ev[k][i])), x1 = fmax(x1, creal(st->ev[k][i]));
+                y0 = fmin(y0, cimag(st->ev[k][i])), y1 = fmax(y1, cimag(st->ev[k][i]));
+            }
+    stv_auto_limits(&x0, &x1, 0.08, 0);
+    stv_auto_limits(&y0, &y1, 0.12, 0);
+    stv_axes *ax = stv_fig_axes(
+        c->fig, 0, 0,
+        &(stv_axes_desc){.title = title,
+                         .x = {.label = "Re λ [1/s]", .fixed = 1, .min = x0, .max = x1},
+                         .y = {.label = "Im λ [1/s]", .fixed = 1, .min = y0, .max = y1},
+                         .legend = STV_LEGEND_OUTSIDE_RIGHT,
+                         .legend_title = "speed [m/s]"});
+    /* The plot takes about 0.77 of the width (legend right) and 0.72 of the height. */
+    stv__placer pl;
+    stv__placer_init(&pl, c, x0, x1, y0, y1, 0.77, 0.72);
+    for (int k = 0; k < STV_STABILITY_TRACKS; k++)
+        stv__placer_block(&pl, creal(st->ev[k][0]), cimag(st->ev[k][0]), 9);
     double *x = malloc((size_t)n * sizeof(double)), *y = malloc((size_t)n * sizeof(double));
     if (!x || !y) rc = stv_error_set(c->err, STV_ERR_NOMEM, "out of memory for figure 51");
     stv_fig_vline(ax, 0, &(stv_line_desc){.color = STV_GRAY, .width = 0.8f});
@@ -191,19 +215,17 @@ int stv__fig_stability_locus(stv__figctx *c)
     }
     /* Where each track starts (v = 0), and the name of each mode at the top speed. */
     for (int k = 0; !rc && k < STV_STABILITY_TRACKS; k++) {
-        double x0 = creal(st->ev[k][0]), y0 = cimag(st->ev[k][0]);
+        double sx = creal(st->ev[k][0]), sy = cimag(st->ev[k][0]);
         stv_fig_scatter(
-            ax, &x0, &y0, 1,
+            ax, &sx, &sy, 1,
             &(stv_scatter_desc){
                 .color = STV_BLACK, .marker = STV_MARKER_CIRCLE, .size = 5, .hollow = 1, .z = 2});
+    }
+    for (int k = 0; !rc && k < STV_STABILITY_TRACKS; k++) {
         if (k == 1) continue;
-        stv_fig_text(ax, creal(st->ev[k][n - 1]), cimag(st->ev[k][n - 1]),
-                     stv_stability_mode_name(stv_stability_track_mode(k)),
-                     &(stv_text_desc){.size = 8.5f,
-                                      .halign = STV_ALIGN_CENTER,
-                                      .valign = STV_ALIGN_BOTTOM,
-                                      .color = mode_color(stv_stability_track_mode(k)),
-                                      .box = 1});
+        stv__placer_text(&pl, ax, creal(st->ev[k][n - 1]), cimag(st->ev[k][n - 1]),
+                         stv_stability_mode_name(stv_stability_track_mode(k)), 8.5f,
+                         mode_color(stv_stability_track_mode(k)));
     }
     char key[160];
     snprintf(key, sizeof key, "circles: v = 0 (two ± real pairs); names at %s m/s", vm);
