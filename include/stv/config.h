@@ -82,6 +82,8 @@ typedef struct stv_config {
         char figures[96];    /* figure numbers to draw, "11-14,40"; "" = all */
         int paper;           /* printed page of report.html: 0 A4, 1 US letter */
         int titles;          /* 1: "Figure N: title" and the footer on each image */
+        int dpi;             /* resolution of the figures: PNG pHYs, the PDF/SVG page size */
+        int formats;         /* STV_FORMAT_* bits of the figure files written; default PNG */
     } report;
 
     struct {             /* [road] (ISO 8608 ride analysis) */
@@ -162,7 +164,15 @@ typedef enum stv_config_type {
     STV_CFG_SPEED_LIST, /* comma list of numbers in [lo, hi], count in stability.nspeeds */
     STV_CFG_PAPER,      /* A4 or letter */
     STV_CFG_FIGURES,    /* comma list of figure numbers and ranges, "11-14,40" ("" = all) */
+    STV_CFG_FORMATS,    /* comma list of png, svg, pdf (an int of STV_FORMAT_* bits) */
 } stv_config_type;
+
+/* The figure files a report writes ([report] format, --format). */
+enum { STV_FORMAT_PNG = 1, STV_FORMAT_SVG = 2, STV_FORMAT_PDF = 4 };
+/* Reads "png,svg,pdf" (any subset, each once) into *bits; 0, or -1 with why. */
+int stv_config_formats_parse(const char *s, int *bits, char *why, size_t why_size);
+/* Writes bits as "png,svg,pdf" into out (at most 12 bytes and a NUL). */
+void stv_config_formats_name(int bits, char out[16]);
 
 enum {
     STV_CFG_LO_OPEN = 1,        /* the value must be > lo (else >= lo) */

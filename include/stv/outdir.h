@@ -91,8 +91,8 @@ void stv_outdir_remove_tmp_now(const stv_outdir *o);
 
 /* 0 when the folder `path` may be replaced: it is empty, or holds a regular
  * marker file with stv's text and nothing but what stv writes (report.html,
- * results.json, drift.json, compare.html, compare.json, figures/ *.png,
- * data/ *.csv, stv's own temporary files), on
+ * results.json, drift.json, compare.html, compare.json, figures/ *.png *.svg
+ * *.pdf, data/ *.csv, stv's own temporary files), on
  * the file system of its parent. Otherwise STV_ERR_INPUT naming the file. */
 int stv_outdir_check(const char *path, stv_error *err);
 

@@ -66,6 +66,14 @@ int stv_render_png_buf(stv_renderer *r, const stv_figure *f, stv_buf *out, stv_e
 int stv_render_rgb(stv_renderer *r, const stv_figure *f, unsigned char **rgb, int *width,
                    int *height, stv_error *err);
 
+/* Vector versions of f from the same figure spec, layout and font as its
+ * PNG, a page as large as the PNG prints at the renderer's dpi: SVG (text
+ * as <text> elements in the font's family, every glyph's x given) and PDF
+ * (the font's used glyphs embedded, text selectable). Appended to out; the
+ * same bytes on every run. No GL is used. */
+int stv_render_svg_buf(stv_renderer *r, const stv_figure *f, stv_buf *out, stv_error *err);
+int stv_render_pdf_buf(stv_renderer *r, const stv_figure *f, stv_buf *out, stv_error *err);
+
 /* The layout the renderer used (or would use) for f, measured with its font.
  * Free with stv_figure_layout_free(). */
 int stv_renderer_layout(stv_renderer *r, const stv_figure *f, stv_figure_layout **out,

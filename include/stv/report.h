@@ -21,6 +21,8 @@ typedef struct stv_report_stats {
     double figures_ms;  /* building specs, rendering, encoding, writing (wall) */
     double render_ms;   /* summed over threads: layout + draw + readback */
     double encode_ms;   /* summed over threads: PNG encoding */
+    double svg_ms;      /* summed over threads: SVG (layout, painting, writing) */
+    double pdf_ms;      /* summed over threads: PDF (layout, painting, writing) */
     double html_ms;     /* results.json, drift, report.html */
     double total_ms;
     int figures;

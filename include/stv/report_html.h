@@ -13,6 +13,8 @@ typedef struct stv_report_figure {
     const stv_figure_entry *entry;
     const char *src;   /* "figures/fig11-amplitude-bounce.png", or a data: URI (--embed) */
     const char *csv;   /* "data/fig11-amplitude-bounce.csv" */
+    const char *svg;   /* "figures/fig11-amplitude-bounce.svg", or NULL when not written */
+    const char *pdf;   /* likewise the PDF */
     int width, height; /* pixels */
 } stv_report_figure;
 

@@ -20,6 +20,7 @@ int stv_cmd_report(int argc, char **argv)
     if (o.optimize) cfg.optimize.in_report = 1;
     if (o.figures) snprintf(cfg.report.figures, sizeof cfg.report.figures, "%s", o.figures);
     if (o.no_titles) cfg.report.titles = 0;
+    if (o.formats) cfg.report.formats = o.formats;
     stv_report_options opt = {
         .outdir = o.outdir ? o.outdir : "out",
         .jobs = o.jobs,

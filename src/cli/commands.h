@@ -77,6 +77,7 @@ typedef struct stv_cli_opts {
     int help;            /* -h/--help was given: help printed, exit 0 */
     const char *figures; /* --figures 11-14,40: [report] figures (checked) */
     int no_titles;       /* --no-titles: [report] titles = false */
+    int formats; /* --format png,svg,pdf: [report] format (STV_FORMAT_* bits; 0 = not given) */
 } stv_cli_opts;
 
 /* Parses argv for command argv[0] (its options from the table). Returns 0;

@@ -26,16 +26,19 @@ static const stv_cli_option options[] = {
     {'F', NULL, "--figures", "LIST",
      "draw only these figures, e.g. 11-14,40 ([report] figures; default: all)"},
     {'J', NULL, "--json", NULL, "print the answer as JSON on stdout"},
+    {'M', NULL, "--format", "LIST",
+     "figure files: any of png,svg,pdf ([report] format; default: png)"},
 };
 
 static const stv_cli_command commands[] = {
-    {"report", stv_cmd_report, "cojsepbugqFT", NULL,
+    {"report", stv_cmd_report, "cojsepbugqFTM", NULL,
      "run the whole study into DIR: figures, data, results.json, report.html",
-     "Renders every figure (PNG and CSV), results.json and report.html into a temporary\n"
-     "folder beside DIR and renames it into place when complete: a failed or interrupted\n"
-     "run leaves the previous DIR as it was.\n",
+     "Renders every figure (PNG, or the --format files, and CSV), results.json and\n"
+     "report.html into a temporary folder beside DIR and renames it into place when\n"
+     "complete: a failed or interrupted run leaves the previous DIR as it was.\n",
      "stv report -o out\n"
      "stv report -c templates/vehicles/yamaha-mt07.ini -o mt07 -j 0 --size=1200x800\n"
+     "stv report --figures 11-14 --format png,pdf,svg -o paper\n"
      "stv report --baseline last/results.json --junit junit.xml -o nightly\n"},
     {"modes", stv_cmd_modes, "c", NULL, "damp-style table of poles on stdout",
      "Poles, damping ratios, natural and damped frequencies, time constants and mode\n"

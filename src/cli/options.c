@@ -161,6 +161,14 @@ int stv_cli_parse(int argc, char **argv, stv_cli_opts *o)
         case 'J':
             o->json = 1;
             break;
+        case 'M': {
+            char why[128];
+            if (stv_config_formats_parse(val, &o->formats, why, sizeof why)) {
+                fprintf(stderr, "stv %s: --format: %s, got '%s'\n", cmd->name, why, val);
+                return 2;
+            }
+            break;
+        }
         case 'j':
             if (parse_int(val, 0, 256, &o->jobs)) {
                 fprintf(stderr, "stv %s: -j: expected 0..256 (0 = all cores), got '%s'\n",

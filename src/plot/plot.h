@@ -296,6 +296,31 @@ typedef struct stv__gl_painter {
 void stv__gl_painter_init(stv__gl_painter *gp, stv__geom *g, stv__font *font,
                           void (*clip)(void *ctx, int x, int y, int w, int h), void *ctx);
 
+/* Vector output of one figure, laid out and measured with font: a page of
+ * width x height px at dpi (so it prints as large as the PNG), text as
+ * text in the font's family at the layout's positions. */
+typedef struct stv__vector_desc {
+    int dpi;
+    const char *title, *software, *source; /* as the PNG's text chunks */
+} stv__vector_desc;
+int stv__paint_svg(const stv_figure *f, stv__font *font, const stv__vector_desc *d, stv_buf *out,
+                   stv_error *err);
+int stv__paint_pdf(const stv_figure *f, stv__font *font, const stv__vector_desc *d, stv_buf *out,
+                   stv_error *err);
+
+/* For the vector painters (paint_vec.c): lays f out and paints it on p. */
+int stv__paint_figure(stv__painter *p, const stv_figure *f, stv_error *err);
+/* A glyph of a text run (stv__text_run), its code point made safe for XML. */
+typedef struct stv__vglyph {
+    uint32_t cp, gi;
+    float px, x, dy;
+} stv__vglyph;
+/* Calls fn for each stretch of a run's glyphs with one size and baseline. */
+typedef void (*stv__group_fn)(void *ctx, const stv__vglyph *g, size_t n);
+int stv__text_groups(stv__font *f, const char *s, float px, int raw, stv__group_fn fn, void *ctx);
+/* Writes cp as UTF-8 into out; returns the byte count (1..4). */
+size_t stv__utf8_put(uint32_t cp, char out[4]);
+
 /* --------------------------------------------------------- GL backend */
 
 /* The only seam that knows OSMesa or EGL: make a context current on this
@@ -382,6 +407,10 @@ struct stv_renderer;
 const int *stv__renderer_glyph_boxes(const struct stv_renderer *r, size_t *n);
 /* Its drawing colours over the background (keys[0] = the background). */
 const uint32_t *stv__renderer_keys(const struct stv_renderer *r, int *n);
+
+/* The renderer's font and pHYs dpi, which its vector output uses too. */
+stv__font *stv__renderer_font(const struct stv_renderer *r);
+int stv__renderer_dpi(const struct stv_renderer *r);
 
 /* Monotonic time in ms. */
 double stv__now_ms(void);

@@ -503,6 +503,16 @@ const uint32_t *stv__renderer_keys(const stv_renderer *r, int *n)
     return r ? r->keys : NULL;
 }
 
+stv__font *stv__renderer_font(const stv_renderer *r)
+{
+    return r->font;
+}
+
+int stv__renderer_dpi(const stv_renderer *r)
+{
+    return r->dpi;
+}
+
 const char *stv_renderer_gl_name(const stv_renderer *r)
 {
     return r ? r->gl_name : "";

@@ -7,8 +7,10 @@
 #include <stdatomic.h>
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
+#include "stv/config.h"
 #include "stv/progress.h"
 #include "stv/render.h"
 
@@ -23,7 +25,38 @@ typedef struct render_pool {
     int ready, go;        /* contexts opened (or failed); 1 go, -1 give up */
 } render_pool;
 
-static int render_one(render_pool *p, stv_renderer *r, int i, stv_buf *csv)
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+static int formats(const stv__render_request *rq)
+{
+    return rq->formats ? rq->formats : STV_FORMAT_PNG;
+}
+
+/* Writes one vector version of the figure (SVG or PDF) when asked for. */
+static int write_vector(render_pool *p, stv_renderer *r, const stv_figure *fig, int format,
+                        stv__figure_job *j, stv_buf *b)
+{
+    stv__render_request *rq = p->rq;
+    if (!(formats(rq) & format)) return 0;
+    double t0 = now_ms();
+    stv_buf_reset(b);
+    int svg = format == STV_FORMAT_SVG;
+    int rc = svg ? stv_render_svg_buf(r, fig, b, &j->err) : stv_render_pdf_buf(r, fig, b, &j->err);
+    if (!rc) rc = stv_outdir_write(p->od, svg ? j->svg : j->pdf, b->data, b->len, &j->err);
+    double ms = now_ms() - t0;
+    pthread_mutex_lock(&p->lock);
+    *(svg ? &rq->svg_ms : &rq->pdf_ms) += ms;
+    pthread_mutex_unlock(&p->lock);
+    return rc;
+}
+
+/* The figure's files; csv and scratch are the worker's buffers. */
+static int render_one(render_pool *p, stv_renderer *r, int i, stv_buf *csv, stv_buf *scratch)
 {
     const stv__render_request *rq = p->rq;
     STV_ASSERT(i >= 0 && i < rq->njobs);
@@ -32,8 +65,14 @@ static int render_one(render_pool *p, stv_renderer *r, int i, stv_buf *csv)
     stv_buf_reset(csv);
     int rc = rq->build(rq->ctx, j->figure, &rq->style, &fig, csv, &j->err);
     if (!rc) rc = stv_figure_status(fig, &j->err);
-    if (!rc) rc = stv_render_png_buf(r, fig, &j->png, &j->err);
-    if (!rc) rc = stv_outdir_write(p->od, j->src, j->png.data, j->png.len, &j->err);
+    if (!rc && (formats(rq) & STV_FORMAT_PNG)) {
+        rc = stv_render_png_buf(r, fig, &j->png, &j->err);
+        if (!rc) rc = stv_outdir_write(p->od, j->src, j->png.data, j->png.len, &j->err);
+    }
+    /* kept for a page that inlines its figures when the SVG is the image */
+    int keep_svg = rq->keep_png && !(formats(rq) & STV_FORMAT_PNG);
+    if (!rc) rc = write_vector(p, r, fig, STV_FORMAT_SVG, j, keep_svg ? &j->vec : scratch);
+    if (!rc) rc = write_vector(p, r, fig, STV_FORMAT_PDF, j, scratch);
     if (!rc) rc = stv_outdir_write(p->od, j->csv, csv->data ? csv->data : "", csv->len, &j->err);
     if (!rc && stv_buf_failed(csv)) rc = stv_error_set(&j->err, STV_ERR_NOMEM, "out of memory");
     stv_figure_free(fig);
@@ -48,11 +87,12 @@ static void *render_worker(void *arg)
     stv__render_request *rq = p->rq;
     stv_renderer *r = NULL;
     stv_error err = {0};
-    stv_buf csv = {0};
+    stv_buf csv = {0}, scratch = {0};
     /* One GL context per thread, created once and reused for every figure it
      * takes -- and before the output folder is begun, so a GL failure (or a
      * crash in the driver under a memory limit) leaves no temporary folder. */
-    int opened = stv_renderer_open(&r, NULL, &err) == 0;
+    stv_render_options ro = {.dpi = rq->dpi};
+    int opened = stv_renderer_open(&r, &ro, &err) == 0;
     if (!opened) {
         int i = atomic_fetch_add(&p->next, 1);
         if (i < rq->njobs) {
@@ -71,7 +111,7 @@ static void *render_worker(void *arg)
         if (atomic_load(&p->failed) || stv_interrupted()) break;
         int i = atomic_fetch_add(&p->next, 1);
         if (i >= rq->njobs) break;
-        if ((rq->jobs[i].rc = render_one(p, r, i, &csv))) {
+        if ((rq->jobs[i].rc = render_one(p, r, i, &csv, &scratch))) {
             atomic_store(&p->failed, 1);
             break;
         }
@@ -80,10 +120,11 @@ static void *render_worker(void *arg)
         rq->render_ms += st.layout_ms + st.draw_ms + st.readback_ms;
         rq->encode_ms += st.encode_ms;
         int done = atomic_fetch_add(&p->done, 1) + 1;
-        stv_progress("figures %d/%d: %s.png", done, rq->njobs, rq->jobs[i].base);
+        stv_progress("figures %d/%d: %s", done, rq->njobs, rq->jobs[i].base);
         pthread_mutex_unlock(&p->lock);
     }
     stv_buf_free(&csv);
+    stv_buf_free(&scratch);
     stv_renderer_close(r);
     return NULL;
 }

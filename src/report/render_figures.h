@@ -18,7 +18,9 @@ typedef struct stv__figure_job {
     int figure;              /* passed to the builder */
     char base[96];           /* figNN-slug */
     char src[128], csv[128]; /* paths relative to the report */
+    char svg[128], pdf[128]; /* likewise, used when formats asks for them */
     stv_buf png;             /* kept only with keep_png */
+    stv_buf vec;             /* the SVG, kept with keep_png when no PNG is written */
     char *data_uri;          /* --embed (the caller's) */
     int rc;
     stv_error err;
@@ -30,19 +32,22 @@ typedef struct stv__render_request {
     stv_figure_style style;
     int threads;                      /* 0: all cores */
     int keep_png;                     /* keep each job's PNG in memory (--embed) */
+    int formats;                      /* STV_FORMAT_* files to write; 0 = PNG */
+    int dpi;                          /* PNG pHYs and vector page size; 0 = 200 */
     double memory_limit, study_bytes; /* bytes: the budget and the studies' estimate */
     stv__figure_job *jobs;            /* figure, base, src and csv set by the caller */
     int njobs;
     /* Filled by stv__render_figures. */
     int done;
     double render_ms, encode_ms; /* summed over threads */
+    double svg_ms, pdf_ms;       /* summed over threads: layout, painting, writing */
 } stv__render_request;
 
 /* Opens one GL context per thread first, then begins the output folder od
  * at dir (so a GL failure leaves no temporary folder), renders every job
- * into it (PNG and CSV) and joins the threads. The caller commits or aborts
- * od. Refuses up front (STV_ERR_INPUT) when the threads' framebuffers and
- * the studies would need more than memory_limit. */
+ * into it (PNG, SVG, PDF as formats says, and CSV) and joins the threads. The caller commits or
+ * aborts od. Refuses up front (STV_ERR_INPUT) when the threads' framebuffers and the studies would
+ * need more than memory_limit. */
 int stv__render_figures(stv__render_request *rq, stv_outdir *od, const char *dir, stv_error *err);
 
 #endif

@@ -31,10 +31,9 @@ static int build_figure(const void *ctx, int figure, const stv_figure_style *st,
     return stv_figures_build(ctx, figure, st, fig, csv, err);
 }
 
-static char *data_uri(const stv_buf *png)
+static char *data_uri(const stv_buf *png, const char *prefix)
 {
     static const char tbl[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    const char *prefix = "data:image/png;base64,";
     size_t n = png->len, plen = strlen(prefix), olen = plen + 4 * ((n + 2) / 3) + 1;
     char *out = malloc(olen), *o;
     if (!out) return NULL;
@@ -106,6 +105,8 @@ int stv_report_run(const stv_config *cfg, const stv_report_options *opt, stv_rep
     pool.ctx = &study;
     pool.threads = opt->jobs;
     pool.keep_png = opt->embed;
+    pool.formats = cfg->report.formats;
+    pool.dpi = cfg->report.dpi;
     pool.style = (stv_figure_style){.width = opt->width ? opt->width : cfg->report.width,
                                     .height = opt->height ? opt->height : cfg->report.height,
                                     .source = digest,
@@ -130,24 +131,35 @@ int stv_report_run(const stv_config *cfg, const stv_report_options *opt, stv_rep
         j->figure = i;
         stv_figures_basename(stv_figures_entry(i), j->base, sizeof j->base);
         snprintf(j->src, sizeof j->src, "figures/%s.png", j->base);
+        snprintf(j->svg, sizeof j->svg, "figures/%s.svg", j->base);
+        snprintf(j->pdf, sizeof j->pdf, "figures/%s.pdf", j->base);
         snprintf(j->csv, sizeof j->csv, "data/%s.csv", j->base);
     }
     rc = stv__render_figures(&pool, &od, opt->outdir ? opt->outdir : "out", err);
     stats->figures_ms = now_ms() - t1;
     stats->render_ms = pool.render_ms;
     stats->encode_ms = pool.encode_ms;
+    stats->svg_ms = pool.svg_ms;
+    stats->pdf_ms = pool.pdf_ms;
     stats->figures = pool.done;
     if (rc) goto done;
 
     const double t2 = now_ms();
     for (int i = 0; i < pool.njobs; i++) {
         stv__figure_job *j = &pool.jobs[i];
-        if (opt->embed && !(j->data_uri = data_uri(&j->png))) {
+        const int png = pool.formats & STV_FORMAT_PNG, svg = pool.formats & STV_FORMAT_SVG;
+        /* the report shows the PNG, else the SVG; a PDF alone is only linked */
+        const char *img = png ? j->src : svg ? j->svg : NULL;
+        if (opt->embed && img &&
+            !(j->data_uri = png ? data_uri(&j->png, "data:image/png;base64,")
+                                : data_uri(&j->vec, "data:image/svg+xml;base64,"))) {
             rc = stv_error_set(err, STV_ERR_NOMEM, "out of memory embedding %s", j->base);
             goto done;
         }
         rf[i] = (stv_report_figure){.entry = stv_figures_entry(j->figure),
-                                    .src = opt->embed ? j->data_uri : j->src,
+                                    .src = opt->embed ? j->data_uri : img,
+                                    .svg = svg ? j->svg : NULL,
+                                    .pdf = pool.formats & STV_FORMAT_PDF ? j->pdf : NULL,
                                     .csv = j->csv,
                                     .width = pool.style.width,
                                     .height = pool.style.height};
@@ -192,6 +204,7 @@ done:
     if (pool.jobs)
         for (int i = 0; i < pool.njobs; i++) {
             stv_buf_free(&pool.jobs[i].png);
+            stv_buf_free(&pool.jobs[i].vec);
             free(pool.jobs[i].data_uri);
         }
     free(pool.jobs);

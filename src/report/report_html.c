@@ -64,9 +64,15 @@ static void figure_value(stv_tval *list, const stv_report_figure *f)
     stv_tval_set_fmt(o, "number", "%d", f->entry->number);
     stv_tval_set_str(o, "caption", f->entry->caption ? f->entry->caption : "");
     stv_tval_set_str(o, "src", f->src ? f->src : "");
+    stv_tval_set_bool(o, "has_img", f->src != NULL);
     /* A linked file opens full size (a phone shows the figure small); an
      * inlined one (--embed) is not linked, which would double the page. */
     stv_tval_set_bool(o, "link", f->src && strncmp(f->src, "data:", 5) != 0);
+    /* the vector versions beside the data, when written (--format) */
+    stv_tval_set_str(o, "svg", f->svg ? f->svg : "");
+    stv_tval_set_bool(o, "has_svg", f->svg != NULL);
+    stv_tval_set_str(o, "pdf", f->pdf ? f->pdf : "");
+    stv_tval_set_bool(o, "has_pdf", f->pdf != NULL);
     stv_tval_set_str(o, "csv", f->csv ? f->csv : "");
     stv_tval_set_bool(o, "has_csv", f->csv && f->csv[0]);
     stv_tval_set_fmt(o, "width", "%d", f->width);

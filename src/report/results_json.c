@@ -70,6 +70,11 @@ static cJSON *key_json(const stv_config *c, const stv_config_key *k)
         return cJSON_CreateString(base);
     case STV_CFG_PAPER:
         return cJSON_CreateString(*(const int *)base ? "letter" : "A4");
+    case STV_CFG_FORMATS: {
+        char names[16];
+        stv_config_formats_name(*(const int *)base, names);
+        return cJSON_CreateString(names);
+    }
     case STV_CFG_FREE:
         a = cJSON_CreateArray();
         for (int i = 0; a && i < STV_OPT_NPARAM; i++)
@@ -99,6 +104,9 @@ void *stv_config_to_json(const stv_config *c)
          * given: a study without it keeps its digest and its bytes. */
         if ((k->flags & STV_CFG_ZERO_NONE) && *(const double *)((const char *)c + k->offset) == 0)
             continue;
+        /* The figure file formats change no number and no pixel: not part of
+         * the study (a PNG is the same bytes whether a PDF is written beside it). */
+        if (k->type == STV_CFG_FORMATS) continue;
         /* Likewise an empty figure selection (all figures). */
         if (k->type == STV_CFG_FIGURES && !*((const char *)c + k->offset)) continue;
         if ((k->flags & STV_CFG_QUIET_DEFAULT) &&

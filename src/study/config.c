@@ -38,6 +38,8 @@ void stv_config_default(stv_config *cfg)
     cfg->sensitivity.uncertainty = 0.05;
     cfg->report.width = 1600;
     cfg->report.titles = 1;
+    cfg->report.dpi = 200;
+    cfg->report.formats = STV_FORMAT_PNG;
     cfg->report.height = 1000;
     cfg->report.drift_tolerance = 1e-6;
     /* Far below anything a suspension does, far above the rounding of what it
@@ -216,6 +218,10 @@ static int check_key(const check *c, int i)
     case STV_CFG_PAPER:
         if (c->cfg->report.paper != 0 && c->cfg->report.paper != 1)
             return fail(c, i, "must be A4 or letter");
+        return 0;
+    case STV_CFG_FORMATS:
+        if (c->cfg->report.formats < 1 || c->cfg->report.formats > 7)
+            return fail(c, i, "must list some of png, svg, pdf");
         return 0;
     case STV_CFG_FIGURES: {
         unsigned char sel[STV_FIGURES_MAX_NUMBER + 1];

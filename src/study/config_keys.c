@@ -116,6 +116,9 @@ static const stv_config_key keys[] = {
     {"report", "figures", STV_CFG_FIGURES, OFF(report.figures), NOAUTO, 0, 0, 0, ""},
     {"report", "paper", STV_CFG_PAPER, OFF(report.paper), NOAUTO, 0, 0, STV_CFG_QUIET_DEFAULT, ""},
     {"report", "titles", STV_CFG_BOOL, OFF(report.titles), NOAUTO, 0, 0, STV_CFG_QUIET_DEFAULT, ""},
+    {"report", "format", STV_CFG_FORMATS, OFF(report.formats), NOAUTO, 0, 0, STV_CFG_QUIET_DEFAULT,
+     ""},
+    {"report", "dpi", STV_CFG_INT, OFF(report.dpi), NOAUTO, 10, 4800, STV_CFG_QUIET_DEFAULT, "dpi"},
     {"report", "drift_tolerance", STV_CFG_DOUBLE, OFF(report.drift_tolerance), NOAUTO, 0, BIG, 0,
      ""},
     /* Absolute drift floors, one per unit (docs/drift.md). */

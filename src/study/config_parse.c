@@ -357,6 +357,10 @@ static int set_value(parse_ctx *c, const stv_config_key *k, const char *value)
             return fail(c, k->name, "must be A4 or letter, got '%s'",
                         show(value, shown, sizeof shown));
         return 1;
+    case STV_CFG_FORMATS:
+        if (stv_config_formats_parse(value, &c->cfg.report.formats, why, sizeof why))
+            return fail(c, k->name, "%s, got '%s'", why, show(value, shown, sizeof shown));
+        return 1;
     case STV_CFG_FIGURES: {
         unsigned char sel[STV_FIGURES_MAX_NUMBER + 1];
         if (stv_figures_select(value, sel, why, sizeof why)) return fail(c, k->name, "%s", why);
@@ -511,4 +515,42 @@ int stv_config_load(stv_config *cfg, const char *path, stv_error *err)
     rc = stv_config_parse(cfg, text, len, name, err);
     free(text);
     return rc;
+}
+
+static const char *const format_names[3] = {"png", "svg", "pdf"};
+
+int stv_config_formats_parse(const char *s, int *bits, char *why, size_t why_size)
+{
+    int b = 0;
+    while (1) {
+        while (*s == ' ' || *s == '\t') s++;
+        size_t n = strcspn(s, ",");
+        size_t m = n;
+        while (m > 0 && (s[m - 1] == ' ' || s[m - 1] == '\t')) m--;
+        int k = -1;
+        for (int i = 0; i < 3 && k < 0; i++)
+            if (m == 3 && !strncasecmp(s, format_names[i], 3)) k = i;
+        if (k < 0) {
+            snprintf(why, why_size, "must list some of png, svg, pdf (e.g. png,pdf)");
+            return -1;
+        }
+        if (b & (1 << k)) {
+            snprintf(why, why_size, "lists %s twice", format_names[k]);
+            return -1;
+        }
+        b |= 1 << k;
+        if (!s[n]) break;
+        s += n + 1;
+    }
+    *bits = b;
+    return 0;
+}
+
+void stv_config_formats_name(int bits, char out[16])
+{
+    size_t len = 0;
+    out[0] = 0;
+    for (int i = 0; i < 3; i++)
+        if (bits & (1 << i))
+            len += (size_t)snprintf(out + len, 16 - len, "%s%s", len ? "," : "", format_names[i]);
 }

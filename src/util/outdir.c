@@ -235,7 +235,8 @@ static int stv_file(const char *sub, const char *name)
                !strcmp(name, "results.json") || !strcmp(name, "drift.json") ||
                !strcmp(name, "compare.html") || !strcmp(name, "compare.json") ||
                !strncmp(name, ".results.json.tmp-", 18);
-    return ends_with(name, strcmp(sub, "figures") == 0 ? ".png" : ".csv");
+    if (strcmp(sub, "figures") != 0) return ends_with(name, ".csv");
+    return ends_with(name, ".png") || ends_with(name, ".svg") || ends_with(name, ".pdf");
 }
 
 /* 1: the marker in folder fd is a regular file with stv's text (its pid
