@@ -231,7 +231,9 @@ static void svg_text(stv__painter *p, const char *t, float px, int raw, float x,
     end_tiles(s);
     /* glyph positions are relative to the origin: the transform puts it
      * at (x, y) and turns it counter-clockwise on screen */
-    stv_buf_adds(s->o, "<text transform=\"");
+    /* spaces kept (Chromium does not inherit xml:space from <svg>), so the
+     * i-th x is the i-th character's */
+    stv_buf_adds(s->o, "<text xml:space=\"preserve\" transform=\"");
     if (cs == 1 && sn == 0) {
         stv_buf_adds(s->o, "translate(");
         num(s->o, x);
@@ -295,7 +297,7 @@ int stv__paint_svg(const stv_figure *f, stv__font *font, const stv__vector_desc 
                    "height=\"%.6gpt\" viewBox=\"0 0 %d %d\" font-family=\"",
                    f->width * in, f->height * in, f->width, f->height);
     xml_text(out, s.font);
-    stv_buf_adds(out, ", sans-serif\" xml:space=\"preserve\">\n");
+    stv_buf_adds(out, ", sans-serif\">\n");
     if (d->title) {
         stv_buf_adds(out, "<title>");
         xml_text(out, d->title);
