@@ -64,7 +64,7 @@ static void figure_value(stv_tval *list, const stv_report_figure *f)
     stv_tval_set_fmt(o, "number", "%d", f->entry->number);
     stv_tval_set_str(o, "caption", f->entry->caption ? f->entry->caption : "");
     stv_tval_set_str(o, "src", f->src ? f->src : "");
-    stv_tval_set_bool(o, "has_img", f->src != NULL);
+    stv_tval_set_bool(o, "no_img", f->src == NULL); /* a PDF alone: linked, not shown */
     /* A linked file opens full size (a phone shows the figure small); an
      * inlined one (--embed) is not linked, which would double the page. */
     stv_tval_set_bool(o, "link", f->src && strncmp(f->src, "data:", 5) != 0);
