@@ -220,8 +220,12 @@ int stv__paint_pdf(const stv_figure *f, stv__font *font, const stv__vector_desc 
     if (d->software) cairo_pdf_surface_set_metadata(surf, CAIRO_PDF_METADATA_CREATOR, d->software);
     if (d->source) cairo_pdf_surface_set_metadata(surf, CAIRO_PDF_METADATA_SUBJECT, d->source);
     cairo_t *cr = cairo_create(surf);
-    pdf_painter s = {{&pdf_ops, font, 0, 0},     cr, font_face(font), f->width, f->height,
-                     {0, 0, f->width, f->height}};
+    pdf_painter s = {.base = {&pdf_ops, font, 0, 0},
+                     .cr = cr,
+                     .face = font_face(font),
+                     .W = f->width,
+                     .H = f->height,
+                     .clip = {0, 0, f->width, f->height}};
     cairo_scale(cr, k, k);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
     /* the tessellator rounds turns sharper than 120 degrees: miter ratio 2 */
