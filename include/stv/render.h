@@ -45,10 +45,18 @@ typedef struct stv_render_options {
     int dpi;                   /* resolution written into the PNG (pHYs), so
                                   documents size figures right; default 200 */
     int max_width, max_height; /* largest figure accepted; default 8192 */
+    int width, height;         /* size of the figures to come (0: not known).
+                                  With it, the framebuffers, readback and
+                                  encoder buffers are made at that size and
+                                  one figure is drawn when the renderer opens,
+                                  so a GL driver that cannot get the memory
+                                  fails there, before any output exists */
 } stv_render_options;
 
 /* Opens a renderer (GL context, font). opt NULL = all defaults. On failure
- * *out is NULL and err says why (STV_ERR_GL for context or font). */
+ * *out is NULL and err says why (STV_ERR_GL for context or font, or too
+ * little address space left under `ulimit -v` for llvmpipe, which crashes
+ * rather than fails when it runs out). Renderers open one at a time. */
 int stv_renderer_open(stv_renderer **out, const stv_render_options *opt, stv_error *err);
 
 /* Frees everything; NULL is a harmless no-op. */
@@ -87,6 +95,9 @@ typedef struct stv_render_stats {
                            of draw_ms) */
     double readback_ms; /* multisample resolve + glReadPixels */
     double encode_ms;   /* PNG encoding (and writing) */
+    double palette_ms;  /* of which: the palette, its fidelity check and the
+                           indexed image */
+    double deflate_ms;  /* of which: deflate of the image data */
     size_t png_bytes;   /* size of the last PNG */
     int png_indexed;    /* 1: palette PNG (within 45 dB PSNR of the render and
                            8/255 on text), 0: RGB */

@@ -12,8 +12,9 @@ typedef struct egl {
     EGLContext ctx;
 } egl;
 
-static int egl_create(void **out, stv_error *err)
+static int egl_create(void **out, double need, stv_error *err)
 {
+    (void)need; /* a GPU driver fails cleanly when it runs out */
     *out = NULL;
     PFNEGLGETPLATFORMDISPLAYEXTPROC get_display =
         (PFNEGLGETPLATFORMDISPLAYEXTPROC)eglGetProcAddress("eglGetPlatformDisplayEXT");

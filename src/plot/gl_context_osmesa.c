@@ -9,9 +9,12 @@
 #include <GL/gl.h>
 #include <GL/osmesa.h>
 #include <dlfcn.h>
+#include <malloc.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include "plot/plot.h"
 
@@ -62,11 +65,64 @@ typedef struct osm {
     unsigned char buf[4 * 4 * 4];
 } osm;
 
-static int osm_create(void **out, stv_error *err)
+/* What an llvmpipe context takes besides the caller's buffers: the context
+ * and its JIT-compiled shaders (measured: ~7 MB, and a few MB of JIT
+ * code), and per raster thread a stack (RLIMIT_STACK) and a little more. */
+#define LLVMPIPE_CONTEXT_BYTES (16.0 * 1048576)
+#define THREAD_EXTRA_BYTES     (1.0 * 1048576)
+
+static double vm_bytes(void)
+{
+    long pages = 0;
+    FILE *fp = fopen("/proc/self/statm", "r");
+    if (fp) {
+        if (fscanf(fp, "%ld", &pages) != 1) pages = 0;
+        fclose(fp);
+    }
+    return (double)pages * (double)sysconf(_SC_PAGESIZE);
+}
+
+/* Under an address-space limit (ulimit -v) llvmpipe does not fail, it
+ * crashes: OSMesaCreateContextAttribs segfaults, LLVM aborts when its JIT
+ * gets no section memory, and raster threads it cannot start leave it
+ * waiting for ever. So a context is made only when the limit leaves room
+ * for it (the library is loaded by then: a failed load is a clean error). */
+static int room_for_context(double need, stv_error *err)
+{
+    struct rlimit as, st;
+    if (getrlimit(RLIMIT_AS, &as) || as.rlim_cur == RLIM_INFINITY) return 0;
+    /* Each new thread's malloc arena reserves 64 MB of address space: under
+     * a limit, the raster threads' arenas would take the room the next
+     * raster thread's stack needs (and llvmpipe would wait for it for ever).
+     * New threads share the existing arenas instead. */
+    mallopt(M_ARENA_MAX, 1);
+    double stack = 8.0 * 1048576;
+    if (!getrlimit(RLIMIT_STACK, &st) && st.rlim_cur != RLIM_INFINITY) stack = (double)st.rlim_cur;
+    const char *lp = getenv("LP_NUM_THREADS");
+    long threads = lp && *lp ? strtol(lp, NULL, 10) : sysconf(_SC_NPROCESSORS_ONLN);
+    if (threads < 0) threads = 0;
+    if (threads > 16) threads = 16; /* llvmpipe's maximum */
+    double want = need + LLVMPIPE_CONTEXT_BYTES + (double)threads * (stack + THREAD_EXTRA_BYTES);
+    double limit = (double)as.rlim_cur, left = limit - vm_bytes();
+    if (left >= want) return 0;
+    const double mib = 1048576;
+    return stv_error_set(err, STV_ERR_GL,
+                         "gl: the address-space limit (ulimit -v %.0f KiB) leaves %.0f MiB, and "
+                         "an llvmpipe context%s needs about %.0f MiB: raise the limit%s",
+                         limit / 1024, left > 0 ? left / mib : 0.0,
+                         threads ? " with its raster threads" : "", want / mib,
+                         threads ? " or set LP_NUM_THREADS=0" : ", or use fewer jobs (-j)");
+}
+
+static int osm_create(void **out, double need, stv_error *err)
 {
     *out = NULL;
     pthread_once(&osmesa_once, osmesa_load);
     if (!osmesa.CreateContextAttribs) return stv_error_set(err, STV_ERR_GL, "gl: %s", osmesa.error);
+    /* renderers open one at a time (render.c), so this sees what the
+     * contexts before it took */
+    int rc = room_for_context(need, err);
+    if (rc) return rc;
     osm *o = calloc(1, sizeof *o);
     if (!o) return stv_error_set(err, STV_ERR_NOMEM, "gl: out of memory");
     const int attribs[] = {OSMESA_FORMAT,

@@ -324,10 +324,13 @@ size_t stv__utf8_put(uint32_t cp, char out[4]);
 /* --------------------------------------------------------- GL backend */
 
 /* The only seam that knows OSMesa or EGL: make a context current on this
- * thread (rendering goes into FBOs, so no window surface is needed). */
+ * thread (rendering goes into FBOs, so no window surface is needed).
+ * create is told the bytes the renderer will allocate besides the context
+ * (framebuffers, buffers), so a backend whose driver crashes when memory
+ * runs out (llvmpipe) can refuse when the address space has no room. */
 typedef struct stv__gl_backend {
     const char *name;
-    int (*create)(void **ctx, stv_error *err);
+    int (*create)(void **ctx, double need, stv_error *err);
     int (*make_current)(void *ctx, stv_error *err);
     void *(*get_proc)(const char *name);
     void (*destroy)(void *ctx);
@@ -377,6 +380,7 @@ typedef struct stv__palette_info {
     int unique;   /* distinct colours (-1: too many to count) */
     double psnr;  /* dB; INFINITY when lossless */
     int text_err; /* largest channel error in glyph boxes */
+    double palette_ms, deflate_ms; /* where the encode time went (statistics) */
 } stv__palette_info;
 
 /* Builds the palette and, when it is within the bound, writes the filtered
@@ -388,6 +392,8 @@ int stv__palette_try(stv__colours *t, const stv__palette_in *in, stv__palette *p
 /* The PNG encoder of one renderer: its deflate compressor and buffers. */
 typedef struct stv__png_enc stv__png_enc;
 int stv__png_enc_open(stv__png_enc **out, int level, stv_error *err);
+/* Makes (and touches) the buffers for a width x height image, RGB included. */
+int stv__png_enc_reserve(stv__png_enc *e, int width, int height, stv_error *err);
 void stv__png_enc_close(stv__png_enc *e);
 
 typedef struct stv__png_desc {

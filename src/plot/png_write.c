@@ -60,6 +60,17 @@ static int grow(uint8_t **p, size_t *cap, size_t need)
     return 0;
 }
 
+int stv__png_enc_reserve(stv__png_enc *e, int width, int height, stv_error *err)
+{
+    size_t len = ((size_t)width * 3 + 1) * (size_t)height;
+    size_t bound = libdeflate_zlib_compress_bound(e->z, len);
+    if (grow(&e->img, &e->img_cap, len) || grow(&e->zbuf, &e->zbuf_cap, bound))
+        return stv_error_set(err, STV_ERR_NOMEM, "png: out of memory for %dx%d", width, height);
+    memset(e->img, 0, e->img_cap); /* pages faulted in now, not while encoding */
+    memset(e->zbuf, 0, e->zbuf_cap);
+    return 0;
+}
+
 typedef struct sink {
     FILE *fp;
     stv_buf *buf;
@@ -162,6 +173,7 @@ int stv__png_write(stv__png_enc *e, const stv__png_desc *d, void *fp, stv_buf *b
     if (grow(&e->img, &e->img_cap, rgb_row * (size_t)H))
         return stv_error_set(err, STV_ERR_NOMEM, "png: out of memory");
     stv__palette pal;
+    double t0 = stv__now_ms();
     int indexed = stv__palette_try(&e->colours, &d->im, &pal, e->img, info);
     size_t len;
     if (indexed) {
@@ -174,11 +186,14 @@ int stv__png_write(stv__png_enc *e, const stv__png_desc *d, void *fp, stv_buf *b
             memcpy(o + 1, d->im.rgb + (size_t)(H - 1 - y) * (size_t)W * 3, (size_t)W * 3);
         }
     }
+    double t1 = stv__now_ms();
     size_t bound = libdeflate_zlib_compress_bound(e->z, len);
     if (grow(&e->zbuf, &e->zbuf_cap, bound))
         return stv_error_set(err, STV_ERR_NOMEM, "png: out of memory");
     size_t zlen = libdeflate_zlib_compress(e->z, e->img, len, e->zbuf, e->zbuf_cap);
     if (!zlen) return stv_error_set(err, STV_ERR_NOMEM, "png: deflate failed");
+    info->palette_ms = t1 - t0;
+    info->deflate_ms = stv__now_ms() - t1;
     sink s = {fp, buf, 0};
     int rc = write_container(d, indexed ? &pal : NULL, e->zbuf, zlen, &s, err);
     if (rc) return rc;

@@ -3,10 +3,11 @@
 #define GL_GLEXT_PROTOTYPES 0
 #include <GL/gl.h>
 #include <GL/glext.h>
+#include <errno.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <errno.h>
 
 #include "plot/plot.h"
 #include "stv/render.h"
@@ -193,6 +194,38 @@ void stv_renderer_close(stv_renderer *r)
     free(r);
 }
 
+static int render(stv_renderer *r, const stv_figure *f, stv_error *err);
+
+/* One small figure at the size to come: every framebuffer, buffer and
+ * shader that the figures need is made (and its pages touched) now, so a
+ * driver that runs out of memory fails while the renderer opens. */
+static int warm_up(stv_renderer *r, int W, int H, stv_error *err)
+{
+    if (W > r->max_w || H > r->max_h) return 0; /* render() refuses these later */
+    stv_figure *f = NULL;
+    int rc =
+        stv_figure_create(&f, &(stv_figure_desc){.width = W, .height = H, .title = "warm-up"}, err);
+    if (rc) return rc;
+    stv_axes *ax = stv_fig_axes(f, 0, 0, &(stv_axes_desc){.x = {.label = "x"}});
+    const double x[3] = {0, 1, 2}, y[3] = {0, 1, 0};
+    stv_fig_line(ax, x, y, 3, &(stv_line_desc){.label = "line", .dash = STV_DASH_DASHED});
+    if (!(rc = render(r, f, err))) rc = stv__png_enc_reserve(r->enc, W, H, err);
+    stv_figure_free(f);
+    memset(&r->stats, 0, sizeof r->stats);
+    return rc;
+}
+
+/* What a renderer allocates per pixel besides its GL context: the
+ * framebuffer (4 bytes a sample), readback (3), the encoder's image and
+ * its deflate stream (3 + 3), and slack. */
+#define RENDERER_BYTES_PER_PIXEL 16.0
+
+/* Renderers open one at a time: the GL backend checks the room left for a
+ * context, which only means something once the contexts before it exist. */
+static pthread_mutex_t open_lock = PTHREAD_MUTEX_INITIALIZER;
+
+static int open_gl(stv_renderer *r, const stv_render_options *opt, stv_error *err);
+
 int stv_renderer_open(stv_renderer **out, const stv_render_options *opt, stv_error *err)
 {
     *out = NULL;
@@ -207,12 +240,28 @@ int stv_renderer_open(stv_renderer **out, const stv_render_options *opt, stv_err
     r->max_h = opt->max_height > 0 ? opt->max_height : 8192;
     r->dpi = opt->dpi > 0 ? opt->dpi : 200;
     int rc = stv__font_open(&r->font, opt->font, err);
-    if (rc) goto fail;
-    if ((rc = stv__png_enc_open(&r->enc, r->level, err))) goto fail;
-    rc = r->be->create(&r->glctx, err);
-    if (rc) goto fail;
-    if ((rc = r->be->make_current(r->glctx, err))) goto fail;
-    if ((rc = load_fns(r, err))) goto fail;
+    if (!rc) rc = stv__png_enc_open(&r->enc, r->level, err);
+    if (!rc) {
+        pthread_mutex_lock(&open_lock);
+        rc = open_gl(r, opt, err);
+        pthread_mutex_unlock(&open_lock);
+    }
+    if (rc) {
+        stv_renderer_close(r);
+        return rc;
+    }
+    *out = r;
+    return 0;
+}
+
+static int open_gl(stv_renderer *r, const stv_render_options *opt, stv_error *err)
+{
+    int W = opt->width > 0 ? opt->width : 0, H = opt->height > 0 ? opt->height : 0;
+    double need = (double)W * H * (RENDERER_BYTES_PER_PIXEL + 4.0 * (r->samples - 1));
+    int rc = r->be->create(&r->glctx, need, err);
+    if (rc) return rc;
+    if ((rc = r->be->make_current(r->glctx, err))) return rc;
+    if ((rc = load_fns(r, err))) return rc;
     const char *name = (const char *)r->gl.GetString(GL_RENDERER);
     snprintf(r->gl_name, sizeof r->gl_name, "%s (%s)", name ? name : "?", r->be->name);
     GLint maxs = 1;
@@ -238,15 +287,9 @@ int stv_renderer_open(stv_renderer **out, const stv_render_options *opt, stv_err
     r->tex_generation = a->generation;
     r->geom.white_u = 2.0f / (float)a->w;
     r->geom.white_v = 2.0f / (float)a->h;
-    if (r->gl.GetError() != GL_NO_ERROR) {
-        rc = stv_error_set(err, STV_ERR_GL, "gl: setting up the glyph texture failed");
-        goto fail;
-    }
-    *out = r;
-    return 0;
-fail:
-    stv_renderer_close(r);
-    return rc;
+    if (r->gl.GetError() != GL_NO_ERROR)
+        return stv_error_set(err, STV_ERR_GL, "gl: setting up the glyph texture failed");
+    return W && H ? warm_up(r, W, H, err) : 0;
 }
 
 /* Adds the batch's vertex colours to the figure's drawing colours (each
@@ -429,6 +472,8 @@ static int encode(stv_renderer *r, const stv_figure *f, FILE *fp, stv_buf *buf, 
     r->stats.png_psnr = info.psnr;
     r->stats.png_text_err = info.text_err;
     r->stats.png_colours = info.unique;
+    r->stats.palette_ms = info.palette_ms;
+    r->stats.deflate_ms = info.deflate_ms;
     if (buf) r->stats.png_bytes = buf->len - before;
     return rc;
 }

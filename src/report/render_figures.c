@@ -89,9 +89,12 @@ static void *render_worker(void *arg)
     stv_error err = {0};
     stv_buf csv = {0}, scratch = {0};
     /* One GL context per thread, created once and reused for every figure it
-     * takes -- and before the output folder is begun, so a GL failure (or a
-     * crash in the driver under a memory limit) leaves no temporary folder. */
-    stv_render_options ro = {.dpi = rq->dpi};
+     * takes -- and before the output folder is begun, with one figure drawn
+     * at the report's size when PNGs are asked for, so a GL failure (no room
+     * under a memory limit) leaves no temporary folder. */
+    int png = (formats(rq) & STV_FORMAT_PNG) != 0;
+    stv_render_options ro = {
+        .dpi = rq->dpi, .width = png ? rq->style.width : 0, .height = png ? rq->style.height : 0};
     int opened = stv_renderer_open(&r, &ro, &err) == 0;
     if (!opened) {
         int i = atomic_fetch_add(&p->next, 1);
