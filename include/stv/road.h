@@ -103,6 +103,24 @@ int stv_road_modal_init(stv_road_modal *rm, const stv_road_system *sys, stv_erro
 int stv_road_modal_mean_square_of(const stv_road_modal *rm, double speed, double wheelbase,
                                   double gd0, double f_min, double f_max, unsigned outputs,
                                   double ms[STV_ROAD_NOUT], double *ms_wk);
+/* One speed and band with everything that does not depend on the vehicle
+ * worked out once: the integrals of the road's integrator and of Wk's poles,
+ * alone and in pairs (an optimizer's evaluations differ only in the
+ * vehicle). Fill with stv_road_band_init. */
+typedef struct stv_road_band {
+    int ok;
+    double speed, wheelbase; /* m/s, m: what it was made for */
+    double b_[7];            /* the band: ω1, ω2, τ, e^{iω1τ}, e^{iω2τ} (road_exact.c) */
+    double complex p[9], l[9], ja[9], jb[9];
+    double complex sq[9][9], cr[9][9];
+} stv_road_band;
+int stv_road_band_init(stv_road_band *rb, double speed, double wheelbase, double f_min,
+                       double f_max);
+/* stv_road_modal_mean_square_of on a band made by stv_road_band_init: the
+ * same bits, less work. */
+int stv_road_modal_mean_square_band(const stv_road_modal *rm, const stv_road_band *rb, double gd0,
+                                    unsigned outputs, double ms[STV_ROAD_NOUT], double *ms_wk);
+
 /* Mean squares at one speed over [f_min, f_max] Hz on a road of class gd0. */
 int stv_road_modal_mean_square(const stv_road_modal *rm, double speed, double wheelbase, double gd0,
                                double f_min, double f_max, double ms[STV_ROAD_NOUT], double *ms_wk);

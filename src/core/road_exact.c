@@ -11,6 +11,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "core/clu.h"
+
 #define EULER_GAMMA 0.57721566490153286061
 
 /* ---- S(z) = e^z E1(z), the scaled exponential integral, principal branch.
@@ -74,6 +76,7 @@ typedef struct band {
     double w1, w2, tau;    /* rad/s, s (tau: the wheelbase delay L/V) */
     double complex e1, e2; /* e^{iω1τ}, e^{iω2τ} */
 } band;
+_Static_assert(sizeof(band) == sizeof(((stv_road_band *)0)->b_), "stv_road_band.b_ holds a band");
 
 /* ∫ dω / (iω − p), Re p < 0 (Re(iω − p) > 0 keeps Log continuous); p = 0 allowed. */
 static double complex int_l(const band *B, double complex p)
@@ -138,61 +141,69 @@ typedef struct pair_ints {
     double complex cr[STV_ROAD_MAX_POLES][STV_ROAD_MAX_POLES];
 } pair_ints;
 
-static void pair_integrals(const band *B, int np, const double complex *p, const pole_ints *pi,
-                           pair_ints *out)
+static void pair_integral(const band *B, const double complex *p, const pole_ints *pi, int j, int l,
+                          pair_ints *out)
 {
-    out->np = np;
-    for (int j = 0; j < np; j++)
-        for (int l = 0; l < np; l++) {
-            const double complex den = -p[j] - conj(p[l]);
-            if (den == 0) { /* both the integrator: ∫ dω/ω², ∫ e^{iωτ}/ω² */
-                out->sq[j][l] = 1.0 / B->w1 - 1.0 / B->w2;
-                /* [−e^{iωτ}/ω] + iτ ∫ e^{iωτ}/ω, the latter i Ja(0) */
-                out->cr[j][l] = -(B->e2 / B->w2 - B->e1 / B->w1) + I * B->tau * (I * pi->ja[j]);
-            } else {
-                const double complex inv = 1.0 / den;
-                out->sq[j][l] = (pi->l[j] + conj(pi->l[l])) * inv;
-                out->cr[j][l] = (pi->ja[j] + pi->jb[l]) * inv;
-            }
-        }
+    const double complex den = -p[j] - conj(p[l]);
+    if (den == 0) { /* both the integrator: ∫ dω/ω², ∫ e^{iωτ}/ω² */
+        out->sq[j][l] = 1.0 / B->w1 - 1.0 / B->w2;
+        /* [−e^{iωτ}/ω] + iτ ∫ e^{iωτ}/ω, the latter i Ja(0) */
+        out->cr[j][l] = -(B->e2 / B->w2 - B->e1 / B->w1) + I * B->tau * (I * pi->ja[j]);
+    } else {
+        const double complex inv = 1.0 / den;
+        out->sq[j][l] = (pi->l[j] + conj(pi->l[l])) * inv;
+        out->cr[j][l] = (pi->ja[j] + pi->jb[l]) * inv;
+    }
 }
 
-/* ∫ |D + Σ r_j/(iω − p_j)|² dω over the poles in use (zero residues skipped). */
-static double band_square(const band *B, const pf *z, const pole_ints *pi, const pair_ints *pp,
-                          const double complex *r, double complex d)
+/* The poles an output has a residue at: its index set into pf.p (in
+ * ascending order; a residue left out is zero). */
+typedef struct pole_set {
+    int m;
+    int at[STV_ROAD_MAX_POLES];
+} pole_set;
+
+/* ∫ |D + Σ r_j/(iω − p_j)|² dω over the poles of the set (zero residues skipped). */
+static double band_square(const band *B, const pole_set *ps, const pole_ints *pi,
+                          const pair_ints *pp, const double complex *r, double complex d)
 {
-    double complex s = d * conj(d) * (B->w2 - B->w1);
-    for (int j = 0; j < z->np; j++) {
+    /* sq is Hermitian (sq[l][j] = conj sq[j][l]): the form is its diagonal
+     * plus twice the real part of the upper triangle, half the products. */
+    double s = creal(d * conj(d)) * (B->w2 - B->w1);
+    for (int a = 0; a < ps->m; a++) {
+        const int j = ps->at[a];
         if (r[j] == 0) continue;
         s += 2 * creal(conj(d) * r[j] * pi->l[j]);
         double complex row = 0;
-        for (int l = 0; l < z->np; l++) row += conj(r[l]) * pp->sq[j][l];
-        s += r[j] * row;
+        for (int c = a + 1; c < ps->m; c++) row += conj(r[ps->at[c]]) * pp->sq[j][ps->at[c]];
+        s += creal(r[j] * conj(r[j])) * creal(pp->sq[j][j]) + 2 * creal(r[j] * row);
     }
-    return creal(s);
+    return s;
 }
 
 /* ∫ Z_F conj(Z_R) e^{iωτ} dω. */
-static double complex band_cross(const band *B, const pf *z, const pole_ints *pi,
-                                 const pair_ints *pp)
+static double complex band_cross(const band *B, const pf *z, const pole_set *ps,
+                                 const pole_ints *pi, const pair_ints *pp)
 {
     double complex s = z->df * conj(z->dr) * (B->e2 - B->e1) / (I * B->tau);
-    for (int l = 0; l < z->np; l++) s += z->df * conj(z->rr[l]) * pi->jb[l];
-    for (int j = 0; j < z->np; j++) {
+    for (int c = 0; c < ps->m; c++) s += z->df * conj(z->rr[ps->at[c]]) * pi->jb[ps->at[c]];
+    for (int a = 0; a < ps->m; a++) {
+        const int j = ps->at[a];
         if (z->rf[j] == 0) continue;
         s += conj(z->dr) * z->rf[j] * pi->ja[j];
         double complex row = 0;
-        for (int l = 0; l < z->np; l++) row += conj(z->rr[l]) * pp->cr[j][l];
+        for (int c = 0; c < ps->m; c++) row += conj(z->rr[ps->at[c]]) * pp->cr[j][ps->at[c]];
         s += z->rf[j] * row;
     }
     return s;
 }
 
 /* ∫ |Z_F + Z_R e^{−iωτ}|² dω over the band. */
-static double band_total(const band *B, const pf *z, const pole_ints *pi, const pair_ints *pp)
+static double band_total(const band *B, const pf *z, const pole_set *ps, const pole_ints *pi,
+                         const pair_ints *pp)
 {
-    return band_square(B, z, pi, pp, z->rf, z->df) + band_square(B, z, pi, pp, z->rr, z->dr) +
-           2 * creal(band_cross(B, z, pi, pp));
+    return band_square(B, ps, pi, pp, z->rf, z->df) + band_square(B, ps, pi, pp, z->rr, z->dr) +
+           2 * creal(band_cross(B, z, ps, pi, pp));
 }
 
 /* ---- The modal decomposition of the road transfer functions ------------- */
@@ -326,19 +337,18 @@ int stv_road_modal_init(stv_road_modal *rm, const stv_road_system *sys, stv_erro
     gsl_eigen_nonsymmv_free(w);
     if (st) return stv_error_set(err, STV_ERR_NUMERIC, "road response: eigensolver failed");
     /* V⁻¹ through an LU of V; a (nearly) defective A has no modal form. */
-    double lu[2 * STV_MAX_STATE * STV_MAX_STATE];
-    memcpy(lu, evec, sizeof(double) * 2 * (size_t)(N * N));
-    gsl_matrix_complex_view LU = gsl_matrix_complex_view_array(lu, (size_t)N, (size_t)N);
-    size_t pd[STV_MAX_STATE];
-    gsl_permutation perm = {(size_t)N, pd};
-    int signum;
-    if (gsl_linalg_complex_LU_decomp(&LU.matrix, &perm, &signum))
+    stv_clu lu = {.n = N};
+    for (int i = 0; i < N; i++)
+        for (int j = 0; j < N; j++) {
+            lu.re[i][j] = evec[2 * (i * N + j)];
+            lu.im[i][j] = evec[2 * (i * N + j) + 1];
+        }
+    if (stv__clu_factor(&lu, 0))
         return stv_error_set(err, STV_ERR_NUMERIC, "road response: eigenvectors singular");
     double umin = INFINITY, umax = 0;
     for (int i = 0; i < N; i++) {
-        gsl_complex u = gsl_matrix_complex_get(&LU.matrix, (size_t)i, (size_t)i);
-        umin = fmin(umin, gsl_complex_abs(u));
-        umax = fmax(umax, gsl_complex_abs(u));
+        umin = fmin(umin, cabs(lu.u[i]));
+        umax = fmax(umax, cabs(lu.u[i]));
     }
     if (!(umin > 1e-7 * umax))
         return stv_error_set(err, STV_ERR_NUMERIC,
@@ -359,19 +369,14 @@ int stv_road_modal_init(stv_road_modal *rm, const stv_road_system *sys, stv_erro
         double kr[STV_MAX_DOF], cr[STV_MAX_DOF];
         input_vectors(sys, side, kr, cr);
         /* V⁻¹ E and V⁻¹ B for E = (0, M⁻¹kr), B = (0, M⁻¹cr). */
-        double e[2 * STV_MAX_STATE] = {0}, bb[2 * STV_MAX_STATE] = {0};
-        double ve[2 * STV_MAX_STATE], vb[2 * STV_MAX_STATE];
+        double complex e[STV_MAX_STATE] = {0}, bb[STV_MAX_STATE] = {0};
+        double complex ve[STV_MAX_STATE], vb[STV_MAX_STATE];
         for (int i = 0; i < n; i++) {
-            e[2 * (n + i)] = Minv[i] * kr[i];
-            bb[2 * (n + i)] = Minv[i] * cr[i];
+            e[n + i] = Minv[i] * kr[i];
+            bb[n + i] = Minv[i] * cr[i];
         }
-        gsl_vector_complex_view E = gsl_vector_complex_view_array(e, (size_t)N);
-        gsl_vector_complex_view Bv = gsl_vector_complex_view_array(bb, (size_t)N);
-        gsl_vector_complex_view VE = gsl_vector_complex_view_array(ve, (size_t)N);
-        gsl_vector_complex_view VB = gsl_vector_complex_view_array(vb, (size_t)N);
-        if (gsl_linalg_complex_LU_solve(&LU.matrix, &perm, &E.vector, &VE.vector) ||
-            gsl_linalg_complex_LU_solve(&LU.matrix, &perm, &Bv.vector, &VB.vector))
-            return stv_error_set(err, STV_ERR_NUMERIC, "road response: modal solve failed");
+        stv__clu_solve(&lu, e, ve);
+        stv__clu_solve(&lu, bb, vb);
         out_row rows[STV_ROAD_NOUT];
         output_rows(sys, Minv, kr, cr, side, rows);
         for (int k = 0; k < STV_ROAD_NOUT; k++) {
@@ -382,8 +387,7 @@ int stv_road_modal_init(stv_road_modal *rm, const stv_road_system *sys, stv_erro
                 double complex cv = 0;
                 for (int i = 0; i < N; i++)
                     cv += rows[k].c[i] * (evec[2 * (i * N + j)] + I * evec[2 * (i * N + j) + 1]);
-                const double complex we = ve[2 * j] + I * ve[2 * j + 1];
-                const double complex wb = vb[2 * j] + I * vb[2 * j + 1];
+                const double complex we = ve[j], wb = vb[j];
                 rm->res[k][side][j] = cv * (wb + we / rm->pole[j]);
                 gamma -= cv * we / rm->pole[j];
             }
@@ -410,27 +414,93 @@ int stv_road_modal_mean_square(const stv_road_modal *rm, double speed, double wh
     return stv_road_modal_mean_square_of(rm, speed, wheelbase, gd0, f_min, f_max, ~0u, ms, ms_wk);
 }
 
-int stv_road_modal_mean_square_of(const stv_road_modal *rm, double speed, double wheelbase,
-                                  double gd0, double f_min, double f_max, unsigned outputs,
-                                  double ms[STV_ROAD_NOUT], double *ms_wk)
+/* Pole list: the model's N, the road's integrator at N, Wk's eight at N+1.. */
+int stv_road_band_init(stv_road_band *rb, double speed, double wheelbase, double f_min,
+                       double f_max)
 {
+    memset(rb, 0, sizeof *rb);
     if (!(speed > 0) || !(f_max > f_min) || !(f_min > 0)) return STV_ERR_INPUT;
     band B = {.w1 = 2 * M_PI * f_min, .w2 = 2 * M_PI * f_max, .tau = wheelbase / speed};
     B.e1 = cexp(I * B.w1 * B.tau);
     B.e2 = cexp(I * B.w2 * B.tau);
+    memcpy(rb->b_, &B, sizeof B);
+    rb->speed = speed;
+    rb->wheelbase = wheelbase;
+    /* The nine poles that do not depend on the vehicle, and the integrals of
+     * each and of each pair of them: what every evaluation would repeat. */
+    double complex q[9], res[8];
+    wk_poles(q + 1, res); /* (the residues are the vehicle's business) */
+    q[0] = 0;
+    pole_ints pi;
+    pole_integrals(&B, 9, q, &pi);
+    pair_ints pp;
+    for (int j = 0; j < 9; j++) {
+        rb->p[j] = q[j];
+        rb->l[j] = pi.l[j], rb->ja[j] = pi.ja[j], rb->jb[j] = pi.jb[j];
+    }
+    for (int j = 0; j < 9; j++)
+        for (int l = 0; l < 9; l++) {
+            if ((j == 0) != (l == 0)) continue; /* the integrator meets no Wk pole */
+            pair_integral(&B, q, &pi, j, l, &pp);
+            rb->sq[j][l] = pp.sq[j][l];
+            rb->cr[j][l] = pp.cr[j][l];
+        }
+    rb->ok = 1;
+    return 0;
+}
+
+int stv_road_modal_mean_square_of(const stv_road_modal *rm, double speed, double wheelbase,
+                                  double gd0, double f_min, double f_max, unsigned outputs,
+                                  double ms[STV_ROAD_NOUT], double *ms_wk)
+{
+    stv_road_band rb;
+    if (stv_road_band_init(&rb, speed, wheelbase, f_min, f_max)) return STV_ERR_INPUT;
+    return stv_road_modal_mean_square_band(rm, &rb, gd0, outputs, ms, ms_wk);
+}
+
+int stv_road_modal_mean_square_band(const stv_road_modal *rm, const stv_road_band *rb, double gd0,
+                                    unsigned outputs, double ms[STV_ROAD_NOUT], double *ms_wk)
+{
+    if (!rb->ok) return STV_ERR_INPUT;
+    band B;
+    memcpy(&B, rb->b_, sizeof B);
+    const double speed = rb->speed;
     /* ms = ∫ |H|² G df with G = Gd0 n0² V / f² and H = s Z: 2π Gd0 n0² V ∫ |Z|² dω. */
     const double scale = 2 * M_PI * gd0 * STV_ISO8608_N0 * STV_ISO8608_N0 * speed;
     /* One pole list for every output: the model's, the road's integrator, and
-     * Wk's eight (residue 0 where an output has no such pole). */
+     * Wk's eight (residue 0 where an output has no such pole). The outputs
+     * have residues at the model's and the integrator (set s1), the
+     * weighted acceleration at the model's and Wk's (s2): only those pairs
+     * are formed, and the vehicle-free ones come from the band. */
     const int N = rm->npoles, np = N + 9;
-    pf z = {.np = np};
-    for (int j = 0; j < N; j++) z.p[j] = rm->pole[j];
-    z.p[N] = 0;
-    for (int i = 0; i < 8; i++) z.p[N + 1 + i] = rm->wk_pole[i];
+    /* (No initialisers: zeroing the 11 kB of pairs was a tenth of the time.) */
+    pf z;
     pole_ints pi;
     pair_ints pp;
-    pole_integrals(&B, np, z.p, &pi);
-    pair_integrals(&B, np, z.p, &pi, &pp);
+    pole_set s1, s2;
+    z.np = pp.np = np;
+    s1.m = s2.m = 0;
+    for (int j = 0; j < N; j++) {
+        z.p[j] = rm->pole[j];
+        s1.at[s1.m++] = s2.at[s2.m++] = j;
+    }
+    s1.at[s1.m++] = N;
+    for (int i = 0; i < 9; i++) {
+        z.p[N + i] = rb->p[i];
+        pi.l[N + i] = rb->l[i], pi.ja[N + i] = rb->ja[i], pi.jb[N + i] = rb->jb[i];
+        if (i) s2.at[s2.m++] = N + i;
+    }
+    pole_integrals(&B, N, z.p, &pi);
+    for (int j = 0; j < np; j++)
+        for (int l = 0; l < np; l++) {
+            const int fj = j >= N, fl = l >= N;
+            if (fj && fl) { /* both vehicle-free: from the band, if ever used */
+                pp.sq[j][l] = rb->sq[j - N][l - N];
+                pp.cr[j][l] = rb->cr[j - N][l - N];
+            } else if ((j != N || l < N + 1) && (l != N || j < N + 1)) {
+                pair_integral(&B, z.p, &pi, j, l, &pp); /* (integrator, Wk) never meet */
+            }
+        }
     for (int k = 0; k < STV_ROAD_NOUT && ms; k++) {
         if (!(outputs & (1u << k))) {
             ms[k] = NAN;
@@ -445,7 +515,7 @@ int stv_road_modal_mean_square_of(const stv_road_modal *rm, double speed, double
         for (int i = 0; i < 8; i++) z.rf[N + 1 + i] = z.rr[N + 1 + i] = 0;
         z.df = rm->direct[k][0];
         z.dr = rm->direct[k][1];
-        ms[k] = scale * band_total(&B, &z, &pi, &pp);
+        ms[k] = scale * band_total(&B, &z, &s1, &pi, &pp);
     }
     if (ms_wk) {
         /* Wk Z_acc: poles λ_j (residue Wk(λ_j) ρ_j) and the eight of Wk (residue
@@ -461,7 +531,7 @@ int stv_road_modal_mean_square_of(const stv_road_modal *rm, double speed, double
             z.rr[N + 1 + i] = rm->wk_res[i] * pf_value(rm, STV_ROAD_ACCEL, 1, rm->wk_pole[i]);
         }
         z.df = z.dr = 0;
-        *ms_wk = scale * band_total(&B, &z, &pi, &pp);
+        *ms_wk = scale * band_total(&B, &z, &s2, &pi, &pp);
     }
     return 0;
 }
