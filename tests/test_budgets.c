@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <sys/stat.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "check.h"
@@ -162,6 +163,79 @@ static void the_optimizer_should_stop_at_its_evaluation_budget(void)
     alarm(0);
 }
 
+static double wall_now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* 64 starts with an evaluation budget far out of reach: the clock ends it. */
+static void the_optimizer_should_stop_at_its_time_budget(void)
+{
+    alarm(120);
+    stv_config cfg;
+    stv_error e = {0};
+    const char *t = "[road]\nspeeds = 10, 20\n[optimize]\nstarts = 64\n";
+    CHECK_MSG(stv_config_parse(&cfg, t, strlen(t), "case.ini", &e) == 0, "%s", e.msg);
+    stv_opt_problem p;
+    stv_opt_result r;
+    stv_study_opt_problem(&cfg, NULL, &p);
+    p.max_work = 1e12;
+    p.max_seconds = 0.2;
+    const double t0 = wall_now();
+    CHECK_MSG(stv_optimize(&p, &r, &e) == 0, "%s", e.msg);
+    const double took = wall_now() - t0;
+    CHECK(r.budget_exhausted && r.time_exhausted);
+    CHECK(r.starts < 64);
+    /* the deadline plus one simplex iteration and the final evaluation */
+    CHECK_MSG(took < 0.2 + 0.5, "took %g s", took);
+    CHECK(r.after.objective <= r.before.objective); /* still the best point found */
+    /* The front shares one budget: 20 points end by it too. */
+    stv_opt_pareto pf;
+    const double t1 = wall_now();
+    CHECK_MSG(stv_opt_pareto_compute(&p, 20, &pf, &e) == 0, "%s", e.msg);
+    CHECK_MSG(wall_now() - t1 < 0.2 + 1.0, "front took %g s", wall_now() - t1);
+    CHECK(pf.budget_exhausted);
+    stv_opt_pareto_free(&pf);
+    alarm(0);
+}
+
+/* A stroke limit no spring and damper within the bounds can meet: the
+ * first start runs out (it finds the least-bad point), the later ones are
+ * left after their third multiplier round instead of running all 25 at an
+ * ever stiffer penalty, and the answer says it is infeasible. */
+static void infeasible_starts_should_be_left_early(void)
+{
+    alarm(120);
+    stv_config cfg;
+    stv_error e = {0};
+    const char *t = "[road]\nspeeds = 10, 20\n[optimize]\nstarts = 3\nstroke_limit = 1e-5\n";
+    CHECK_MSG(stv_config_parse(&cfg, t, strlen(t), "case.ini", &e) == 0, "%s", e.msg);
+    stv_opt_problem p;
+    stv_opt_result r;
+    stv_study_opt_problem(&cfg, NULL, &p);
+    stv_opt_eval e0;
+    CHECK(stv_opt_evaluate(&p, &p.nominal, &e0, &e) == 0);
+    CHECK(e0.stroke_rms[0] > 100 * p.stroke_limit); /* far out of reach */
+    stv_opt_result one;
+    p.starts = 1;
+    CHECK_MSG(stv_optimize(&p, &one, &e) == 0, "%s", e.msg);
+    p.starts = 3;
+    CHECK_MSG(stv_optimize(&p, &r, &e) == 0, "%s", e.msg);
+    CHECK(!r.feasible && !one.feasible);
+    CHECK(!r.budget_exhausted);
+    CHECK_MSG(r.starts == 3 && r.starts_abandoned == 2, "%d of %d", r.starts_abandoned, r.starts);
+    for (int k = 0; k < r.starts; k++) CHECK(!r.start_feasible[k]);
+    /* the two left early cost less than the first together */
+    CHECK_MSG(r.evaluations < 2 * one.evaluations, "%ld vs %ld", r.evaluations, one.evaluations);
+    /* a feasible problem leaves none */
+    p.stroke_limit = 2 * fmax(e0.stroke_rms[0], e0.stroke_rms[1]);
+    CHECK_MSG(stv_optimize(&p, &r, &e) == 0, "%s", e.msg);
+    CHECK(r.feasible && r.starts_abandoned == 0);
+    alarm(0);
+}
+
 static void points_times_levels_over_the_memory_budget_should_be_refused_naming_the_keys(void)
 {
     stv_config cfg;
@@ -209,6 +283,8 @@ int main(void)
     RUN(a_forced_run_too_long_to_integrate_should_stop_with_a_clear_error);
     RUN(a_vanishing_suspension_should_be_flagged_not_called_an_optimum);
     RUN(the_optimizer_should_stop_at_its_evaluation_budget);
+    RUN(the_optimizer_should_stop_at_its_time_budget);
+    RUN(infeasible_starts_should_be_left_early);
     RUN(points_times_levels_over_the_memory_budget_should_be_refused_naming_the_keys);
     RUN(threads_times_pixels_over_the_memory_budget_should_be_refused_before_any_folder);
     return check_finish();

@@ -60,6 +60,7 @@ typedef struct stv_opt_problem {
     int starts;            /* 1..STV_OPT_MAX_STARTS; start 0 is the nominal (or start_at) */
     unsigned seed;         /* GSL mt19937 seed for the other starts */
     double max_work;       /* budget in evaluations at one speed; 0 = STV_OPT_DEFAULT_MAX_WORK */
+    double max_seconds;    /* wall-clock budget of the search, s; 0 = STV_OPT_DEFAULT_MAX_SECONDS */
     /* Called after each start with its objective J, for progress; NULL: none. */
     void (*on_start)(void *ctx, int start, int starts, double objective, int feasible);
     void *on_start_ctx;
@@ -72,6 +73,10 @@ typedef struct stv_opt_problem {
  * ~3e5; 200 m/s or 64 starts needed millions (minutes). Deterministic,
  * unlike a clock: the same input gives the same optimum. */
 #define STV_OPT_DEFAULT_MAX_WORK 1e6
+/* And after this many seconds whatever the evaluations: a backstop on a
+ * slow or loaded machine (the MT-07 needs about 1 s). Only a search that
+ * reaches it depends on the clock (time_exhausted says so). */
+#define STV_OPT_DEFAULT_MAX_SECONDS 30.0
 
 /* One evaluation of a candidate vehicle. */
 typedef struct stv_opt_eval {
@@ -126,6 +131,8 @@ typedef struct stv_opt_result {
     int start_feasible[STV_OPT_MAX_STARTS]; /* its final point meets the limit */
     long evaluations;                       /* objective evaluations in total */
     int budget_exhausted;                   /* stopped at max_work: the best point found so far */
+    int time_exhausted;                     /* ... at max_seconds (budget_exhausted is set too) */
+    int starts_abandoned;                   /* starts left early as infeasible (see stv_optimize) */
 } stv_opt_result;
 
 /* Multistart Nelder-Mead (GSL nmsimplex2). Each freed parameter is searched
@@ -145,8 +152,11 @@ typedef struct stv_opt_result {
  * the bounds (mt19937, seed). STV_ERR_INPUT if nothing is freed or the
  * problem is malformed; STV_ERR_NUMERIC for a degenerate optimum (J at or
  * near 0: bound_lo lets every spring and damper vanish, and the "best" is
- * no vehicle at all). The search ends at the max_work budget at the latest
- * (budget_exhausted). */
+ * no vehicle at all). The search ends at the max_work or max_seconds budget
+ * at the latest (budget_exhausted, time_exhausted). A start after the first
+ * still infeasible by more than 1e-3 after three multiplier rounds, no longer
+ * halving its excess and scoring no better than the best start so far, is
+ * left there (starts_abandoned): it cannot win. */
 int stv_optimize(const stv_opt_problem *p, stv_opt_result *out, stv_error *err);
 
 /* The Pareto front of comfort against road holding: the weighted objective
@@ -160,6 +170,7 @@ typedef struct stv_opt_pareto {
     double (*params)[STV_OPT_NPARAM]; /* kF, kR, cF, cR of each */
     int *feasible;
     double nominal_comfort, nominal_holding;
+    int budget_exhausted; /* a point stopped at its budget (max_seconds is for the whole front) */
 } stv_opt_pareto;
 int stv_opt_pareto_compute(const stv_opt_problem *p, int npoints, stv_opt_pareto *out,
                            stv_error *err);

@@ -97,9 +97,12 @@ int stv_cmd_optimize(int argc, char **argv)
            " %ld evaluations\n",
            r.starts, r.same_optimum, r.best_start + 1, r.evaluations);
     if (r.budget_exhausted)
-        printf("  note: stopped at the evaluation budget after %d of %d starts (the best point "
+        printf("  note: stopped at the %s budget after %d of %d starts (the best point "
                "found so far is shown)\n",
-               r.starts, p.starts);
+               r.time_exhausted ? "time" : "evaluation", r.starts, p.starts);
+    if (r.starts_abandoned)
+        printf("  note: %d start%s left early: still infeasible after three multiplier rounds\n",
+               r.starts_abandoned, r.starts_abandoned == 1 ? "" : "s");
     int bounded = 0;
     for (int i = 0; i < STV_OPT_NPARAM; i++) bounded += r.at_bound[i] != 0;
     if (bounded)

@@ -9,10 +9,12 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
-#define AL_RHO0          1000.0 /* augmented-Lagrangian penalty weight to start with */
-#define AL_FEAS_TOL      1e-8   /* relative stroke excess accepted as "holds" */
-#define SAME_OPTIMUM_REL 1e-4
+#define AL_RHO0           1000.0 /* augmented-Lagrangian penalty weight to start with */
+#define AL_FEAS_TOL       1e-8   /* relative stroke excess accepted as "holds" */
+#define AL_ABANDON_EXCESS 1e-3   /* a start still this far out after 3 rounds is left */
+#define SAME_OPTIMUM_REL  1e-4
 
 /* The optimizer's parameter i is the sensitivity parameter k_F + i (k_F, k_R,
  * c_F, c_R in both orders): names, units and fields come from there. */
@@ -128,8 +130,9 @@ static void constraint_limits(const stv_opt_problem *p, int on[STV_OPT_NCON],
 
 /* Every speed from one modal decomposition (it does not depend on the speed);
  * the grid only where the poles have no modal form. */
-static int evaluate(const stv_opt_problem *p, const stv_road_grid *g, double gd0, const refs *ref,
-                    const stv_vehicle *v, stv_opt_eval *out, stv_error *err)
+static int evaluate(const stv_opt_problem *p, const stv_road_grid *g, const stv_road_band *bands,
+                    double gd0, const refs *ref, const stv_vehicle *v, stv_opt_eval *out,
+                    stv_error *err)
 {
     memset(out, 0, sizeof *out);
     const stv_absorber *abs_ = p->absorber.mass > 0 ? &p->absorber : NULL;
@@ -148,8 +151,11 @@ static int evaluate(const stv_opt_problem *p, const stv_road_grid *g, double gd0
             /* Strokes and tyre loads; the acceleration only through Wk. */
             const unsigned need = 1u << STV_ROAD_STROKE_FRONT | 1u << STV_ROAD_STROKE_REAR |
                                   1u << STV_ROAD_TYRE_FRONT | 1u << STV_ROAD_TYRE_REAR;
-            st = stv_road_modal_mean_square_of(&rm, p->speeds[j], sys.wheelbase, gd0, p->f_min,
-                                               p->f_max, need, ms, &ms_wk)
+            const int hoisted =
+                bands && bands[j].speed == p->speeds[j] && bands[j].wheelbase == sys.wheelbase;
+            st = (hoisted ? stv_road_modal_mean_square_band(&rm, &bands[j], gd0, need, ms, &ms_wk)
+                          : stv_road_modal_mean_square_of(&rm, p->speeds[j], sys.wheelbase, gd0,
+                                                          p->f_min, p->f_max, need, ms, &ms_wk))
                      ? stv_error_set(err, STV_ERR_INPUT, "optimize: bad band or speed")
                      : 0;
         } else {
@@ -221,12 +227,21 @@ static size_t problem_points(const stv_opt_problem *p)
     return p->points ? p->points : STV_OPT_DEFAULT_POINTS;
 }
 
-/* The grid (for the fallback), road class and the weighted objective's references. */
+/* The grid (for the fallback), road class, the weighted objective's
+ * references, and each speed's band integrals (they do not depend on the
+ * vehicle: hoisted out of every evaluation). */
 typedef struct workspace {
     stv_road_grid g;
     double gd0;
     refs ref;
+    stv_road_band band[STV_OPT_MAX_SPEEDS];
 } workspace;
+
+/* The wheelbase the road system will use (road.c: 0 means a + b). */
+static double problem_wheelbase(const stv_opt_problem *p)
+{
+    return p->wheelbase > 0 ? p->wheelbase : p->nominal.cg_to_front + p->nominal.cg_to_rear;
+}
 
 static int workspace_init(const stv_opt_problem *p, workspace *w, stv_error *err)
 {
@@ -235,9 +250,12 @@ static int workspace_init(const stv_opt_problem *p, workspace *w, stv_error *err
     int st = check_problem(p, err);
     if (!st) st = stv_iso8608_gd0(p->road_class, &w->gd0, err);
     if (!st) st = stv_road_grid_init(&w->g, p->f_min, p->f_max, problem_points(p), err);
+    for (int j = 0; !st && j < p->nspeeds; j++)
+        if (stv_road_band_init(&w->band[j], p->speeds[j], problem_wheelbase(p), p->f_min, p->f_max))
+            st = stv_error_set(err, STV_ERR_INPUT, "optimize: bad band or speed");
     if (st || p->objective != STV_OPT_WEIGHTED) return st;
     stv_opt_eval e;
-    if ((st = evaluate(p, &w->g, w->gd0, &w->ref, &p->nominal, &e, err))) {
+    if ((st = evaluate(p, &w->g, w->band, w->gd0, &w->ref, &p->nominal, &e, err))) {
         stv_road_grid_free(&w->g);
         return st;
     }
@@ -252,7 +270,7 @@ int stv_opt_evaluate(const stv_opt_problem *p, const stv_vehicle *v, stv_opt_eva
     workspace w;
     int st = workspace_init(p, &w, err);
     if (st) return st;
-    st = evaluate(p, &w.g, w.gd0, &w.ref, v, out, err);
+    st = evaluate(p, &w.g, w.band, w.gd0, &w.ref, v, out, err);
     stv_road_grid_free(&w.g);
     return st;
 }
@@ -268,8 +286,25 @@ struct search {
     double j_nom;                     /* objective scale */
     double lambda[STV_OPT_NCON], rho; /* multipliers and penalty weight */
     long evals;
-    long max_evals; /* the budget, in evaluations of this problem */
+    long max_evals;  /* the budget, in evaluations of this problem */
+    double deadline; /* CLOCK_MONOTONIC seconds: the time budget */
+    int timed_out;   /* the deadline passed */
 };
+
+static double now_seconds(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* Out of evaluations or of time (a clock read costs ~1e-4 of an evaluation). */
+static int out_of_budget(struct search *s)
+{
+    if (s->evals >= s->max_evals) return 1;
+    if (!s->timed_out && now_seconds() > s->deadline) s->timed_out = 1;
+    return s->timed_out;
+}
 
 /* z_k is the position between the bounds in log space (0 = lo, 1 = hi); the
  * vehicle uses z clamped to [0, 1] and search_fn adds the distance outside,
@@ -318,7 +353,7 @@ static double search_fn(const gsl_vector *z, void *p_)
     stv_opt_eval e;
     z_to_vehicle(s, z, &v);
     s->evals++;
-    if (evaluate(s->p, &s->w->g, s->w->gd0, &s->w->ref, &v, &e, NULL))
+    if (evaluate(s->p, &s->w->g, s->w->band, s->w->gd0, &s->w->ref, &v, &e, NULL))
         return 1e30; /* singular: steer away */
     return penalized(s, &e) + outside(s, z);
 }
@@ -339,7 +374,7 @@ static int run_start(struct search *s, gsl_multimin_fminimizer *nm, gsl_vector *
                                  "[optimize] bound_lo = %g .. bound_hi = %g x nominal; narrow the "
                                  "bounds",
                                  s->p->bound_lo, s->p->bound_hi);
-        for (int it = 0; it < 2000 && s->evals < s->max_evals; it++) {
+        for (int it = 0; it < 2000 && !out_of_budget(s); it++) {
             st = gsl_multimin_fminimizer_iterate(nm);
             if (st == GSL_ENOPROG) break;
             if (st) return stv_error_set(err, STV_ERR_NUMERIC, "optimize: %s", gsl_strerror(st));
@@ -351,7 +386,7 @@ static int run_start(struct search *s, gsl_multimin_fminimizer *nm, gsl_vector *
         if (v < best) gsl_vector_memcpy(z, gsl_multimin_fminimizer_x(nm));
         int improved = v < best - 1e-10 * fabs(best);
         best = fmin(best, v);
-        if ((r > 0 && !improved) || s->evals >= s->max_evals) break;
+        if ((r > 0 && !improved) || out_of_budget(s)) break;
     }
     *phi_out = best;
     return 0;
@@ -363,6 +398,12 @@ static double worst_excess(const stv_opt_eval *e)
     for (int k = 0; k < STV_OPT_NCON; k++)
         if (e->con_on[k]) v = fmax(v, isfinite(e->g[k]) ? e->g[k] : INFINITY);
     return v;
+}
+
+/* The value starts are compared by: the objective when feasible. */
+static double start_phi(const struct search *s, const stv_opt_eval *e)
+{
+    return e->objective / s->j_nom + 1e3 * fmax(0.0, worst_excess(e) - AL_FEAS_TOL);
 }
 
 int stv_optimize(const stv_opt_problem *p, stv_opt_result *out, stv_error *err)
@@ -399,6 +440,8 @@ int stv_optimize(const stv_opt_problem *p, stv_opt_result *out, stv_error *err)
         /* One evaluation costs about nspeeds closed-form mean squares. */
         const double work = p->max_work > 0 ? p->max_work : STV_OPT_DEFAULT_MAX_WORK;
         s.max_evals = (long)fmin(1e15, fmax(1.0, work / p->nspeeds));
+        const double secs = p->max_seconds > 0 ? p->max_seconds : STV_OPT_DEFAULT_MAX_SECONDS;
+        s.deadline = now_seconds() + fmin(secs, 1e9);
     }
     workspace w;
     if ((st = workspace_init(p, &w, err))) return st;
@@ -416,7 +459,7 @@ int stv_optimize(const stv_opt_problem *p, stv_opt_result *out, stv_error *err)
     }
     gsl_rng_set(rng, p->seed);
 
-    if ((st = evaluate(p, &w.g, w.gd0, &w.ref, &p->nominal, &out->before, err))) goto done;
+    if ((st = evaluate(p, &w.g, w.band, w.gd0, &w.ref, &p->nominal, &out->before, err))) goto done;
     s.j_nom = out->before.objective > 0 ? out->before.objective : 1.0;
     for (int i = 0; i < STV_OPT_NPARAM; i++) out->params0[i] = stv_opt_param_get(&p->nominal, i);
 
@@ -438,10 +481,11 @@ int stv_optimize(const stv_opt_problem *p, stv_opt_result *out, stv_error *err)
         memset(s.lambda, 0, sizeof s.lambda);
         s.rho = AL_RHO0;
         double viol_prev = INFINITY;
-        for (int outer = 0; outer < 25 && (outer == 0 || s.evals < s.max_evals); outer++) {
+        int abandoned = 0;
+        for (int outer = 0; outer < 25 && (outer == 0 || !out_of_budget(&s)); outer++) {
             if ((st = run_start(&s, nm, z, step, outer == 0 ? 0.25 : 0.05, &phi, err))) goto done;
             z_to_vehicle(&s, z, &v);
-            if ((st = evaluate(p, &w.g, w.gd0, &w.ref, &v, &e, err))) goto done;
+            if ((st = evaluate(p, &w.g, w.band, w.gd0, &w.ref, &v, &e, err))) goto done;
             /* Stop when feasible to AL_FEAS_TOL and complementary: every
              * multiplier times its constraint below the same tolerance (an
              * inactive constraint's λ is 0, an active one's g is ~0). */
@@ -454,15 +498,26 @@ int stv_optimize(const stv_opt_problem *p, stv_opt_result *out, stv_error *err)
                 comp = fmax(comp, s.lambda[q] * fabs(gq));
             }
             if (viol <= AL_FEAS_TOL && comp <= AL_FEAS_TOL) break;
+            /* A later start that cannot win: after three rounds its excess
+             * is still over 1e-3 and no longer halving (a feasible one is at
+             * ~1e-6 by then), and it scores no better than the best start so far.
+             * Leave it rather than spend the remaining rounds at an ever
+             * stiffer penalty. (The first start always runs out: on a
+             * problem nothing satisfies, it finds the least-bad point.) */
+            if (outer >= 2 && viol > AL_ABANDON_EXCESS && viol > 0.5 * viol_prev && k > 0 &&
+                start_phi(&s, &e) > phi_best * (1 - 1e-6)) {
+                abandoned = 1;
+                break;
+            }
             /* Not converging fast enough: stiffen the penalty. */
             if (viol > 0.25 * viol_prev && s.rho < 1e8) s.rho *= 10.0;
             viol_prev = viol;
         }
-        /* The final value to compare starts by: the objective when feasible. */
-        phi = e.objective / s.j_nom + 1e3 * fmax(0.0, worst_excess(&e) - AL_FEAS_TOL);
+        phi = start_phi(&s, &e);
         out->start_objective[k] = e.objective;
         for (int i = 0; i < STV_OPT_NPARAM; i++) out->start_params[k][i] = stv_opt_param_get(&v, i);
         out->start_feasible[k] = worst_excess(&e) <= AL_FEAS_TOL;
+        out->starts_abandoned += abandoned;
         if (phi < phi_best) {
             phi_best = phi;
             out->best_start = k;
@@ -472,15 +527,16 @@ int stv_optimize(const stv_opt_problem *p, stv_opt_result *out, stv_error *err)
         out->starts = k + 1;
         if (p->on_start)
             p->on_start(p->on_start_ctx, k, p->starts, e.objective, out->start_feasible[k]);
-        if (s.evals >= s.max_evals) {
+        if (out_of_budget(&s)) {
             out->budget_exhausted = 1;
+            out->time_exhausted = s.timed_out;
             break;
         }
     }
     /* A singular trial point scored 1e30 and the simplex moved away from it;
      * only the optimum itself must evaluate, which the call below checks. */
     z_to_vehicle(&s, zbest, &out->best);
-    if ((st = evaluate(p, &w.g, w.gd0, &w.ref, &out->best, &out->after, err))) goto done;
+    if ((st = evaluate(p, &w.g, w.band, w.gd0, &w.ref, &out->best, &out->after, err))) goto done;
     for (int i = 0; i < STV_OPT_NPARAM; i++) out->params[i] = stv_opt_param_get(&out->best, i);
     /* On a bound: within 1e-6 of its log-range (the simplex tolerance is 1e-7). */
     for (int q = 0; q < s.nfree; q++) {
@@ -566,9 +622,13 @@ int stv_opt_pareto_compute(const stv_opt_problem *p, int npoints, stv_opt_pareto
      * optimum (the first at the nominal). */
     stv_vehicle prev = p->nominal;
     q.starts = 1; /* continuation: the neighbour's optimum is the start */
+    /* One time budget for the whole front: each point gets what is left. */
+    const double secs = p->max_seconds > 0 ? p->max_seconds : STV_OPT_DEFAULT_MAX_SECONDS;
+    const double deadline = now_seconds() + fmin(secs, 1e9);
     for (int k = 0; k < npoints; k++) {
         q.comfort_weight = 1.0 - (double)k / (npoints - 1);
         q.start_at = &prev;
+        q.max_seconds = fmax(deadline - now_seconds(), 1e-9);
         stv_opt_result r;
         if ((st = stv_optimize(&q, &r, err))) {
             stv_opt_pareto_free(out);
@@ -579,6 +639,7 @@ int stv_opt_pareto_compute(const stv_opt_problem *p, int npoints, stv_opt_pareto
         out->holding[k] = r.after.holding;
         memcpy(out->params[k], r.params, sizeof r.params);
         out->feasible[k] = r.feasible;
+        out->budget_exhausted |= r.budget_exhausted;
         prev = r.best;
     }
     return 0;
@@ -625,7 +686,7 @@ int stv_opt_carpet_compute(const stv_opt_problem *p, int nk, int nc, stv_opt_car
             v.front_stiffness = out->kf[i];
             v.front_damping = out->cf[j];
             stv_opt_eval e;
-            st = evaluate(p, &w.g, w.gd0, &w.ref, &v, &e, err);
+            st = evaluate(p, &w.g, w.band, w.gd0, &w.ref, &v, &e, err);
             out->comfort[i * nc + j] = e.comfort;
             out->holding[i * nc + j] = e.holding;
         }
@@ -694,7 +755,7 @@ int stv_opt_scan_param(const stv_opt_problem *p, const stv_vehicle *at, int para
         stv_vehicle v = *at;
         stv_opt_eval e;
         stv_opt_param_set(&v, param, out->value[i]);
-        if ((st = evaluate(p, &w.g, w.gd0, &w.ref, &v, &e, err))) {
+        if ((st = evaluate(p, &w.g, w.band, w.gd0, &w.ref, &v, &e, err))) {
             stv_road_grid_free(&w.g);
             stv_opt_scan_free(out);
             return st;
