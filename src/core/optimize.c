@@ -8,8 +8,13 @@
 #include <gsl/gsl_rng.h>
 #include <math.h>
 #include <stdlib.h>
+#include <pthread.h>
+#include <signal.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
+
+#include "stv/outdir.h"
 
 #define AL_RHO0           1000.0 /* augmented-Lagrangian penalty weight to start with */
 #define AL_FEAS_TOL       1e-8   /* relative stroke excess accepted as "holds" */
@@ -591,6 +596,39 @@ void stv_opt_pareto_free(stv_opt_pareto *pf)
     memset(pf, 0, sizeof *pf);
 }
 
+/* One continuation chain of the front: points from, from + step, ... (to excluded). */
+typedef struct pareto_chain {
+    const stv_opt_problem *q; /* the weighted problem */
+    stv_opt_pareto *out;      /* each chain writes its own points */
+    int from, to, step;
+    double deadline;
+    int rc, exhausted;
+    stv_error err;
+} pareto_chain;
+
+static void *pareto_chain_run(void *c_)
+{
+    pareto_chain *c = c_;
+    stv_opt_problem q = *c->q;
+    stv_vehicle prev = q.nominal;
+    const int n = c->out->npoints;
+    for (int k = c->from; k != c->to && !c->rc; k += c->step) {
+        q.comfort_weight = 1.0 - (double)k / (n - 1);
+        q.start_at = &prev;
+        q.max_seconds = fmax(c->deadline - now_seconds(), 1e-9);
+        stv_opt_result r;
+        if ((c->rc = stv_optimize(&q, &r, &c->err))) break;
+        c->out->weight[k] = q.comfort_weight;
+        c->out->comfort[k] = r.after.comfort;
+        c->out->holding[k] = r.after.holding;
+        memcpy(c->out->params[k], r.params, sizeof r.params);
+        c->out->feasible[k] = r.feasible;
+        c->exhausted |= r.budget_exhausted;
+        prev = r.best;
+    }
+    return NULL;
+}
+
 int stv_opt_pareto_compute(const stv_opt_problem *p, int npoints, stv_opt_pareto *out,
                            stv_error *err)
 {
@@ -618,30 +656,38 @@ int stv_opt_pareto_compute(const stv_opt_problem *p, int npoints, stv_opt_pareto
     }
     out->nominal_comfort = e0.comfort;
     out->nominal_holding = e0.holding;
-    /* Continuation from w = 1 down: each weight starts at its neighbour's
-     * optimum (the first at the nominal). */
-    stv_vehicle prev = p->nominal;
-    q.starts = 1; /* continuation: the neighbour's optimum is the start */
-    /* One time budget for the whole front: each point gets what is left. */
+    /* Continuation from both ends at once, one chain per core: w = 1 down
+     * and w = 0 up to the middle, each weight started at its neighbour's
+     * optimum (the first of each at the nominal). Each chain is sequential,
+     * so the front does not depend on the threads. One time budget for the
+     * whole front: each point gets what is left of it. */
     const double secs = p->max_seconds > 0 ? p->max_seconds : STV_OPT_DEFAULT_MAX_SECONDS;
-    const double deadline = now_seconds() + fmin(secs, 1e9);
-    for (int k = 0; k < npoints; k++) {
-        q.comfort_weight = 1.0 - (double)k / (npoints - 1);
-        q.start_at = &prev;
-        q.max_seconds = fmax(deadline - now_seconds(), 1e-9);
-        stv_opt_result r;
-        if ((st = stv_optimize(&q, &r, err))) {
-            stv_opt_pareto_free(out);
-            return st;
-        }
-        out->weight[k] = q.comfort_weight;
-        out->comfort[k] = r.after.comfort;
-        out->holding[k] = r.after.holding;
-        memcpy(out->params[k], r.params, sizeof r.params);
-        out->feasible[k] = r.feasible;
-        out->budget_exhausted |= r.budget_exhausted;
-        prev = r.best;
+    pareto_chain ch[2] = {
+        {.q = &q, .out = out, .from = 0, .to = (npoints + 1) / 2, .step = 1},
+        {.q = &q, .out = out, .from = npoints - 1, .to = (npoints + 1) / 2 - 1, .step = -1},
+    };
+    ch[0].deadline = ch[1].deadline = now_seconds() + fmin(secs, 1e9);
+    q.starts = 1; /* continuation: the neighbour's optimum is the start */
+    pthread_t th;
+    int threaded = 0;
+    if (sysconf(_SC_NPROCESSORS_ONLN) > 1) {
+        sigset_t saved; /* signals stay with the main thread */
+        stv_outdir_block_signals(&saved);
+        threaded = pthread_create(&th, NULL, pareto_chain_run, &ch[1]) == 0;
+        pthread_sigmask(SIG_SETMASK, &saved, NULL);
     }
+    pareto_chain_run(&ch[0]);
+    if (threaded)
+        pthread_join(th, NULL);
+    else
+        pareto_chain_run(&ch[1]);
+    out->budget_exhausted = ch[0].exhausted | ch[1].exhausted;
+    for (int c = 0; c < 2; c++)
+        if (ch[c].rc) {
+            if (err) *err = ch[c].err;
+            stv_opt_pareto_free(out);
+            return ch[c].rc;
+        }
     return 0;
 }
 
