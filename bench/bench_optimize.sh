@@ -1,12 +1,29 @@
 #!/usr/bin/env bash
-# bench_optimize.sh: wall and CPU time of `stv optimize` for the thesis case and the MT-07.
-# Usage: bench/bench_optimize.sh [path/to/stv]   (default build/stv)
+# bench_optimize.sh: `stv optimize` for the thesis case and the MT-07 (median wall of RUNS
+# whole-process runs, target <= 1 s each) and the Pareto front of comfort against road holding
+# (21 weights, in-process, target <= 5 s each).
+# Usage: bench/bench_optimize.sh [BUILD_DIR] [RUNS]   (a Release build, default build; RUNS >= 1, default 5)
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
-stv="${1:-$here/build/stv}"
-for case in "thesis|" "MT-07|-c $here/templates/vehicles/yamaha-mt07.ini"; do
+build="${1:-$here/build}"
+runs="${2:-5}"
+stv="$build/stv"
+mt07="$here/templates/vehicles/yamaha-mt07.ini"
+cmake --build "$build" --target stv bench_pareto -j2 > /dev/null
+echo "== stv optimize (medians of $runs runs; $(nproc) cores, load $(cut -d' ' -f1 /proc/loadavg))"
+for case in "thesis|" "MT-07|-c $mt07"; do
     name="${case%%|*}"
     args="${case#*|}"
-    # shellcheck disable=SC2086
-    /usr/bin/time -f "$name: stv optimize %e s wall, %U s user" "$stv" optimize $args >/dev/null
+    t=()
+    for _ in $(seq "$runs"); do
+        s=$(date +%s%N)
+        # shellcheck disable=SC2086
+        "$stv" optimize $args > /dev/null
+        e=$(date +%s%N)
+        t+=($(( (e - s) / 1000000 )))
+    done
+    m=$(printf '%s\n' "${t[@]}" | sort -n | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}')
+    awk -v n="stv optimize, $name (ms)" -v m="$m" 'BEGIN {
+        printf "  %-52s %9.1f ms  (target <= 1000 ms)  %s\n", n, m, (m <= 1000 ? "ok" : "MISSED") }'
 done
+"$build/bench/bench_pareto" "$runs" "$mt07"
