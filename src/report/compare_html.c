@@ -39,6 +39,13 @@ static void change_cells(stv_tval *cells, const stv__cmp_row *r)
     stv__rpt_cell_numtext(cells, p);
 }
 
+/* The columns after the key: both values and the change. */
+static void value_columns(stv__rpt_table *t)
+{
+    static const char *const head[] = {"base", "proposal", "Δ", "Δ%"};
+    for (int i = 0; i < 4; i++) stv__rpt_table_col(t, head[i], 1);
+}
+
 static void inputs_section(const stv__compare *c, stv_tval *root)
 {
     stv_tval *tables, *facts;
@@ -55,10 +62,7 @@ static void inputs_section(const stv__compare *c, stv_tval *root)
         stv__rpt_table_new(tables, "input-differences", "Study-file keys that differ");
     stv__rpt_table_col(&t, "key", 0);
     stv__rpt_table_col(&t, "unit", 0);
-    stv__rpt_table_col(&t, "base", 1);
-    stv__rpt_table_col(&t, "proposal", 1);
-    stv__rpt_table_col(&t, "Δ", 1);
-    stv__rpt_table_col(&t, "Δ%", 1);
+    value_columns(&t);
     for (int i = 0; i < c->ninputs; i++) {
         const stv__cmp_row *r = &c->inputs[i];
         stv_tval *cells = stv__rpt_table_row(&t, "");
@@ -81,10 +85,7 @@ static void ranked_section(const stv__compare *c, stv_tval *root)
     stv__rpt_table t =
         stv__rpt_table_new(tables, "ranked-changes", "Key results that differ, ranked");
     stv__rpt_table_col(&t, "rank. result", 0);
-    stv__rpt_table_col(&t, "base", 1);
-    stv__rpt_table_col(&t, "proposal", 1);
-    stv__rpt_table_col(&t, "Δ", 1);
-    stv__rpt_table_col(&t, "Δ%", 1);
+    value_columns(&t);
     for (int i = 0; i < c->nchanged; i++) {
         const stv__cmp_row *r = &c->rows[c->order[i]];
         stv_tval *cells = stv__rpt_table_row(&t, "");
@@ -110,10 +111,7 @@ static void sides_section(const stv__compare *c, stv_tval *root)
             snprintf(id, sizeof id, "side-by-side-%d", i + 1);
             t = stv__rpt_table_new(tables, id, r->group);
             stv__rpt_table_col(&t, "result", 0);
-            stv__rpt_table_col(&t, "base", 1);
-            stv__rpt_table_col(&t, "proposal", 1);
-            stv__rpt_table_col(&t, "Δ", 1);
-            stv__rpt_table_col(&t, "Δ%", 1);
+            value_columns(&t);
         }
         stv_tval *cells = stv__rpt_table_row(&t, r->changed ? "changed" : "");
         stv__rpt_cell_head(cells, r->label);

@@ -162,6 +162,18 @@ static int fig_frf(cmp_ctx *x)
 
 /* ---- 2: poles in the s-plane ------------------------------------------------------------ */
 
+/* The base's poles: hollow grey circles, under the proposal's markers. */
+static stv_scatter_desc base_markers(const char *label)
+{
+    return (stv_scatter_desc){.label = label,
+                              .color = BASE_COLOR,
+                              .marker = STV_MARKER_CIRCLE,
+                              .hollow = 1,
+                              .size = 11,
+                              .edge_width = 1.5f,
+                              .z = 4};
+}
+
 static stv_color kind_color(stv_dof_kind k)
 {
     static const stv_color c[] = {STV_GREEN, STV_BLUE, STV_ORANGE, STV_BROWN, STV_RED};
@@ -189,14 +201,9 @@ static int mode_map(cmp_ctx *x, stv_axes *ax)
             /* Short entries: a legend of long ones leaves the panel. */
             char label[64];
             snprintf(label, sizeof label, "%s", stv_mode_kind_name((stv_dof_kind)kind));
+            const stv_scatter_desc base = base_markers("base, all");
             stv_fig_scatter(ax, wn, zeta, n,
-                            k == 0 ? &(stv_scatter_desc){.label = "base, all",
-                                                         .color = BASE_COLOR,
-                                                         .marker = STV_MARKER_CIRCLE,
-                                                         .hollow = 1,
-                                                         .size = 11,
-                                                         .edge_width = 1.5f,
-                                                         .z = 4}
+                            k == 0 ? &base
                                    : &(stv_scatter_desc){.label = label,
                                                          .color = kind_color((stv_dof_kind)kind),
                                                          .marker = STV_MARKER_DIAMOND,
@@ -239,14 +246,9 @@ static int fig_poles(cmp_ctx *x)
             stv__csv_text(x->c.csv, 3, stv_mode_kind_name(md->pole[p].kind));
             stv__csv_end(x->c.csv);
         }
+        const stv_scatter_desc base = base_markers(side_name[0]);
         stv_fig_scatter(ax, re, im, (size_t)md->npoles,
-                        k == 0 ? &(stv_scatter_desc){.label = side_name[k],
-                                                     .color = BASE_COLOR,
-                                                     .marker = STV_MARKER_CIRCLE,
-                                                     .hollow = 1,
-                                                     .size = 11,
-                                                     .edge_width = 1.5f,
-                                                     .z = 4}
+                        k == 0 ? &base
                                : &(stv_scatter_desc){.label = side_name[k],
                                                      .color = STV_RED,
                                                      .marker = STV_MARKER_CROSS,
