@@ -134,6 +134,16 @@ echo "the same inputs give the same bytes"
 "$STV" compare -q "$work/thesis.ini" "$work/stiff.ini" -o "$work/b" -j1 --size=400x250
 diff -r "$work/a" "$work/b"
 
+echo "--format=svg,pdf: vector figures linked from the page, no PNG"
+"$STV" compare -q "$work/thesis.ini" "$work/stiff.ini" -o "$work/vec" -j2 --size=400x250 \
+    --format=svg,pdf
+for f in cmp01-frequency-response cmp02-poles cmp03-ride; do
+    [ -s "$work/vec/figures/$f.svg" ] && [ -s "$work/vec/figures/$f.pdf" ] || fail "$f: no SVG/PDF"
+    [ ! -e "$work/vec/figures/$f.png" ] || fail "$f: a PNG without png in --format"
+    grep -q "href=\"figures/$f.pdf\"" "$work/vec/compare.html" || fail "$f.pdf not linked"
+done
+tidy -errors -q "$work/vec/compare.html"
+
 echo "a base in Hz: frequencies compared in the base's unit"
 sed 's/^unit = rad\/s/unit = Hz/' "$work/thesis.ini" > "$work/hz.ini"
 "$STV" compare -q "$work/hz.ini" "$work/stiff.ini" -o "$work/hz" -j2 --size=400x250

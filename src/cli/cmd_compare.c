@@ -25,6 +25,7 @@ int stv_cmd_compare(int argc, char **argv)
         if ((rc = stv_cli_config(&one, &cfg[s]))) return rc;
         if (o.optimize) cfg[s].optimize.in_report = 1;
     }
+    if (o.formats) cfg[0].report.formats = o.formats; /* the figure files follow the base */
     stv_compare_options opt = {.outdir = o.outdir,
                                .jobs = o.jobs,
                                .width = o.width,

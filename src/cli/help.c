@@ -63,7 +63,7 @@ static const stv_cli_command commands[] = {
      "constraints (docs/ride.md). Reports every parameter on a bound and each constraint's\n"
      "margin (0 when active); exit 1 when no point meets them.\n",
      "stv optimize -c my-bike.ini\nstv optimize --json -c my-bike.ini\n"},
-    {"compare", stv_cmd_compare, "ojsTpgq", "BASE.ini PROPOSAL.ini",
+    {"compare", stv_cmd_compare, "ojsMTpgq", "BASE.ini PROPOSAL.ini",
      "compare two vehicles: a report of the differences, ranked, figures overlaid",
      "Runs the study of both study files and writes DIR/compare.html: the study-file keys\n"
      "that differ, then the key results of both side by side with the change and the\n"

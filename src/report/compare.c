@@ -110,6 +110,8 @@ int stv_compare_run(const stv_config *base, const stv_config *proposal,
     rq.build = build_figure;
     rq.ctx = &p;
     rq.threads = opt->jobs;
+    rq.formats = base->report.formats; /* the base's [report] format, or --format */
+    rq.dpi = base->report.dpi;
     rq.style = (stv_figure_style){.width = opt->width ? opt->width : base->report.width,
                                   .height = opt->height ? opt->height : base->report.height,
                                   .source = digest[1],
@@ -132,18 +134,28 @@ int stv_compare_run(const stv_config *base, const stv_config *proposal,
         j->figure = i;
         stv_compare_figures_basename(e, j->base, sizeof j->base);
         snprintf(j->src, sizeof j->src, "figures/%s.png", j->base);
+        snprintf(j->svg, sizeof j->svg, "figures/%s.svg", j->base);
+        snprintf(j->pdf, sizeof j->pdf, "figures/%s.pdf", j->base);
         snprintf(j->csv, sizeof j->csv, "data/%s.csv", j->base);
     }
     rc = stv__render_figures(&rq, &od, opt->outdir, err);
     stats->figures = rq.done;
     if (rc) goto done;
 
-    for (int i = 0; i < rq.njobs; i++)
-        rf[i] = (stv_report_figure){.entry = stv_compare_figures_entry(rq.jobs[i].figure),
-                                    .src = rq.jobs[i].src,
-                                    .csv = rq.jobs[i].csv,
+    const int png = rq.formats & STV_FORMAT_PNG, svg = rq.formats & STV_FORMAT_SVG;
+    for (int i = 0; i < rq.njobs; i++) {
+        const stv__figure_job *j = &rq.jobs[i];
+        /* the page shows the PNG, else the SVG; a PDF alone is only linked */
+        rf[i] = (stv_report_figure){.entry = stv_compare_figures_entry(j->figure),
+                                    .src = png   ? j->src
+                                           : svg ? j->svg
+                                                 : NULL,
+                                    .svg = svg ? j->svg : NULL,
+                                    .pdf = rq.formats & STV_FORMAT_PDF ? j->pdf : NULL,
+                                    .csv = j->csv,
                                     .width = rq.style.width,
                                     .height = rq.style.height};
+    }
     const stv__cmp_side side[2] = {
         {base->source, base->vehicle.name, digest[0]},
         {proposal->source, proposal->vehicle.name, digest[1]},
@@ -170,7 +182,10 @@ done:
         stv_outdir_unwatch_signals();
     }
     if (rq.jobs)
-        for (int i = 0; i < rq.njobs; i++) stv_buf_free(&rq.jobs[i].png);
+        for (int i = 0; i < rq.njobs; i++) {
+            stv_buf_free(&rq.jobs[i].png);
+            stv_buf_free(&rq.jobs[i].vec);
+        }
     free(rq.jobs);
     free(rf);
     free(cmp);

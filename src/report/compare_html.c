@@ -128,18 +128,7 @@ static void figures_section(const stv_report_figure *figs, int nfigs, const char
     stv_tval *o = section(root, "figs", &tables, &facts);
     stv_tval *list = stv_tval_set_list(o, "figures");
     if (omitted && omitted[0]) stv__rpt_para(facts, "note", "%s", omitted);
-    for (int i = 0; i < nfigs; i++) {
-        const stv_report_figure *f = &figs[i];
-        stv_tval *v = stv_tval_list_push_object(list);
-        stv_tval_set_fmt(v, "number", "%d", f->entry->number);
-        stv_tval_set_str(v, "caption", f->entry->caption);
-        stv_tval_set_str(v, "src", f->src);
-        stv_tval_set_bool(v, "link", 1);
-        stv_tval_set_str(v, "csv", f->csv);
-        stv_tval_set_bool(v, "has_csv", 1);
-        stv_tval_set_fmt(v, "width", "%d", f->width);
-        stv_tval_set_fmt(v, "height", "%d", f->height);
-    }
+    for (int i = 0; i < nfigs; i++) stv__rpt_figure_value(list, &figs[i]);
 }
 
 static const char *file_name(const char *path)

@@ -58,7 +58,7 @@ static stv__rpt_section section_new(stv_tval *root, const char *key)
     return s;
 }
 
-static void figure_value(stv_tval *list, const stv_report_figure *f)
+void stv__rpt_figure_value(stv_tval *list, const stv_report_figure *f)
 {
     stv_tval *o = stv_tval_list_push_object(list);
     stv_tval_set_fmt(o, "number", "%d", f->entry->number);
@@ -96,7 +96,7 @@ static void place_figures(const stv_report_input *in, stv__rpt_section sec[S_NSE
             if (!other) other = stv_tval_set_list(stv_tval_set_object(root, "other"), "figures");
             list = other;
         }
-        figure_value(list, f);
+        stv__rpt_figure_value(list, f);
     }
 }
 

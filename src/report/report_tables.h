@@ -65,6 +65,10 @@ void stv__rpt_cell_numtext(stv_tval *cells, const char *text); /* preformatted n
 int stv__rpt_render(const char *tpl, size_t len, const char *name, stv_tval *ctx, stv_buf *out,
                     stv_error *err);
 
+/* A figure into a figures list, as the figures partial reads it (its image, or a PDF alone only
+ * linked; the SVG, PDF and CSV links). */
+void stv__rpt_figure_value(stv_tval *list, const stv_report_figure *f);
+
 /* A paragraph list item: {text, cls}. */
 void stv__rpt_para(stv_tval *list, const char *cls, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
