@@ -68,6 +68,17 @@ static void vehicle(const char *name, const char *ini)
         if (stv_renderer_layout(R, f, &l, &err) == 0) {
             int n = stv_figure_layout_check(f, l, why, sizeof why);
             CHECK_MSG(n == 0, "%s %s: %d layout problem(s), first: %s", name, base, n, why);
+            /* The sensitivity grids (2 × 3 short panels): 4 or more labelled
+             * y ticks in each panel that has data. */
+            const int num = stv_figures_entry(i)->number;
+            for (size_t a = 0; (num == 40 || num == 41) && a < l->n_axes; a++) {
+                const stv_axis_layout *y = &l->axes[a].y;
+                if (!y->present) continue;
+                int labelled = 0;
+                for (size_t t = 0; t < y->n_ticks; t++) labelled += y->ticks[t].label[0] != 0;
+                CHECK_MSG(labelled >= 4, "%s %s: panel %zu has %d y tick labels", name, base, a,
+                          labelled);
+            }
             stv_figure_layout_free(l);
         } else {
             CHECK_MSG(0, "%s %s layout: %s", name, base, err.msg);

@@ -206,6 +206,29 @@ static void thin_labels(const ctx *c, stv_axis_layout *o, int horizontal, float 
     }
 }
 
+/* 1 if the labels of ticks t along an axis of `length` px keep their gap
+ * (0.6 em along x, 0.25 em along y), walked in screen order. */
+static int ticks_fit(const ctx *c, const stv_axis_layout *o, const stv_ticks *t, int horizontal,
+                     float length, float tick_px)
+{
+    float prev_end = -INFINITY;
+    int rev = o->lo > o->hi;
+    for (size_t j = 0; j < t->n; j++) {
+        size_t i = rev ? t->n - 1 - j : j;
+        char lab[48];
+        stv_tick_label(t, o->log, t->v[i], lab, sizeof lab);
+        stv__text_ext e = measure(c, lab, tick_px, 0);
+        float pos = (float)(stv_axis_to_px(
+            &(stv_axes_layout){.plot = {0, 0, length, length}, .x = *o, .y = *o},
+            horizontal ? 'x' : 'y', t->v[i]));
+        float half = horizontal ? e.w * 0.5f : (e.ascent + e.descent) * 0.5f;
+        float a0 = horizontal ? pos - half : length - pos - half; /* ascending */
+        if (a0 < prev_end + tick_px * (horizontal ? 0.6f : 0.25f)) return 0;
+        prev_end = a0 + 2 * half;
+    }
+    return 1;
+}
+
 static void fill_ticks(const ctx *c, axis_work *w, float length, float tick_px)
 {
     stv_axis_layout *o = w->out;
@@ -237,22 +260,39 @@ static void fill_ticks(const ctx *c, axis_work *w, float length, float tick_px)
                 stv_ticks_log(lo, hi, max, &t);
             else
                 stv_ticks_linear(lo, hi, max, &t);
-            float prev_end = -INFINITY;
-            int ok = 1, rev = o->lo > o->hi;
-            for (size_t j = 0; j < t.n; j++) {
-                size_t i = rev ? t.n - 1 - j : j; /* walk in screen order */
-                char lab[48];
-                stv_tick_label(&t, o->log, t.v[i], lab, sizeof lab);
-                stv__text_ext e = measure(c, lab, tick_px, 0);
-                float pos = (float)(stv_axis_to_px(
-                    &(stv_axes_layout){.plot = {0, 0, length, length}, .x = *o, .y = *o},
-                    horizontal ? 'x' : 'y', t.v[i]));
-                float half = horizontal ? e.w * 0.5f : (e.ascent + e.descent) * 0.5f;
-                float a0 = horizontal ? pos - half : length - pos - half; /* ascending */
-                if (a0 < prev_end + tick_px * (horizontal ? 0.6f : 0.25f)) ok = 0;
-                prev_end = a0 + 2 * half;
+            fits = ticks_fit(c, o, &t, horizontal, length, tick_px);
+        }
+        /* A linear y axis reads its values from at least 4 labels: a short
+         * panel whose nice step left 2 or 3 takes the next finer step if
+         * its labels still keep their gap. */
+        if (fits && !horizontal && !o->log && t.n < 4) {
+            int finer_fits = 0;
+            for (int more = max + 2; more <= max + 6 && !finer_fits; more++) {
+                stv_ticks finer;
+                stv_ticks_linear(lo, hi, more, &finer);
+                if (finer.n < 4) continue;
+                if ((finer_fits = ticks_fit(c, o, &finer, 0, length, tick_px))) t = finer;
+                break;
             }
-            fits = ok;
+            /* Too short for the finer step: free limits widen to the ticks
+             * outside the data (2..3 ticks become 4..5). */
+            if (!finer_fits && !a->fixed_lo && !a->fixed_hi && t.n >= 2) {
+                const double step = t.v[1] - t.v[0];
+                double nlo = floor(lo / step + 1e-9) * step, nhi = ceil(hi / step - 1e-9) * step;
+                if (nlo < lo - 1e-12 * step || nhi > hi + 1e-12 * step) {
+                    stv_ticks wide;
+                    stv_ticks_linear(nlo, nhi, (int)t.n + 2, &wide);
+                    const int rev = o->lo > o->hi;
+                    stv_axis_layout wo = *o;
+                    wo.lo = rev ? nhi : nlo;
+                    wo.hi = rev ? nlo : nhi;
+                    if (wide.n >= 4 && ticks_fit(c, &wo, &wide, 0, length, tick_px)) {
+                        o->lo = wo.lo;
+                        o->hi = wo.hi;
+                        t = wide;
+                    }
+                }
+            }
         }
         for (size_t i = 0; i < t.n; i++) {
             stv_tick_layout *tl = &o->ticks[o->n_ticks++];
