@@ -310,8 +310,12 @@ static void settings_table(const stv_study *s, stv_tval *tables)
 /* One matrix as assembled beside the thesis's printed one; units of the
  * entries (bounce, bounce), (bounce, pitch), (pitch, pitch) in the caption. */
 static void matrix_table(stv_tval *tables, const char *name, const char *units,
-                         const double (*A)[STV_MAX_DOF], const double printed[2][2])
+                         const double (*A)[STV_MAX_DOF], int n, const double printed[2][2])
 {
+    /* Every coordinate of the model as configured: with wheels the wheel
+     * rows and columns too (the thesis prints the body block only). */
+    static const char *const coord[4] = {"y", "θ", "zF", "zR"};
+    if (n > 4) n = 4;
     char id[16], cap[160];
     snprintf(id, sizeof id, "matrix-%s", name);
     snprintf(cap, sizeof cap, "%s [%s]", name, units);
@@ -321,18 +325,16 @@ static void matrix_table(stv_tval *tables, const char *name, const char *units,
         stv_tval_set_str(t.obj, "heading", "Matrices: assembled, and as the thesis prints them");
     }
     stv__rpt_table_col(&t, "", 0);
-    stv__rpt_table_col(&t, "y", 1);
-    stv__rpt_table_col(&t, "θ", 1);
+    for (int j = 0; j < n; j++) stv__rpt_table_col(&t, coord[j], 1);
     stv__rpt_table_col(&t, "thesis y", 1);
     stv__rpt_table_col(&t, "thesis θ", 1);
-    static const char *const rows[2] = {"y", "θ"};
-    for (int i = 0; i < 2; i++) {
+    for (int i = 0; i < n; i++) {
         stv_tval *r = stv__rpt_table_row(&t, "");
-        stv__rpt_cell_head(r, rows[i]);
-        for (int j = 0; j < 2; j++) stv__rpt_cell_num(r, A[i][j], 6);
+        stv__rpt_cell_head(r, coord[i]);
+        for (int j = 0; j < n; j++) stv__rpt_cell_num(r, A[i][j], 6);
         for (int j = 0; j < 2; j++) {
-            char b[32];
-            snprintf(b, sizeof b, "%.1f", printed[i][j]);
+            char b[32] = "";
+            if (i < 2) snprintf(b, sizeof b, "%.1f", printed[i][j]);
             stv__rpt_cell_cls(r, b, "num printed");
         }
     }
@@ -348,9 +350,10 @@ void stv__rpt_sec_model(const stv_report_input *in, stv__rpt_section *sec)
     static const double M[2][2] = {{570.0, 0}, {0, 2051.1}};
     static const double C[2][2] = {{117.0, 61.3}, {61.3, 602.9}};
     static const double K[2][2] = {{2763.4, 1447.6}, {1447.6, 14232.3}};
-    matrix_table(sec->tables, "M", "kg; kg m²", s->model.M, M);
-    matrix_table(sec->tables, "C", "N s/m; N s/rad; N m s/rad", s->model.C, C);
-    matrix_table(sec->tables, "K", "N/m; N/rad; N m/rad", s->model.K, K);
+    const int n = s->model.n;
+    matrix_table(sec->tables, "M", "kg; kg m²", s->model.M, n, M);
+    matrix_table(sec->tables, "C", "N s/m; N s/rad; N m s/rad", s->model.C, n, C);
+    matrix_table(sec->tables, "K", "N/m; N/rad; N m/rad", s->model.K, n, K);
 }
 
 /* ---- Modal analysis ---------------------------------------------------------- */

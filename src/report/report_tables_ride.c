@@ -367,7 +367,7 @@ static void ref_row(stv__rpt_table *t, const stv_study *s, const char *name, con
         const stv_pole *p = stv_modal_mode(&ref->modal, mode);
         const double vals[] = {v->mass,           v->pitch_inertia,   v->cg_to_front,
                                v->cg_to_rear,     v->front_stiffness, v->rear_stiffness,
-                               v->front_damping,  v->rear_damping,    p ? p->wn / (2 * M_PI) : NAN,
+                               v->front_damping,  v->rear_damping,    p ? stv__rpt_freq(s, p->wn) : NAN,
                                p ? p->zeta : NAN, ref->rms_wk};
         stv__rpt_cell_val(r, vals[which], sig);
     }
@@ -403,9 +403,11 @@ static void references_table(stv__rpt_section *sec, const stv_study *s)
     for (int m = 0; m < 2; m++) {
         const stv_pole *p = stv_modal_mode(&s->modal, m);
         char n1[48], n2[48];
-        snprintf(n1, sizeof n1, "ωn mode %d", m + 1);
+        /* in the [frequency] unit, as every table */
+        const int hz = s->cfg.frequency.unit == STV_UNIT_HZ;
+        snprintf(n1, sizeof n1, "%s mode %d", hz ? "fn" : "ωn", m + 1);
         snprintf(n2, sizeof n2, "ζ mode %d", m + 1);
-        ref_row(&t, s, n1, "Hz", 4, p ? p->wn / (2 * M_PI) : NAN, 8, m);
+        ref_row(&t, s, n1, stv__rpt_freq_unit(s), 4, p ? stv__rpt_freq(s, p->wn) : NAN, 8, m);
         ref_row(&t, s, n2, "", 3, p ? p->zeta : NAN, 9, m);
     }
     char aw[96];
