@@ -180,7 +180,7 @@ for k in ("mode3-f", "mode4-f", "weave-speed"):
 keys = {i["key"] for i in c["inputs"]}
 assert {"vehicle.front_unsprung_mass", "vehicle.mass", "stability.trail"} <= keys, keys
 page = open(sys.argv[1] + "/compare.html", encoding="utf-8").read()
-assert "wheel hop) frequency" in page and "rear wheel hop" in page
+assert "wheel hop frequency" in page and "rear wheel hop" in page
 print("compare: 2-DOF against 4-DOF checked")
 PY
 

@@ -77,15 +77,19 @@ static void key_modes(const stv_report_input *in, stv__key_rows *k)
         const stv_pole *p = stv_modal_mode(&s->modal, m);
         char id[48], label[96];
         snprintf(id, sizeof id, "mode%d-f", m + 1);
-        /* With wheels, which mode is which, as the tables say it. */
-        char name[48] = "";
-        if (s->modal.n >= 4) snprintf(name, sizeof name, " (%s)", stv_mode_kind_name(p->kind));
-        snprintf(label, sizeof label, "mode %d%s frequency", m + 1, name);
+        /* With wheels, which mode is which (bounce, pitch, wheel hop), as
+         * the tables say it; the kind alone keeps the label on one line. */
+        char name[48];
+        if (s->modal.n >= 4)
+            snprintf(name, sizeof name, "%s", stv_mode_kind_name(p->kind));
+        else
+            snprintf(name, sizeof name, "mode %d", m + 1);
+        snprintf(label, sizeof label, "%s frequency", name);
         stv__key_row *r =
             key_num(k, "Modes", "#modal", id, label, stv__rpt_freq(s, p->wn), unit, 4, NULL);
         if (r) r->tag = stv_mode_kind_name(p->kind);
         snprintf(id, sizeof id, "mode%d-zeta", m + 1);
-        snprintf(label, sizeof label, "mode %d%s damping ratio ζ", m + 1, name);
+        snprintf(label, sizeof label, "%s damping ratio ζ", name);
         r = key_num(k, "Modes", "#modal", id, label, p->zeta, "", 3, NULL);
         if (r) r->tag = stv_mode_kind_name(p->kind);
     }

@@ -185,11 +185,14 @@ static void conclusion_absorber(stv__rpt_table *t, const stv_study *s)
     stv__rpt_fmt_num(a, sizeof a, y0 * 1e3, 4);
     stv__rpt_fmt_num(b, sizeof b, y1 * 1e3, 3);
     stv__rpt_fmt_num(r, sizeof r, y1 / y0, 2);
+    char fw[STV__RPT_NUM];
+    stv__rpt_fmt_num(fw, sizeof fw, stv__rpt_freq(s, w), 5);
     verdict(t, "With the absorber tuned to the excitation, bounce is cancelled at that frequency.",
             isfinite(y0) && y0 > 0 ? y1 / y0 < CANCELLED : -1,
-            "Primary bounce amplitude at ω = %.5g rad/s: %s mm without, %s mm with the absorber "
+            "Primary bounce amplitude at %s = %s %s: %s mm without, %s mm with the absorber "
             "(ratio %s; cA = %g N s/m, e = %g m).",
-            w, a, b, r, s->absorber.damping, s->absorber.position);
+            stv__rpt_freq_sym(s), fw, stv__rpt_freq_unit(s), a, b, r, s->absorber.damping,
+            s->absorber.position);
     const stv_peak *lo, *hi;
     stv__rpt_absorber_split(s, &lo, &hi);
     if (!lo || !hi) {
@@ -202,10 +205,14 @@ static void conclusion_absorber(stv__rpt_table *t, const stv_study *s)
     char pl[STV__RPT_NUM], ph[STV__RPT_NUM];
     stv__rpt_fmt_pct(pl, sizeof pl, dl);
     stv__rpt_fmt_pct(ph, sizeof ph, dh);
+    char fl[STV__RPT_NUM], fh[STV__RPT_NUM];
+    stv__rpt_fmt_num(fl, sizeof fl, stv__rpt_freq(s, lo->omega), 5);
+    stv__rpt_fmt_num(fh, sizeof fh, stv__rpt_freq(s, hi->omega), 5);
     verdict(t, "Two new resonances appear.", 1,
-            "Bounce resonances at %.5g rad/s (%s from ω) and %.5g rad/s (%s) replace the one at ω; "
+            "Bounce resonances at %s %s (%s from %s) and %s %s (%s) replace the one at %s; "
             "%s within the %g %% the thesis (ch. 2) gives.",
-            lo->omega, pl, hi->omega, ph,
+            fl, stv__rpt_freq_unit(s), pl, stv__rpt_freq_sym(s), fh, stv__rpt_freq_unit(s), ph,
+            stv__rpt_freq_sym(s),
             fabs(dl) <= SPLIT_BAND && fabs(dh) <= SPLIT_BAND ? "both" : "not both",
             100 * SPLIT_BAND);
 }

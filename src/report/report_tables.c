@@ -504,7 +504,10 @@ static void peaks_table(stv_tval *tables, const stv_study *s, const stv_model *m
             peak_row(&t, s, m, j, what, f->peaks[j][k].omega, f->peaks[j][k].amplitude);
         }
         if (f->npeaks[j] == 0) peak_row(&t, s, m, j, "no peak", NAN, NAN);
-        peak_row(&t, s, m, j, "at the excitation ω", s->omega, stv_frf_amplitude(m, j, s->omega));
+        peak_row(&t, s, m, j,
+                 s->cfg.frequency.unit == STV_UNIT_HZ ? "at the excitation f"
+                                                      : "at the excitation ω",
+                 s->omega, stv_frf_amplitude(m, j, s->omega));
     }
     char note[160];
     snprintf(note, sizeof note, "Forcing %g N at the CG; %s = %.5g %s is the excitation frequency.",

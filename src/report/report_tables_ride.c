@@ -240,7 +240,10 @@ static void absorber_tables(stv__rpt_section *sec, const stv_study *s)
     value_row(&t, "absorber mass mA (as configured)", tu->absorber.mass, 5, "kg");
     value_row(&t, "modal mass m1 of mode 1 at the attachment point", tu->modal_mass, 5, "kg");
     value_row(&t, "mass ratio μ = mA / m1", tu->mu, 4, "");
-    value_row(&t, "first undamped natural frequency ω1", tu->omega1 / (2 * M_PI), 4, "Hz");
+    value_row(&t,
+              s->cfg.frequency.unit == STV_UNIT_HZ ? "first undamped natural frequency f1"
+                                                   : "first undamped natural frequency ω1",
+              stv__rpt_freq(s, tu->omega1), 4, stv__rpt_freq_unit(s));
     value_row(&t, "frequency ratio f = 1/(1+μ)", tu->f, 4, "");
     value_row(&t, "damping ratio ζ = √(3μ/(8(1+μ)³)), referred to ω1", tu->zeta, 4, "");
     value_row(&t, "absorber spring kA = mA (f ω1)²", tu->absorber.stiffness, 5, "N/m");
@@ -365,10 +368,11 @@ static void ref_row(stv__rpt_table *t, const stv_study *s, const char *name, con
         const stv_reference *ref = &s->reference[i];
         const stv_vehicle *v = &ref->cfg.vehicle;
         const stv_pole *p = stv_modal_mode(&ref->modal, mode);
-        const double vals[] = {v->mass,           v->pitch_inertia,   v->cg_to_front,
-                               v->cg_to_rear,     v->front_stiffness, v->rear_stiffness,
-                               v->front_damping,  v->rear_damping,    p ? stv__rpt_freq(s, p->wn) : NAN,
-                               p ? p->zeta : NAN, ref->rms_wk};
+        const double vals[] = {
+            v->mass,           v->pitch_inertia,   v->cg_to_front,
+            v->cg_to_rear,     v->front_stiffness, v->rear_stiffness,
+            v->front_damping,  v->rear_damping,    p ? stv__rpt_freq(s, p->wn) : NAN,
+            p ? p->zeta : NAN, ref->rms_wk};
         stv__rpt_cell_val(r, vals[which], sig);
     }
 }

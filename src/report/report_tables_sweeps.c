@@ -128,9 +128,10 @@ static void modes_table(stv_tval *tables, const stv_study *s, const stv_sweep *s
     level_cols(&t, sw);
     const int nm = nominal->n;
     for (int k = 0; k < nm; k++) {
-        snprintf(h, sizeof h, "ωn%d [%s]", k + 1, stv__rpt_freq_unit(s));
+        const char *sym = s->cfg.frequency.unit == STV_UNIT_HZ ? "fn" : "ωn";
+        snprintf(h, sizeof h, "%s%d [%s]", sym, k + 1, stv__rpt_freq_unit(s));
         stv__rpt_table_col(&t, h, 1);
-        snprintf(h, sizeof h, "Δωn%d", k + 1);
+        snprintf(h, sizeof h, "Δ%s%d", sym, k + 1);
         stv__rpt_table_col(&t, h, 1);
         snprintf(h, sizeof h, "ζ%d", k + 1);
         stv__rpt_table_col(&t, h, 1);
@@ -238,16 +239,22 @@ static void absorber_effect_table(stv_tval *tables, const stv_study *s)
     effect_row(&t, "absorber spring kA", NAN, s->absorber.stiffness, 5, "N/m");
     effect_row(&t, "absorber damper cA", NAN, s->absorber.damping, 4, "N s/m");
     effect_row(&t, "absorber position e", NAN, s->absorber.position, 4, "m");
+    /* Frequencies in the [frequency] unit, as every table. */
+    const char *fu = stv__rpt_freq_unit(s), *fs = stv__rpt_freq_sym(s);
+    char name_w[64];
     effect_row(&t, "tuning √(kA/mA)", NAN,
-               s->absorber.mass > 0 ? sqrt(s->absorber.stiffness / s->absorber.mass) : NAN, 5,
-               "rad/s");
-    effect_row(&t, "excitation frequency ω", w, w, 5, "rad/s");
+               s->absorber.mass > 0
+                   ? stv__rpt_freq(s, sqrt(s->absorber.stiffness / s->absorber.mass))
+                   : NAN,
+               5, fu);
+    snprintf(name_w, sizeof name_w, "excitation frequency %s", fs);
+    effect_row(&t, name_w, stv__rpt_freq(s, w), stv__rpt_freq(s, w), 5, fu);
     for (int j = 0; j < 3; j++) {
         /* Bounce, pitch, then the absorber (the last coordinate of model_abs). */
         const int ja = j < 2 ? j : stv_model_absorber_dof(&s->model_abs);
         char name[64];
-        snprintf(name, sizeof name, "%s amplitude at ω",
-                 stv__rpt_coord_name(j < 2 ? (stv_dof_kind)j : STV_COORD_ABSORBER));
+        snprintf(name, sizeof name, "%s amplitude at %s",
+                 stv__rpt_coord_name(j < 2 ? (stv_dof_kind)j : STV_COORD_ABSORBER), fs);
         const double without = j < 2 ? stv_frf_amplitude(&s->model, j, w) : NAN;
         const double with = ja >= 0 ? stv_frf_amplitude(&s->model_abs, ja, w) : NAN;
         effect_row(&t, name, without * stv__rpt_amp_scale(j), with * stv__rpt_amp_scale(j), 4,
@@ -256,8 +263,10 @@ static void absorber_effect_table(stv_tval *tables, const stv_study *s)
     const stv_peak *lo, *hi;
     stv__rpt_absorber_split(s, &lo, &hi);
     const stv_peak *p0 = stv_frf_highest_peak(&s->frf, RPT_BOUNCE);
-    effect_row(&t, "bounce resonance below ω", NAN, lo ? lo->omega : NAN, 5, "rad/s");
-    effect_row(&t, "bounce resonance above ω", NAN, hi ? hi->omega : NAN, 5, "rad/s");
+    snprintf(name_w, sizeof name_w, "bounce resonance below %s", fs);
+    effect_row(&t, name_w, NAN, lo ? stv__rpt_freq(s, lo->omega) : NAN, 5, fu);
+    snprintf(name_w, sizeof name_w, "bounce resonance above %s", fs);
+    effect_row(&t, name_w, NAN, hi ? stv__rpt_freq(s, hi->omega) : NAN, 5, fu);
     effect_row(&t, "highest bounce peak", p0 ? p0->amplitude * 1e3 : NAN,
                stv_frf_highest_peak(&s->frf_abs, RPT_BOUNCE)
                    ? stv_frf_highest_peak(&s->frf_abs, RPT_BOUNCE)->amplitude * 1e3
@@ -276,13 +285,19 @@ void stv__rpt_sec_absorber(const stv_report_input *in, stv__rpt_section *sec)
         return;
     }
     const double tuning = sqrt(s->absorber.stiffness / s->absorber.mass);
+    /* In the [frequency] unit: √(kA/mA)/2π and f in Hz. */
+    const int hz = s->cfg.frequency.unit == STV_UNIT_HZ;
+    const char *root = hz ? "√(kA/mA)/2π" : "√(kA/mA)";
+    char tv[STV__RPT_NUM], wv[STV__RPT_NUM];
+    stv__rpt_fmt_num(tv, sizeof tv, stv__rpt_freq(s, tuning), 5);
+    stv__rpt_fmt_num(wv, sizeof wv, stv__rpt_freq(s, s->omega), 5);
     if (s->cfg.absorber.stiffness_auto)
-        stv__rpt_para(sec->facts, "", "Here kA is tuned: √(kA/mA) = ω = %.5g rad/s.", tuning);
+        stv__rpt_para(sec->facts, "", "Here kA is tuned: %s = %s = %s %s.", root,
+                      stv__rpt_freq_sym(s), tv, stv__rpt_freq_unit(s));
     else
         stv__rpt_para(sec->facts, "",
-                      "Here kA is set in the study file: √(kA/mA) = %.5g rad/s against ω = %.5g "
-                      "rad/s (%s).",
-                      tuning, s->omega,
+                      "Here kA is set in the study file: %s = %s %s against %s = %s %s (%s).", root,
+                      tv, stv__rpt_freq_unit(s), stv__rpt_freq_sym(s), wv, stv__rpt_freq_unit(s),
                       fabs(tuning / s->omega - 1) < 1e-9 ? "tuned" : "not tuned to the excitation");
     absorber_effect_table(sec->tables, s);
     char cap[96];
