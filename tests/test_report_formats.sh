@@ -12,7 +12,7 @@ work="$STV_TEST_OUT/formats"
 rm -rf "$work"
 mkdir -p "$work"
 fail() { echo "FAIL: $*" >&2; exit 1; }
-for tool in pdffonts pdftotext pdftoppm; do
+for tool in pdffonts pdftotext pdfinfo pdftocairo; do
     command -v $tool >/dev/null || fail "$tool missing (poppler-utils, in the README's test install line)"
 done
 
@@ -67,7 +67,7 @@ done
 
 echo "they look like the PNG: rasterized at the PNG's size, PSNR over 4 x 4 pixel blocks"
 for f in fig06-poles $fig fig45-comfort-vs-speed; do
-    pdftoppm -r 200 -png -singlefile "$work/a/figures/$f.pdf" "$work/pdf-$f"
+    pdftocairo -r 200 -png -singlefile "$work/a/figures/$f.pdf" "$work/pdf-$f"
     "$PY" "$CHECK" psnr "$work/a/figures/$f.png" "$work/pdf-$f.png" 30 || fail "$f.pdf does not look like its PNG"
     printf '<!doctype html><body style="margin:0"><img src="a/figures/%s.svg" style="display:block;width:1600px;height:1000px"></body>' \
         "$f" > "$work/svg-$f.html"
