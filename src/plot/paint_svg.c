@@ -33,8 +33,8 @@ static svg_painter *sp(stv__painter *p)
 /* A coordinate to 1/100 px, without trailing zeros (the same bytes on every run). */
 static void num(stv_buf *o, float v)
 {
-    long c = lroundf(v * 100.0f);
-    if (!(fabsf(v) < 1e7f)) c = v > 0 ? 1000000000L : -1000000000L; /* far off the page */
+    long c = !(fabsf(v) < 1e7f) ? (v > 0 ? 1000000000L : -1000000000L) /* far off the page */
+                                : lroundf(v * 100.0f);
     if (c < 0) {
         stv_buf_addc(o, '-');
         c = -c;
