@@ -45,6 +45,9 @@ echo "full size, all three, twice: the same bytes"
 "$STV" report -q -j2 --figures 6,11,45 --format png,svg,pdf -o "$work/a"
 "$STV" report -q -j2 --figures 6,11,45 --format png,svg,pdf -o "$work/b"
 diff -r "$work/a" "$work/b"
+echo "a folder holding SVGs and PDFs is stv's: a run replaces it"
+"$STV" report -q -j2 --figures 6,11,45 --format png,svg,pdf -o "$work/b"
+diff -r "$work/a" "$work/b"
 
 fig=fig11-amplitude-bounce
 title="Figure 11: Amplitude in Bounce Mode"
