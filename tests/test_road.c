@@ -240,6 +240,54 @@ static void exact_rms_should_match_adaptive_quadrature_at_any_speed(void)
     gsl_integration_workspace_free(ws);
 }
 
+/* A critically damped bounce with bounce and pitch uncoupled (a = b, equal
+ * springs and dampers): A has a double pole with one eigenvector, so there is
+ * no modal form and the RMS values fall back to Simpson's rule on the
+ * default 2001-point log grid (docs/ride.md §3). Its accuracy against GSL's
+ * adaptive Gauss-Kronrod, octave by octave: the bounds below are what
+ * docs/ride.md states for the fallback. */
+static void defective_poles_should_fall_back_to_a_grid_of_stated_accuracy(void)
+{
+    stv_vehicle v = stv_vehicle_thesis();
+    v.cg_to_front = v.cg_to_rear = 0.7;
+    v.front_stiffness = v.rear_stiffness = 20000;
+    v.mass = 250;
+    v.pitch_inertia = 2 * v.mass * 0.7 * 0.7;
+    /* m ÿ + 2c ẏ + 2k y = 0 critically damped: c = √(2 k m). */
+    v.front_damping = v.rear_damping = sqrt(2 * v.front_stiffness * v.mass);
+    const double speeds[3] = {1, 8, 40}, bound[3] = {3e-5, 1e-7, 1e-8};
+    gsl_integration_workspace *ws = gsl_integration_workspace_alloc(20000);
+    for (int q = 0; q < 3; q++) {
+        stv_road_system sys;
+        stv_road_modal rm;
+        stv_road_grid g;
+        CHECK(stv_road_system_init(&sys, &v, NULL, 0, -0.2, speeds[q], NULL) == 0);
+        CHECK(stv_road_modal_init(&rm, &sys, NULL) != 0); /* no modal form */
+        CHECK(stv_road_grid_init(&g, 0.2, 80, 0, NULL) == 0);
+        double ms[STV_ROAD_NOUT], ms_wk, gd0 = 256e-6, worst = 0;
+        CHECK(stv_road_mean_square(&sys, &g, gd0, ms, &ms_wk, NULL) == 0);
+        for (int k = 0; k <= STV_ROAD_NOUT; k++) {
+            struct qag_param p = {&sys, gd0, k == STV_ROAD_NOUT ? STV_ROAD_ACCEL : k,
+                                  k == STV_ROAD_NOUT};
+            gsl_function F = {qag_integrand, &p};
+            double sum = 0;
+            for (double f = 0.2; f < 80; f *= 2) {
+                double r, e;
+                CHECK(gsl_integration_qag(&F, f, fmin(2 * f, 80), 0, 1e-12, 20000,
+                                          GSL_INTEG_GAUSS61, ws, &r, &e) == 0);
+                sum += r;
+            }
+            const double grid = k == STV_ROAD_NOUT ? ms_wk : ms[k];
+            worst = fmax(worst, fabs(grid / sum - 1));
+        }
+        fprintf(stderr, "  %g m/s: worst relative deviation of the grid's mean squares %.2e\n",
+                speeds[q], worst);
+        CHECK_MSG(worst <= bound[q], "%g m/s: %.3g > %.3g", speeds[q], worst, bound[q]);
+        stv_road_grid_free(&g);
+    }
+    gsl_integration_workspace_free(ws);
+}
+
 /* Lyapunov: the full-band variances of a linear system under white noise,
  * A P + P Aᵀ + q B Bᵀ = 0, solved as a Kronecker system. The rear input is
  * the front one delayed by τ: its cross-covariance is e^{At_v} X with
@@ -617,6 +665,7 @@ int main(void)
     RUN(wheelbase_filtering_should_give_pure_bounce_or_pure_pitch);
     RUN(rms_should_converge_and_agree_with_adaptive_quadrature);
     RUN(exact_rms_should_match_adaptive_quadrature_at_any_speed);
+    RUN(defective_poles_should_fall_back_to_a_grid_of_stated_accuracy);
     RUN(exact_rms_should_match_the_lyapunov_equation);
     RUN(static_loads_should_balance_the_weight);
     RUN(sweep_should_scale_by_class_and_match_direct_rms);
