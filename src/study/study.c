@@ -183,7 +183,7 @@ int stv_study_modes(const stv_config *cfg, stv_study *out, stv_error *err)
  * stage (and, within a task, what the task made before), so two threads
  * can take them in any order and the results are the same bits as in one.
  * Heaviest first, so the two threads end together. */
-enum { T_RIDE, T_SENS, T_SWEEP0, T_TIME = T_SWEEP0 + STV_NSWEEPS, T_FRF_ABS, T_STAB, NTASKS };
+enum { T_RIDE, T_SENS, T_TIME, T_SWEEP0, T_FRF_ABS = T_SWEEP0 + STV_NSWEEPS, T_STAB, NTASKS };
 
 static int time_task(stv_study *out, stv_error *err)
 {
