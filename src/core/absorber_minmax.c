@@ -22,6 +22,29 @@ typedef struct minmax_ctx {
     int evaluations;
 } minmax_ctx;
 
+/* |X_j(ω)| on the search grid, whose values only place the maxima (each is
+ * then refined and its amplitude recomputed exactly): Cramer's rule for the
+ * 3-DOF vehicle with absorber, a fifth of an LU solve; LU otherwise. */
+static double grid_amplitude(const stv_model *m, int j, double w)
+{
+    if (m->n != 3) return stv_frf_amplitude(m, j, w);
+    double complex D[3][3], N[3][3];
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 3; c++)
+            D[r][c] = N[r][c] = (m->K[r][c] - w * w * m->M[r][c]) + I * (w * m->C[r][c]);
+    for (int r = 0; r < 3; r++) N[r][j] = m->f[r];
+#define DET3(A)                                                                                    \
+    ((A)[0][0] * ((A)[1][1] * (A)[2][2] - (A)[1][2] * (A)[2][1]) -                                 \
+     (A)[0][1] * ((A)[1][0] * (A)[2][2] - (A)[1][2] * (A)[2][0]) +                                 \
+     (A)[0][2] * ((A)[1][0] * (A)[2][1] - (A)[1][1] * (A)[2][0]))
+    const double complex d = DET3(D), dj = DET3(N);
+#undef DET3
+    const double d2 = creal(d) * creal(d) + cimag(d) * cimag(d);
+    /* singular (an undamped resonance on the grid): unbounded, as the LU says */
+    if (!(d2 > 0)) return INFINITY;
+    return sqrt((creal(dj) * creal(dj) + cimag(dj) * cimag(dj)) / d2);
+}
+
 double stv_absorber_highest_peak(const stv_vehicle *v, const stv_absorber *a, double force,
                                  double w1, size_t points, double *at)
 {
@@ -41,10 +64,10 @@ double stv_absorber_highest_peak(const stv_vehicle *v, const stv_absorber *a, do
     }
     if (stv_frf_grid(w1, points, extra, ne, &g, &n, NULL)) return NAN;
     const int j = STV_DOF_BOUNCE;
-    double best = stv_frf_amplitude(&m, j, g[0]), a0 = best, a1 = stv_frf_amplitude(&m, j, g[1]);
+    double best = grid_amplitude(&m, j, g[0]), a0 = best, a1 = grid_amplitude(&m, j, g[1]);
     double where = g[0];
     for (size_t i = 2; i <= n; i++) {
-        const double a2 = i < n ? stv_frf_amplitude(&m, j, g[i]) : -INFINITY;
+        const double a2 = i < n ? grid_amplitude(&m, j, g[i]) : -INFINITY;
         if (a1 > a0 && a1 >= a2) {
             double wp = g[i - 1], ap = a1;
             if (i < n && !stv_frf_refine_peak(&m, j, g[i - 2], g[i - 1], g[i], &wp))
