@@ -302,8 +302,10 @@ int stv__fig_poles(stv__figctx *c)
 
     stv_axes *ax = stv_fig_axes(
         c->fig, 0, 0,
-        &(stv_axes_desc){.title =
-                             "poles s = −ζω_n ± iω_n√(1−ζ^2), with guides of constant ζ and ω_n",
+        &(stv_axes_desc){.title = hz ? "poles s/2π = −ζf_n ± if_n√(1−ζ^2), with guides of "
+                                       "constant ζ and f_n"
+                                     : "poles s = −ζω_n ± iω_n√(1−ζ^2), with guides of constant "
+                                       "ζ and ω_n",
                          /* The guides replace the grid, which would read as ω_n arcs. */
                          .x = {.label = hz ? "Re s/2π [Hz]" : "Re s [rad/s]",
                                .fixed = 1,
