@@ -181,7 +181,7 @@ static void check_page(const char *name, const char *page, const cJSON *root)
     }
 }
 
-/* "... lowers the highest bounce peak from Den Hartog's X mm to Y mm (g %)": X, Y
+/* "... lowers the highest bounce peak from Den Hartog's X m to Y m (g %)": X, Y
  * and g from results.json's ride.tuned_mass_damper (4 significant digits). */
 static void check_minmax_sentence(const char *name, const char *page, const cJSON *root)
 {
@@ -189,20 +189,20 @@ static void check_minmax_sentence(const char *name, const char *page, const cJSO
     const cJSON *mm = cJSON_GetObjectItem(t, "minmax");
     CHECK_MSG(t && mm, "%s: no ride.tuned_mass_damper.minmax", name);
     if (!t || !mm) return;
-    const double dh = cJSON_GetNumberValue(cJSON_GetObjectItem(t, "peak_bounce_m")) * 1e3;
-    const double op = cJSON_GetNumberValue(cJSON_GetObjectItem(mm, "peak_bounce_m")) * 1e3;
-    CHECK_MSG(op <= dh * (1 + 1e-12), "%s: the min-max %.6g mm is above Den Hartog's %.6g", name,
-              op, dh);
+    const double dh = cJSON_GetNumberValue(cJSON_GetObjectItem(t, "peak_bounce_m"));
+    const double op = cJSON_GetNumberValue(cJSON_GetObjectItem(mm, "peak_bounce_m"));
+    CHECK_MSG(op <= dh * (1 + 1e-12), "%s: the min-max %.6g m is above Den Hartog's %.6g", name, op,
+              dh);
     const char *key = "highest bounce peak from Den Hartog&#39;s "; /* HTML-escaped */
     const char *s = strstr(page, key);
     CHECK_MSG(s != NULL, "%s: no min-max sentence", name);
     if (!s) return;
     const char *e;
     const double a = parse_shown(s + strlen(key), &e);
-    CHECK(!strncmp(e, " mm to ", 7));
-    const double b = parse_shown(e + 7, &e);
-    CHECK(!strncmp(e, " mm (", 5));
-    const double g = parse_shown(e + 5, &e);
+    CHECK(!strncmp(e, " m to ", 6));
+    const double b = parse_shown(e + 6, &e);
+    CHECK(!strncmp(e, " m (", 4));
+    const double g = parse_shown(e + 4, &e);
     char want[32];
     snprintf(want, sizeof want, "%.3e", dh);
     CHECK_MSG(fabs(a - strtod(want, NULL)) <= 1e-12 * dh, "%s: Den Hartog %.6g vs %.6g", name, a,

@@ -99,13 +99,13 @@ static void peak_rows_should_be_maxima_of_a_direct_solve(void)
         if (!r) continue;
         double w = NAN;
         CHECK(sscanf(r->note, "at %lf rad/s", &w) == 1); /* 4 digits: the peak is flat there */
-        const double x = amplitude(&cfg.vehicle, cfg.excitation.force, w, j) * 1e3;
+        const double x = amplitude(&cfg.vehicle, cfg.excitation.force, w, j); /* m, rad */
         CHECK_REL(r->value, x, 1e-4);
         /* the global maximum over a fine scan of the axis */
         double best = 0;
         for (int i = 1; i <= 20000; i++)
             best = fmax(best, amplitude(&cfg.vehicle, cfg.excitation.force, i * s.wmax / 20000, j));
-        CHECK_REL(r->value, best * 1e3, 1e-5);
+        CHECK_REL(r->value, best, 1e-5);
     }
     stv_study_free(&s);
 }

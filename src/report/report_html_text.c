@@ -182,14 +182,14 @@ static void conclusion_absorber(stv__rpt_table *t, const stv_study *s)
     const double y0 = stv_frf_amplitude(&s->model, RPT_BOUNCE, w);
     const double y1 = stv_frf_amplitude(&s->model_abs, RPT_BOUNCE, w);
     char a[STV__RPT_NUM], b[STV__RPT_NUM], r[STV__RPT_NUM];
-    stv__rpt_fmt_num(a, sizeof a, y0 * 1e3, 4);
-    stv__rpt_fmt_num(b, sizeof b, y1 * 1e3, 3);
+    stv__rpt_fmt_num(a, sizeof a, y0, 4);
+    stv__rpt_fmt_num(b, sizeof b, y1, 3);
     stv__rpt_fmt_num(r, sizeof r, y1 / y0, 2);
     char fw[STV__RPT_NUM];
     stv__rpt_fmt_num(fw, sizeof fw, stv__rpt_freq(s, w), 5);
     verdict(t, "With the absorber tuned to the excitation, bounce is cancelled at that frequency.",
             isfinite(y0) && y0 > 0 ? y1 / y0 < CANCELLED : -1,
-            "Primary bounce amplitude at %s = %s %s: %s mm without, %s mm with the absorber "
+            "Primary bounce amplitude at %s = %s %s: %s m without, %s m with the absorber "
             "(ratio %s; cA = %g N s/m, e = %g m).",
             stv__rpt_freq_sym(s), fw, stv__rpt_freq_unit(s), a, b, r, s->absorber.damping,
             s->absorber.position);
@@ -299,11 +299,12 @@ void stv__rpt_conventions(const stv_study *s, stv_tval *list)
         "The thesis check compares shape ratios by the mode-shape direction atan(r) in "
         "rad: the printed ratios come from unrounded matrices, which the one-decimal printed "
         "matrices miss by about 1e-3 relative (docs/report.md §2).");
-    stv__rpt_para(list, "",
-                  "Frequency axis 0 to %.4g %s; each peak is a root of d|X|²/dω, located to 1e-12 "
-                  "relative in frequency. "
-                  "Table amplitudes in mm (bounce, absorber) and mrad (pitch).",
-                  stv__rpt_freq(s, s->wmax), stv__rpt_freq_unit(s));
+    stv__rpt_para(
+        list, "",
+        "Frequency axis 0 to %.4g %s; each peak is a root of d|X|²/dω, located to 1e-12 "
+        "relative in frequency. "
+        "Table amplitudes in m (bounce, wheels, absorber) and rad (pitch), as in the figures.",
+        stv__rpt_freq(s, s->wmax), stv__rpt_freq_unit(s));
 }
 
 static void flag_warnings(stv_tval *list, const char *what, unsigned flags)

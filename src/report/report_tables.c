@@ -65,13 +65,16 @@ const char *stv__rpt_freq_sym(const stv_study *s)
     return s->cfg.frequency.unit == STV_UNIT_HZ ? "f" : "ω";
 }
 
+/* Force-response amplitudes in SI, m and rad, as the figures draw them (one
+ * unit per quantity throughout the report). */
 double stv__rpt_amp_scale(int j)
 {
-    return 1e3;
+    (void)j;
+    return 1;
 }
 const char *stv__rpt_amp_unit(int j)
 {
-    return j == RPT_PITCH ? "mrad" : "mm";
+    return j == RPT_PITCH ? "rad" : "m";
 }
 
 const char *stv__rpt_coord_name(stv_dof_kind k)
@@ -546,8 +549,8 @@ void stv__rpt_sec_time(const stv_report_input *in, stv__rpt_section *sec)
     stv__rpt_table_col(&t, "system", 0);
     stv__rpt_table_col(&t, "solution", 0);
     stv__rpt_table_col(&t, "max |closed form − ODE| / peak", 1);
-    stv__rpt_table_col(&t, "max |y| [mm]", 1);
-    stv__rpt_table_col(&t, "y(end) [mm]", 1);
+    stv__rpt_table_col(&t, "max |y| [m]", 1);
+    stv__rpt_table_col(&t, "y(end) [m]", 1);
     stv__rpt_table_col(&t, "max |θ| [mrad]", 1);
     stv__rpt_table_col(&t, "θ(end) [mrad]", 1);
     if (s->time.samples) time_row(&t, "vehicle", &s->time);

@@ -113,8 +113,8 @@ static void minmax_facts(stv__rpt_section *sec, const stv_study *s)
     const stv_absorber_comparison *c = &s->ride.absorber_cmp;
     const double gain = c->optimum_stats.peak / c->tuned_stats.peak - 1;
     char p0[STV__RPT_NUM], p1[STV__RPT_NUM], g[STV__RPT_NUM], r[STV__RPT_NUM];
-    stv__rpt_fmt_num(p0, sizeof p0, c->tuned_stats.peak * 1e3, 4);
-    stv__rpt_fmt_num(p1, sizeof p1, c->optimum_stats.peak * 1e3, 4);
+    stv__rpt_fmt_num(p0, sizeof p0, c->tuned_stats.peak, 4);
+    stv__rpt_fmt_num(p1, sizeof p1, c->optimum_stats.peak, 4);
     stv__rpt_fmt_pct(g, sizeof g, gain);
     stv__rpt_fmt_pct(r, sizeof r, c->optimum_stats.rms / c->tuned_stats.rms - 1);
     const stv_pole *m1 = stv_modal_mode(&s->modal, 0), *m2 = stv_modal_mode(&s->modal, 1);
@@ -138,12 +138,12 @@ static void minmax_facts(stv__rpt_section *sec, const stv_study *s)
     if (fabs(gain) < 1e-3)
         stv__rpt_para(sec->facts, "",
                       "The min–max optimum of the same absorber mass and position matches Den "
-                      "Hartog's highest bounce peak (%s mm against %s mm, %s; band RMS %s).%s",
+                      "Hartog's highest bounce peak (%s m against %s m, %s; band RMS %s).%s",
                       p1, p0, g, r, why);
     else
         stv__rpt_para(sec->facts, "",
                       "The min–max optimum of the same absorber mass and position lowers the "
-                      "highest bounce peak from Den Hartog's %s mm to %s mm (%s), its band RMS "
+                      "highest bounce peak from Den Hartog's %s m to %s m (%s), its band RMS "
                       "changing by %s.%s",
                       p0, p1, g, r, why);
 }
@@ -268,11 +268,11 @@ static void absorber_tables(stv__rpt_section *sec, const stv_study *s)
         sec->tables, "ride-tmd-compare",
         "Primary bounce under the study's force: none, undamped, Den Hartog, min–max");
     stv__rpt_table_col(&u, "absorber", 0);
-    stv__rpt_table_col(&u, "peak |y| (mm)", 1);
+    stv__rpt_table_col(&u, "peak |y| (m)", 1);
     char at[48];
     snprintf(at, sizeof at, "at (%s)", stv__rpt_freq_unit(s));
     stv__rpt_table_col(&u, at, 1);
-    stv__rpt_table_col(&u, "band RMS |y| (mm)", 1);
+    stv__rpt_table_col(&u, "band RMS |y| (m)", 1);
     stv__rpt_table_col(&u, "peak vs Den Hartog", 1);
     stv__rpt_table_col(&u, "RMS vs Den Hartog", 1);
     const stv_band_stats *st[4] = {&c->none_stats, &c->undamped_stats, &c->tuned_stats,
@@ -283,9 +283,9 @@ static void absorber_tables(stv__rpt_section *sec, const stv_study *s)
     for (int k = 0; k < 4; k++) {
         stv_tval *r = stv__rpt_table_row(&u, "");
         stv__rpt_cell_head(r, name[k]);
-        stv__rpt_cell_num(r, st[k]->peak * 1e3, 4);
+        stv__rpt_cell_num(r, st[k]->peak, 4);
         stv__rpt_cell_num(r, stv__rpt_freq(s, st[k]->peak_omega), 4);
-        stv__rpt_cell_num(r, st[k]->rms * 1e3, 4);
+        stv__rpt_cell_num(r, st[k]->rms, 4);
         char dp[STV__RPT_NUM], dr[STV__RPT_NUM];
         stv__rpt_fmt_pct(dp, sizeof dp, st[k]->peak / c->tuned_stats.peak - 1);
         stv__rpt_fmt_pct(dr, sizeof dr, st[k]->rms / c->tuned_stats.rms - 1);
@@ -306,8 +306,8 @@ static void absorber_tables(stv__rpt_section *sec, const stv_study *s)
     char p1[STV__RPT_NUM], p2[STV__RPT_NUM], r1[STV__RPT_NUM], r2[STV__RPT_NUM];
     stv__rpt_fmt_pct(p1, sizeof p1, dp);
     stv__rpt_fmt_pct(r1, sizeof r1, dr);
-    stv__rpt_fmt_num(p2, sizeof p2, c->tuned_stats.peak * 1e3, 3);
-    stv__rpt_fmt_num(r2, sizeof r2, c->undamped_stats.peak * 1e3, 3);
+    stv__rpt_fmt_num(p2, sizeof p2, c->tuned_stats.peak, 3);
+    stv__rpt_fmt_num(r2, sizeof r2, c->undamped_stats.peak, 3);
     const int better = dp < 0 && dr < 0;
     /* What the undamped absorber does at its tuning, computed: cancellation
      * needs cA = 0 and the attachment where the force acts (e = 0). */
@@ -320,23 +320,23 @@ static void absorber_tables(stv__rpt_section *sec, const stv_study *s)
     char ratio[STV__RPT_NUM], wts[STV__RPT_NUM], pn[STV__RPT_NUM];
     stv__rpt_fmt_num(ratio, sizeof ratio, y1 / y0, 2);
     stv__rpt_fmt_num(wts, sizeof wts, stv__rpt_freq(s, wt), 4);
-    stv__rpt_fmt_num(pn, sizeof pn, c->none_stats.peak * 1e3, 3);
+    stv__rpt_fmt_num(pn, sizeof pn, c->none_stats.peak, 3);
     char und_s[512];
     snprintf(und_s, sizeof und_s,
              "The undamped absorber %s bounce at its tuning, %s %s (%s × the bare amplitude "
-             "there), and raises the highest peak from %s mm without an absorber to %s mm; a road "
+             "there), and raises the highest peak from %s m without an absorber to %s m; a road "
              "excites every frequency.",
              y1 / y0 < 1e-3 ? "cancels" : "only lowers", wts, stv__rpt_freq_unit(s), ratio, pn, r2);
     if (!(c->undamped_stats.peak > c->none_stats.peak))
         snprintf(und_s, sizeof und_s,
                  "The undamped absorber %s bounce at its tuning, %s %s (%s × the bare amplitude "
-                 "there); its highest peak is %s mm against %s mm without an absorber.",
+                 "there); its highest peak is %s m against %s m without an absorber.",
                  y1 / y0 < 1e-3 ? "cancels" : "only lowers", wts, stv__rpt_freq_unit(s), ratio, r2,
                  pn);
     stv__rpt_para(sec->facts, better ? "pass" : "fail",
                   "Is the thesis's conclusion, that a tuned mass damper suits a motorcycle better "
                   "than its undamped absorber, borne out? %s: across the band the damper's "
-                  "highest bounce peak is %s mm against the undamped absorber's %s mm (%s), its "
+                  "highest bounce peak is %s m against the undamped absorber's %s m (%s), its "
                   "band RMS %s. %s",
                   better ? "Yes" : "Not here", p2, r2, p1, r1, und_s);
     minmax_facts(sec, s);

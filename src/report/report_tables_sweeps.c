@@ -267,11 +267,11 @@ static void absorber_effect_table(stv_tval *tables, const stv_study *s)
     effect_row(&t, name_w, NAN, lo ? stv__rpt_freq(s, lo->omega) : NAN, 5, fu);
     snprintf(name_w, sizeof name_w, "bounce resonance above %s", fs);
     effect_row(&t, name_w, NAN, hi ? stv__rpt_freq(s, hi->omega) : NAN, 5, fu);
-    effect_row(&t, "highest bounce peak", p0 ? p0->amplitude * 1e3 : NAN,
+    effect_row(&t, "highest bounce peak", p0 ? p0->amplitude : NAN,
                stv_frf_highest_peak(&s->frf_abs, RPT_BOUNCE)
-                   ? stv_frf_highest_peak(&s->frf_abs, RPT_BOUNCE)->amplitude * 1e3
+                   ? stv_frf_highest_peak(&s->frf_abs, RPT_BOUNCE)->amplitude
                    : NAN,
-               4, "mm");
+               4, "m");
     stv__rpt_table_note(
         &t, "—: not applicable. The bounce resonances nearest the excitation frequency on "
             "either side are taken as the two the absorber introduces.");

@@ -450,6 +450,17 @@ int stv__fig_stroke_speed(stv__figctx *c)
     int rc = stv__fig_new(c, 1, 2);
     if (rc) return rc;
     double *sets[2][STV_ROAD_CLASSES];
+    /* Drawn in mm, as the tables and key results give strokes; the CSV in m. */
+    const size_t ns = s->ride.sweep.nspeeds;
+    double *mm = malloc(2 * STV_ROAD_CLASSES * (ns ? ns : 1) * sizeof *mm);
+    if (!mm) return stv_error_set(c->err, STV_ERR_NOMEM, "out of memory");
+    double *mm_sets[2][STV_ROAD_CLASSES];
+    for (int q = 0; q < 2; q++)
+        for (int k = 0; k < STV_ROAD_CLASSES; k++) {
+            mm_sets[q][k] = mm + (q * STV_ROAD_CLASSES + k) * ns;
+            for (size_t i = 0; i < ns; i++)
+                mm_sets[q][k][i] = 1e3 * s->ride.sweep.rms[k][STV_ROAD_STROKE_FRONT + q][i];
+        }
     for (int q = 0; q < 2; q++) {
         const int o = STV_ROAD_STROKE_FRONT + q;
         for (int k = 0; k < STV_ROAD_CLASSES; k++) sets[q][k] = s->ride.sweep.rms[k][o];
@@ -463,11 +474,11 @@ int stv__fig_stroke_speed(stv__figctx *c)
                       .fixed = 1,
                       .min = 0,
                       .max = s->ride.sweep.speed[s->ride.sweep.nspeeds - 1]},
-                .y = {.label = q ? "s_R RMS [m]" : "s_F RMS [m]", .scale = STV_SCALE_LOG},
+                .y = {.label = q ? "s_R RMS [mm]" : "s_F RMS [mm]", .scale = STV_SCALE_LOG},
                 /* Below the plots: ten entries are wider than one panel. */
                 .legend = q ? STV_LEGEND_NONE : STV_LEGEND_OUTSIDE_BOTTOM,
                 .legend_title = "road class"});
-        class_curves(s, ax, sets[q], q == 0);
+        class_curves(s, ax, mm_sets[q], q == 0);
         /* One y range for both panels, so front and rear compare by eye. */
         double lo = s->cfg.optimize.stroke_limit, hi = lo;
         for (int k = 0; k < STV_ROAD_CLASSES; k++)
@@ -477,13 +488,14 @@ int stv__fig_stroke_speed(stv__figctx *c)
                     if (y > 0 && isfinite(y)) lo = fmin(lo, y), hi = fmax(hi, y);
                 }
         if (lo > 0 && hi > lo) {
+            lo *= 1e3, hi *= 1e3;
             stv_auto_limits(&lo, &hi, 0.05, 1);
             stv_axes_ylim(ax, lo, hi);
         }
         char lab[64], v[32];
-        stv__fmt_value(v, sizeof v, s->cfg.optimize.stroke_limit);
-        snprintf(lab, sizeof lab, "limit %s m", v);
-        stv_fig_hline(ax, s->cfg.optimize.stroke_limit,
+        stv__fmt_value(v, sizeof v, 1e3 * s->cfg.optimize.stroke_limit);
+        snprintf(lab, sizeof lab, "limit %s mm", v);
+        stv_fig_hline(ax, 1e3 * s->cfg.optimize.stroke_limit,
                       &(stv_line_desc){.label = q == 0 ? lab : NULL,
                                        .color = STV_RED,
                                        .width = 1.6f,
@@ -493,6 +505,7 @@ int stv__fig_stroke_speed(stv__figctx *c)
     stv__fig_key(c, "stroke: deflection relative to the road; limit: [optimize] stroke\\_limit");
     static const char *const what[2] = {"front stroke RMS [m]", "rear stroke RMS [m]"};
     class_csv(s, c->csv, sets, 2, what);
+    free(mm);
     return 0;
 }
 
@@ -660,6 +673,7 @@ int stv__fig_opt_scans(stv__figctx *c)
         for (size_t k = 0; k < sc->points; k++) {
             worst[k] = fmax(sc->stroke_front[k], sc->stroke_rear[k]);
             infeas[k] = worst[k] > lim * (1 + 1e-8) ? sc->objective[k] : NAN;
+            worst[k] *= 1e3; /* strokes in mm, as the tables and key results give them */
         }
         char title[96], xl[48];
         snprintf(title, sizeof title, "%s (others at the optimum)", stv_opt_param_symbol(i));
@@ -668,7 +682,7 @@ int stv__fig_opt_scans(stv__figctx *c)
                                     &(stv_axes_desc){.title = title,
                                                      .x = {.label = xl, .scale = STV_SCALE_LOG},
                                                      .y = {.label = "J [m/s²]"},
-                                                     .y2 = {.label = "RMS stroke [m]"},
+                                                     .y2 = {.label = "RMS stroke [mm]"},
                                                      .legend = STV_LEGEND_NONE});
         stv_line_desc d;
         stv_fig_line(ax, sc->value, sc->objective, sc->points, (d = scan_style(SC_J, 0), &d));
@@ -678,7 +692,7 @@ int stv__fig_opt_scans(stv__figctx *c)
         stv_fig_line(ax, sc->value, worst, sc->points, &d);
         d = scan_style(SC_LIMIT, 0);
         d.y2 = 1;
-        stv_fig_hline(ax, lim, &d);
+        stv_fig_hline(ax, lim * 1e3, &d);
         const double xo = sc->value[sc->at_index], jo = sc->objective[sc->at_index];
         stv_fig_scatter(ax, &xo, &jo, 1, &optimum_style);
         stv_fig_vline(ax, o->result.params0[i], (d = scan_style(SC_NOMINAL, 0), &d));
