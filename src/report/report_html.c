@@ -7,6 +7,7 @@
 
 #include "report/key_results.h"
 #include "report/report_tables.h"
+#include "stv/model.h"
 #include "stv/template.h"
 
 /* templates/report.html and report.css, compiled in (report_assets.c). */
@@ -157,6 +158,8 @@ static void header_values(const stv_report_input *in, stv_tval *root)
     stv_tval_set_str(root, "version", STV_VERSION);
     stv_tval_set_str(root, "paper", s->cfg.report.paper ? "letter" : "A4"); /* [report] paper */
     stv_tval_set_bool(root, "thesis_case", stv__rpt_vehicle_is_thesis(s));
+    /* wheels on tyres: the 4-DOF model (the introduction and the model say so) */
+    stv_tval_set_bool(root, "wheels", stv_vehicle_has_wheels(&s->cfg.vehicle));
     /* Rendered raw ({{{css}}}): our own compiled-in stylesheet, never user text.
      * It is text, so its first NUL (none in a sane file) would end it. */
     stv_tval_set_str(root, "css", stv__report_css);
