@@ -357,6 +357,13 @@ typedef struct stv__colours {
     int *e2;                       /* its squared error */
     stv__colour_count *miss;
     int n;
+    /* the image as runs of one colour: slot and length per run, and per
+     * row its first run and count (a row equal to the one before shares
+     * its runs), so pixels are looked up once, when counted */
+    uint16_t (*runs)[2];
+    size_t nruns, cap_runs;
+    uint32_t (*rows)[2];
+    size_t cap_rows;
 } stv__colours;
 int stv__colours_open(stv__colours *t);
 void stv__colours_close(stv__colours *t);
@@ -367,7 +374,7 @@ typedef struct stv__palette {
 } stv__palette;
 
 typedef struct stv__palette_in {
-    const uint8_t *rgb; /* bottom-up rows (GL order), 3 bytes per pixel */
+    const uint8_t *rgba; /* bottom-up rows (GL order), 4 bytes per pixel, alpha 255 */
     int width, height;
     const uint32_t *keys; /* 0xRRGGBB drawing colours over the background; */
     int nkeys;            /* keys[0] is the background */
@@ -376,10 +383,12 @@ typedef struct stv__palette_in {
 } stv__palette_in;
 
 typedef struct stv__palette_info {
-    int indexed;  /* 1: the palette passed the bound */
-    int unique;   /* distinct colours (-1: too many to count) */
-    double psnr;  /* dB; INFINITY when lossless */
-    int text_err; /* largest channel error in glyph boxes */
+    int indexed;                   /* 1: the palette passed the bound */
+    int unique;                    /* distinct colours (-1: too many to count) */
+    double psnr;                   /* dB; INFINITY when lossless */
+    int text_err;                  /* largest channel error in glyph boxes (when no colour of
+                                      the image is off by more than the bound: the largest of
+                                      any pixel, and the boxes are not walked) */
     double palette_ms, deflate_ms; /* where the encode time went (statistics) */
 } stv__palette_info;
 

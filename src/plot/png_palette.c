@@ -41,6 +41,8 @@ int stv__colours_open(stv__colours *t)
 
 void stv__colours_close(stv__colours *t)
 {
+    free(t->runs);
+    free(t->rows);
     free(t->key);
     free(t->count);
     free(t->index);
@@ -51,6 +53,7 @@ void stv__colours_close(stv__colours *t)
     memset(t, 0, sizeof *t);
 }
 
+/* 0xRRGGBB of an RGBA pixel. */
 static inline uint32_t px(const uint8_t *p)
 {
     return (uint32_t)p[0] << 16 | (uint32_t)p[1] << 8 | p[2];
@@ -73,47 +76,64 @@ static inline int slot_of(stv__colours *t, uint32_t c)
     }
 }
 
-/* 1 when the 8 pixels at p (24 bytes readable) are one colour: bytes 0..20
- * equal bytes 3..23. Figures are mostly long runs, which this skips. */
-static inline int same8(const uint8_t *p)
+static int grow_array(void **p, size_t *cap, size_t need, size_t size)
 {
-    uint64_t a, b, c, d, e, f;
-    memcpy(&a, p, 8);
-    memcpy(&b, p + 3, 8);
-    memcpy(&c, p + 8, 8);
-    memcpy(&d, p + 11, 8);
-    memcpy(&e, p + 13, 8);
-    memcpy(&f, p + 16, 8);
-    return a == b && c == d && e == f;
+    if (need <= *cap) return 0;
+    size_t n = *cap ? *cap : 4096;
+    while (n < need) n *= 2;
+    void *q = realloc(*p, n * size);
+    if (!q) return -1;
+    *p = q;
+    *cap = n;
+    return 0;
 }
 
-/* Counts the distinct colours of an RGB image; -1 when too many. */
-static int count_colours(stv__colours *t, const uint8_t *rgb, int W, int H)
+/* Counts the distinct colours of an RGBA image (alpha 255, so equal words
+ * are equal colours) and keeps it as runs; -1 when there are too many
+ * colours or runs (shorter than 4 px on average: not palette material).
+ * Rows are scanned in memory order, so first-seen order is reproducible. */
+static int count_colours(stv__colours *t, const uint8_t *rgba, int W, int H)
 {
     memset(t->key, 0, TABLE_SIZE * sizeof *t->key);
     t->n = 0;
-    const uint8_t *p = rgb, *end = rgb + (size_t)W * (size_t)H * 3;
-    uint32_t prev = px(p), run = 0;
-    int s = slot_of(t, prev);
-    while (p < end) {
-        uint32_t c = px(p);
-        if (c == prev) {
-            if (end - p >= 24 && same8(p)) {
-                run += 8;
-                p += 24;
-            } else {
-                run++;
-                p += 3;
-            }
+    t->nruns = 0;
+    const size_t max_runs = (size_t)W * (size_t)H / 4 + (size_t)W;
+    if (grow_array((void **)&t->rows, &t->cap_rows, (size_t)H, sizeof *t->rows)) return -1;
+    const uint32_t *img = (const uint32_t *)(const void *)rgba;
+    uint32_t last_w = img[0] ^ 1u; /* no pixel is this: forces the first lookup */
+    int last_s = 0;
+    for (int y = 0; y < H; y++) {
+        const uint32_t *row = img + (size_t)y * (size_t)W;
+        if (y > 0 && !memcmp(row, row - W, (size_t)W * 4)) {
+            t->rows[y][0] = t->rows[y - 1][0];
+            t->rows[y][1] = t->rows[y - 1][1];
+            for (uint32_t k = t->rows[y][0]; k < t->rows[y][0] + t->rows[y][1]; k++)
+                t->count[t->runs[k][0]] += t->runs[k][1];
             continue;
         }
-        t->count[s] += run;
-        if ((s = slot_of(t, c)) < 0) return -1;
-        prev = c;
-        run = 1;
-        p += 3;
+        if (t->nruns + (size_t)W > max_runs ||
+            grow_array((void **)&t->runs, &t->cap_runs, t->nruns + (size_t)W, sizeof *t->runs))
+            return -1;
+        size_t first = t->nruns;
+        for (int x = 0; x < W;) {
+            const uint32_t w = row[x];
+            int x0 = x++;
+            while (x + 4 <= W && row[x] == w && row[x + 1] == w && row[x + 2] == w &&
+                   row[x + 3] == w)
+                x += 4;
+            while (x < W && row[x] == w) x++;
+            if (w != last_w) {
+                if ((last_s = slot_of(t, px((const uint8_t *)(row + x0)))) < 0) return -1;
+                last_w = w;
+            }
+            t->count[last_s] += (uint32_t)(x - x0);
+            t->runs[t->nruns][0] = (uint16_t)last_s;
+            t->runs[t->nruns][1] = (uint16_t)(x - x0);
+            t->nruns++;
+        }
+        t->rows[y][0] = (uint32_t)first;
+        t->rows[y][1] = (uint32_t)(t->nruns - first);
     }
-    t->count[s] += run;
     return 0;
 }
 
@@ -261,18 +281,22 @@ static void build(stv__colours *t, const uint32_t *keys, int nkeys, stv__palette
 }
 
 /* Largest channel error of the indexed image inside the glyph boxes. */
-static int text_error(stv__colours *t, const uint8_t *rgb, int W, int H, const int *boxes,
+static int text_error(stv__colours *t, const uint8_t *rgba, int W, int H, const int *boxes,
                       size_t nboxes)
 {
     int worst = 0;
+    const uint32_t *img = (const uint32_t *)(const void *)rgba;
     for (size_t b = 0; b < nboxes; b++) {
         const int *q = boxes + 4 * b; /* x0, y0, x1, y1, top-left origin, exclusive */
         int x0 = q[0] < 0 ? 0 : q[0], x1 = q[2] > W ? W : q[2];
         int y0 = q[1] < 0 ? 0 : q[1], y1 = q[3] > H ? H : q[3];
         for (int y = y0; y < y1; y++) {
-            const uint8_t *row = rgb + (size_t)(H - 1 - y) * (size_t)W * 3;
+            const uint32_t *row = img + (size_t)(H - 1 - y) * (size_t)W;
+            uint32_t last = row[x0] ^ 1u;
             for (int x = x0; x < x1; x++) {
-                int s = slot_of(t, px(row + 3 * x));
+                if (row[x] == last) continue;
+                last = row[x];
+                int s = slot_of(t, px((const uint8_t *)(row + x)));
                 if (s >= 0 && t->err[s] > worst) worst = t->err[s];
             }
         }
@@ -286,45 +310,39 @@ int stv__palette_try(stv__colours *t, const stv__palette_in *in, stv__palette *p
     int W = in->width, H = in->height;
     memset(info, 0, sizeof *info);
     info->psnr = INFINITY;
-    if (count_colours(t, in->rgb, W, H)) {
+    if (count_colours(t, in->rgba, W, H)) {
         info->unique = -1;
         return 0;
     }
     info->unique = t->n;
     build(t, in->keys, in->nkeys, pal);
     double sse = 0;
+    int worst = 0;
     for (int i = 0; i < t->n; i++) {
         uint32_t s = t->order[i];
         sse += (double)t->count[s] * (t->n <= 256 ? 0 : t->e2[s]);
+        if (t->n > 256 && t->err[s] > worst) worst = t->err[s];
     }
     if (sse > 0) info->psnr = 10 * log10(255.0 * 255.0 * 3.0 * W * H / sse);
-    info->text_err = t->n <= 256 ? 0 : text_error(t, in->rgb, W, H, in->boxes, in->nboxes);
+    /* no colour beyond the text bound: no glyph pixel can be */
+    info->text_err = worst <= STV__PNG_MAX_TEXT_ERR
+                         ? worst
+                         : text_error(t, in->rgba, W, H, in->boxes, in->nboxes);
     if (info->psnr < STV__PNG_MIN_PSNR || info->text_err > STV__PNG_MAX_TEXT_ERR) return 0;
-    /* the filtered image: filter byte 0 (none), then one index per pixel */
-    size_t rb = (size_t)W * 3;
+    /* the filtered image, top row first: filter byte 0 (none), then one
+     * index per pixel, expanded from the runs */
     for (int y = 0; y < H; y++) {
-        const uint8_t *p = in->rgb + (size_t)(H - 1 - y) * rb, *end = p + rb;
+        int m = H - 1 - y; /* memory row (GL rows are bottom-up) */
         uint8_t *o = img + (size_t)y * (size_t)(W + 1);
         *o++ = 0;
-        if (y > 0 && !memcmp(p, p + rb, rb)) { /* the row above is the same */
+        if (y > 0 && t->rows[m][0] == t->rows[m + 1][0]) { /* same runs as the row above */
             memcpy(o, o - (W + 1), (size_t)W);
             continue;
         }
-        uint32_t prev = px(p);
-        uint8_t idx = t->index[slot_of(t, prev)];
-        while (p < end) {
-            uint32_t c = px(p);
-            if (c != prev) {
-                prev = c;
-                idx = t->index[slot_of(t, c)];
-            } else if (end - p >= 24 && same8(p)) {
-                memset(o, idx, 8);
-                o += 8;
-                p += 24;
-                continue;
-            }
-            *o++ = idx;
-            p += 3;
+        const uint16_t(*r)[2] = t->runs + t->rows[m][0];
+        for (uint32_t k = 0; k < t->rows[m][1]; k++) {
+            memset(o, t->index[r[k][0]], r[k][1]);
+            o += r[k][1];
         }
     }
     info->indexed = 1;

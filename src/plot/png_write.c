@@ -180,10 +180,11 @@ int stv__png_write(stv__png_enc *e, const stv__png_desc *d, void *fp, stv_buf *b
         len = (size_t)(W + 1) * (size_t)H;
     } else {
         len = rgb_row * (size_t)H;
-        for (int y = 0; y < H; y++) { /* GL rows are bottom-up */
+        for (int y = 0; y < H; y++) { /* GL rows are bottom-up; alpha dropped */
             uint8_t *o = e->img + (size_t)y * rgb_row;
-            o[0] = 0;
-            memcpy(o + 1, d->im.rgb + (size_t)(H - 1 - y) * (size_t)W * 3, (size_t)W * 3);
+            const uint8_t *p = d->im.rgba + (size_t)(H - 1 - y) * (size_t)W * 4;
+            *o++ = 0;
+            for (int x = 0; x < W; x++, p += 4, o += 3) memcpy(o, p, 3);
         }
     }
     double t1 = stv__now_ms();

@@ -30,6 +30,7 @@ typedef struct gl_fns {
     __typeof__(glBlendFunc) *BlendFunc;
     __typeof__(glClear) *Clear;
     __typeof__(glClearColor) *ClearColor;
+    __typeof__(glColorMask) *ColorMask;
     __typeof__(glColorPointer) *ColorPointer;
     __typeof__(glDeleteTextures) *DeleteTextures;
     __typeof__(glDisable) *Disable;
@@ -71,7 +72,7 @@ struct stv_renderer {
     stv__geom geom;
     int clip[4];     /* current scissor, top-left origin */
     int cur_h;       /* height of the figure being drawn */
-    uint8_t *pixels; /* readback, bottom-up RGB */
+    uint8_t *pixels; /* readback, bottom-up RGBA (alpha 255) */
     size_t pixels_cap;
     stv__png_enc *enc;
     int dpi;
@@ -104,6 +105,7 @@ static int load_fns(stv_renderer *r, stv_error *err)
     LOAD(BlendFunc);
     LOAD(Clear);
     LOAD(ClearColor);
+    LOAD(ColorMask);
     LOAD(ColorPointer);
     LOAD(DeleteTextures);
     LOAD(Disable);
@@ -216,7 +218,7 @@ static int warm_up(stv_renderer *r, int W, int H, stv_error *err)
 }
 
 /* What a renderer allocates per pixel besides its GL context: the
- * framebuffer (4 bytes a sample), readback (3), the encoder's image and
+ * framebuffer (4 bytes a sample), readback (4), the encoder's image and
  * its deflate stream (3 + 3), and slack. */
 #define RENDERER_BYTES_PER_PIXEL 16.0
 
@@ -235,7 +237,7 @@ int stv_renderer_open(stv_renderer **out, const stv_render_options *opt, stv_err
     if (!r) return stv_error_set(err, STV_ERR_NOMEM, "render: out of memory");
     r->be = &stv__gl_backend_default;
     r->samples = opt->samples > 0 ? opt->samples : 1;
-    r->level = opt->png_level >= 1 && opt->png_level <= 12 ? opt->png_level : 6;
+    r->level = opt->png_level >= 1 && opt->png_level <= 12 ? opt->png_level : 1;
     r->max_w = opt->max_width > 0 ? opt->max_width : 8192;
     r->max_h = opt->max_height > 0 ? opt->max_height : 8192;
     r->dpi = opt->dpi > 0 ? opt->dpi : 200;
@@ -398,8 +400,12 @@ static int render(stv_renderer *r, const stv_figure *f, stv_error *err)
     r->gl.EnableClientState(GL_COLOR_ARRAY);
     if (r->samples > 1) r->gl.Enable(GL_MULTISAMPLE);
     r->gl.Disable(GL_SCISSOR_TEST);
+    r->gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     r->gl.ClearColor(f->background.r, f->background.g, f->background.b, 1);
     r->gl.Clear(GL_COLOR_BUFFER_BIT);
+    /* alpha stays 1 where it was cleared, so a pixel's 4 bytes compare as
+     * its colour (the encoder reads whole words) */
+    r->gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_FALSE);
     r->gl.Enable(GL_SCISSOR_TEST);
     r->cur_h = H;
     r->clip[0] = r->clip[1] = 0;
@@ -437,7 +443,7 @@ static int render(stv_renderer *r, const stv_figure *f, stv_error *err)
         r->gl.BlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     }
     r->gl.BindFramebuffer(GL_READ_FRAMEBUFFER, r->fbo);
-    size_t need = (size_t)W * (size_t)H * 3;
+    size_t need = (size_t)W * (size_t)H * 4;
     if (need > r->pixels_cap) {
         uint8_t *np = realloc(r->pixels, need);
         if (!np)
@@ -446,8 +452,10 @@ static int render(stv_renderer *r, const stv_figure *f, stv_error *err)
         r->pixels = np;
         r->pixels_cap = need;
     }
-    r->gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
-    r->gl.ReadPixels(0, 0, W, H, GL_RGB, GL_UNSIGNED_BYTE, r->pixels);
+    /* RGBA as the framebuffer holds it: a copy, where GL_RGB was a
+     * per-pixel conversion (18 M instructions a 1600x1000 figure) */
+    r->gl.PixelStorei(GL_PACK_ALIGNMENT, 4);
+    r->gl.ReadPixels(0, 0, W, H, GL_RGBA, GL_UNSIGNED_BYTE, r->pixels);
     GLenum e = r->gl.GetError();
     r->stats.readback_ms = stv__now_ms() - t2;
     if (e != GL_NO_ERROR)
@@ -514,9 +522,11 @@ int stv_render_rgb(stv_renderer *r, const stv_figure *f, unsigned char **rgb, in
     int W = f->width, H = f->height;
     unsigned char *o = malloc((size_t)W * (size_t)H * 3);
     if (!o) return stv_error_set(err, STV_ERR_NOMEM, "render: out of memory");
-    for (int y = 0; y < H; y++)
-        memcpy(o + (size_t)y * (size_t)W * 3, r->pixels + (size_t)(H - 1 - y) * (size_t)W * 3,
-               (size_t)W * 3);
+    for (int y = 0; y < H; y++) {
+        const uint8_t *p = r->pixels + (size_t)(H - 1 - y) * (size_t)W * 4;
+        unsigned char *q = o + (size_t)y * (size_t)W * 3;
+        for (int x = 0; x < W; x++, p += 4, q += 3) memcpy(q, p, 3);
+    }
     *rgb = o;
     *width = W;
     *height = H;
