@@ -6,7 +6,7 @@ set -euo pipefail
 build=${1:-build}
 runs=${2:-7}
 (( runs >= 5 )) || { echo "report.sh: at least 5 runs" >&2; exit 2; }
-cmake --build "$build" --target stv bench_report -j2 > /dev/null
+cmake --build "$build" --target stv bench_report bench_figures -j2 > /dev/null
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 
@@ -29,6 +29,8 @@ echo "== stv speed targets (medians of $runs whole-process runs; $(nproc) cores,
 "$build/bench/bench_report" "$runs" 1 "$out/j1" > "$out/j1.txt"
 "$build/bench/bench_report" "$runs" 2 "$out/j2" > "$out/j2.txt"
 cat "$out/j2.txt" | grep -v '^machine'
+# stage by stage on one renderer (one core): where a figure's time goes
+LP_NUM_THREADS=0 "$build/bench/bench_figures" "$runs" | grep -v '^renderer'
 # from the summary lines (older bench_report builds print no machine line)
 num=$(awk '/numerics/ && /total/ {for (i = 1; i < NF; i++) if ($i == "numerics") print $(i + 1)}' "$out/j2.txt")
 perfig=$(awk '/figures [0-9]+x/ {for (i = 1; i < NF; i++) if ($(i + 1) ~ /^figures/) n = $i}

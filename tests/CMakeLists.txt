@@ -47,3 +47,6 @@ foreach(kind fuzz valgrind egl)
   set_tests_properties(test_zz_${kind} PROPERTIES FIXTURES_REQUIRED ${kind}_tree LABELS ${kind})
 endforeach()
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/out)
+# The ulimit test needs a stv without sanitizers (they cannot start under ulimit -v): the
+# valgrind tree's, so it runs with that fixture and label.
+set_tests_properties(test_report_ulimit PROPERTIES FIXTURES_REQUIRED valgrind_tree LABELS valgrind)

@@ -340,7 +340,24 @@ static void flush(void *p)
     r->gl.VertexPointer(2, GL_FLOAT, sizeof *v, &v->x);
     r->gl.TexCoordPointer(2, GL_FLOAT, sizeof *v, &v->u);
     r->gl.ColorPointer(4, GL_UNSIGNED_BYTE, sizeof *v, v->c);
-    r->gl.DrawArrays(GL_TRIANGLES, 0, (GLsizei)r->geom.n);
+    /* One draw per run of glyph (textured) or plain triangles, in order:
+     * plain ones, nearly every pixel drawn, skip llvmpipe's texture
+     * sampling (it sampled the atlas's white texel: colour x 1, the same
+     * pixels). */
+    const float wu = r->geom.white_u, wv = r->geom.white_v;
+    size_t first = 0;
+    int textured = v[0].u != wu || v[0].v != wv;
+    for (size_t i = 3; i <= r->geom.n; i += 3) {
+        int t = i < r->geom.n ? v[i].u != wu || v[i].v != wv : !textured;
+        if (t == textured) continue;
+        if (textured)
+            r->gl.Enable(GL_TEXTURE_2D);
+        else
+            r->gl.Disable(GL_TEXTURE_2D);
+        r->gl.DrawArrays(GL_TRIANGLES, (GLint)first, (GLsizei)(i - first));
+        first = i;
+        textured = t;
+    }
     r->geom.n = 0;
 }
 
