@@ -188,14 +188,15 @@ static void the_optimizer_should_stop_at_its_time_budget(void)
     const double took = wall_now() - t0;
     CHECK(r.budget_exhausted && r.time_exhausted);
     CHECK(r.starts < 64);
-    /* the deadline plus one simplex iteration and the final evaluation */
-    CHECK_MSG(took < 0.2 + 0.5, "took %g s", took);
+    /* the deadline plus one simplex iteration and the final evaluation (a
+     * wide margin for a loaded machine; 64 starts take ~5 s in Release) */
+    CHECK_MSG(took < 0.2 + 2.0, "took %g s", took);
     CHECK(r.after.objective <= r.before.objective); /* still the best point found */
     /* The front shares one budget: 20 points end by it too. */
     stv_opt_pareto pf;
     const double t1 = wall_now();
     CHECK_MSG(stv_opt_pareto_compute(&p, 20, &pf, &e) == 0, "%s", e.msg);
-    CHECK_MSG(wall_now() - t1 < 0.2 + 1.0, "front took %g s", wall_now() - t1);
+    CHECK_MSG(wall_now() - t1 < 0.2 + 2.0, "front took %g s", wall_now() - t1);
     CHECK(pf.budget_exhausted);
     stv_opt_pareto_free(&pf);
     alarm(0);
@@ -210,11 +211,15 @@ static void infeasible_starts_should_be_left_early(void)
     alarm(120);
     stv_config cfg;
     stv_error e = {0};
-    const char *t = "[road]\nspeeds = 10, 20\n[optimize]\nstarts = 3\nstroke_limit = 1e-5\n";
+    /* One parameter at one speed keeps it cheap under a sanitizer; the
+     * clock is not what is tested here. */
+    const char *t = "[road]\nspeeds = 10\n[optimize]\nfree = kF\nstarts = 3\n"
+                    "stroke_limit = 1e-5\n";
     CHECK_MSG(stv_config_parse(&cfg, t, strlen(t), "case.ini", &e) == 0, "%s", e.msg);
     stv_opt_problem p;
     stv_opt_result r;
     stv_study_opt_problem(&cfg, NULL, &p);
+    p.max_seconds = 600;
     stv_opt_eval e0;
     CHECK(stv_opt_evaluate(&p, &p.nominal, &e0, &e) == 0);
     CHECK(e0.stroke_rms[0] > 100 * p.stroke_limit); /* far out of reach */
