@@ -246,9 +246,25 @@ int stv__fig_finish(stv__figctx *c)
     return 0;
 }
 
+/* A note comes from the study as text that may name a study-file key
+ * ("in_report", "stroke_limit"): an underscore before two lower-case letters
+ * is such a name, not a subscript (k_F, ω_n and f_{min} stay markup). */
+static void escape_keys(char *out, size_t n, const char *in)
+{
+    size_t k = 0;
+    for (; *in && k + 2 < n; in++) {
+        if (*in == '_' && in[1] >= 'a' && in[1] <= 'z' && in[2] >= 'a' && in[2] <= 'z')
+            out[k++] = '\\';
+        out[k++] = *in;
+    }
+    out[k] = '\0';
+}
+
 int stv__fig_note_center(stv_axes *ax, const char *text)
 {
-    return stv_fig_text(ax, 0.5, 0.5, text,
+    char esc[512];
+    escape_keys(esc, sizeof esc, text);
+    return stv_fig_text(ax, 0.5, 0.5, esc,
                         &(stv_text_desc){.coord = STV_COORD_AXES,
                                          .halign = STV_ALIGN_CENTER,
                                          .valign = STV_ALIGN_MIDDLE,
