@@ -117,10 +117,12 @@ static int count_colours(stv__colours *t, const uint8_t *rgba, int W, int H)
         size_t first = t->nruns;
         for (int x = 0; x < W;) {
             const uint32_t w = row[x];
+            const uint64_t w2 = (uint64_t)w << 32 | w;
             int x0 = x++;
-            while (x + 4 <= W && row[x] == w && row[x + 1] == w && row[x + 2] == w &&
-                   row[x + 3] == w)
-                x += 4;
+            for (uint64_t a[4]; x + 8 <= W; x += 8) { /* 8 pixels a step through long runs */
+                memcpy(a, row + x, sizeof a);
+                if ((a[0] ^ w2) | (a[1] ^ w2) | (a[2] ^ w2) | (a[3] ^ w2)) break;
+            }
             while (x < W && row[x] == w) x++;
             if (w != last_w) {
                 if ((last_s = slot_of(t, px((const uint8_t *)(row + x0)))) < 0) return -1;
