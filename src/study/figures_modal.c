@@ -420,7 +420,7 @@ int stv__fig_mode(stv__figctx *c)
     } else if (!isfinite(creal(p->shape))) {
         snprintf(xlabel, sizeof xlabel, "eigenvector component   (pure bounce: r_θ = 0)");
     } else {
-        char r[64];
+        char r[112]; /* fmt_complex: two numbers, a sign and "i" */
         /* The shape of a lightly damped mode is real to a few digits; show the
          * imaginary part only when it matters. */
         if (fabs(cimag(p->shape)) > 1e-3 * cabs(p->shape))
