@@ -9,12 +9,12 @@
 
 int stv__fig_fail(stv_figure *f, int code, const char *fmt, ...)
 {
-    if (f && !f->err_code) {
+    if (f && !f->err.code) {
         va_list ap;
         va_start(ap, fmt);
-        vsnprintf(f->err_msg, sizeof f->err_msg, fmt, ap);
+        vsnprintf(f->err.msg, sizeof f->err.msg, fmt, ap);
         va_end(ap);
-        f->err_code = code;
+        f->err.code = code;
     }
     return code;
 }
@@ -148,7 +148,7 @@ int stv_figure_create(stv_figure **out, const stv_figure_desc *d, stv_error *err
     f->title = dup_str(f, d->title);
     f->footer = dup_str(f, d->footer);
     f->source = dup_str(f, d->source);
-    if (f->err_code) {
+    if (f->err.code) {
         stv_figure_free(f);
         return stv_error_set(err, STV_ERR_NOMEM, "figure: out of memory");
     }
@@ -210,7 +210,7 @@ void stv_figure_free(stv_figure *f)
 int stv_figure_status(const stv_figure *f, stv_error *err)
 {
     if (!f) return stv_error_set(err, STV_ERR_INPUT, "figure: NULL");
-    if (f->err_code) return stv_error_set(err, f->err_code, "%s", f->err_msg);
+    if (f->err.code) return stv_error_set(err, f->err.code, "%s", f->err.msg);
     return 0;
 }
 
@@ -370,7 +370,7 @@ int stv_fig_line(stv_axes *ax, const double *x, const double *y, size_t n, const
     stv_line_desc z = {0};
     if (!d) d = &z;
     stv__series *s = new_series(ax, STV__LINE, d->label, d->color, d->y2);
-    if (!s) return ax->fig->err_code;
+    if (!s) return ax->fig->err.code;
     s->width = d->width > 0 ? d->width : 1.5f;
     s->dash = d->dash;
     s->marker = d->marker;
@@ -381,7 +381,7 @@ int stv_fig_line(stv_axes *ax, const double *x, const double *y, size_t n, const
     s->n = n;
     s->x = dup_doubles(ax->fig, x, n);
     s->y = dup_doubles(ax->fig, y, n);
-    return ax->fig->err_code;
+    return ax->fig->err.code;
 }
 
 int stv_fig_scatter(stv_axes *ax, const double *x, const double *y, size_t n,
@@ -392,7 +392,7 @@ int stv_fig_scatter(stv_axes *ax, const double *x, const double *y, size_t n,
     stv_scatter_desc z = {0};
     if (!d) d = &z;
     stv__series *s = new_series(ax, STV__SCATTER, d->label, d->color, d->y2);
-    if (!s) return ax->fig->err_code;
+    if (!s) return ax->fig->err.code;
     s->marker = d->marker ? d->marker : STV_MARKER_CIRCLE;
     s->marker_size = d->size > 0 ? d->size : 7.0f;
     s->edge_width = d->edge_width > 0 ? d->edge_width
@@ -406,7 +406,7 @@ int stv_fig_scatter(stv_axes *ax, const double *x, const double *y, size_t n,
     s->n = n;
     s->x = dup_doubles(ax->fig, x, n);
     s->y = dup_doubles(ax->fig, y, n);
-    return ax->fig->err_code;
+    return ax->fig->err.code;
 }
 
 int stv_fig_stem(stv_axes *ax, const double *x, const double *y, size_t n, const stv_stem_desc *d)
@@ -416,7 +416,7 @@ int stv_fig_stem(stv_axes *ax, const double *x, const double *y, size_t n, const
     stv_stem_desc z = {0};
     if (!d) d = &z;
     stv__series *s = new_series(ax, STV__STEM, d->label, d->color, d->y2);
-    if (!s) return ax->fig->err_code;
+    if (!s) return ax->fig->err.code;
     s->width = d->width > 0 ? d->width : 1.5f;
     s->marker = d->marker ? d->marker : STV_MARKER_CIRCLE;
     s->marker_size = d->marker_size > 0 ? d->marker_size : 6.0f;
@@ -426,7 +426,7 @@ int stv_fig_stem(stv_axes *ax, const double *x, const double *y, size_t n, const
     s->n = n;
     s->x = dup_doubles(ax->fig, x, n);
     s->y = dup_doubles(ax->fig, y, n);
-    return ax->fig->err_code;
+    return ax->fig->err.code;
 }
 
 int stv_fig_bars(stv_axes *ax, const double *y, size_t n, const stv_bar_desc *d)
@@ -436,7 +436,7 @@ int stv_fig_bars(stv_axes *ax, const double *y, size_t n, const stv_bar_desc *d)
     stv_bar_desc z = {0};
     if (!d) d = &z;
     stv__series *s = new_series(ax, STV__BARS, d->label, d->color, d->y2);
-    if (!s) return ax->fig->err_code;
+    if (!s) return ax->fig->err.code;
     s->group_width = d->group_width > 0 && d->group_width <= 1 ? d->group_width : 0.8;
     s->bar_index = ax->n_bars++;
     s->z = d->z;
@@ -445,7 +445,7 @@ int stv_fig_bars(stv_axes *ax, const double *y, size_t n, const stv_bar_desc *d)
     s->x = n ? malloc(n * sizeof *s->x) : NULL;
     if (n && !s->x) return stv__fig_fail(ax->fig, STV_ERR_NOMEM, "bars: out of memory");
     for (size_t i = 0; i < n; i++) s->x[i] = (double)i;
-    return ax->fig->err_code;
+    return ax->fig->err.code;
 }
 
 int stv_fig_fill(stv_axes *ax, const double *x, const double *y1, const double *y2, size_t n,
@@ -456,14 +456,14 @@ int stv_fig_fill(stv_axes *ax, const double *x, const double *y1, const double *
     stv_fill_desc z = {0};
     if (!d) d = &z;
     stv__series *s = new_series(ax, STV__FILL, d->label, d->color, d->y2);
-    if (!s) return ax->fig->err_code;
+    if (!s) return ax->fig->err.code;
     s->color.a *= d->alpha > 0 && d->alpha <= 1 ? d->alpha : 0.25f;
     s->z = d->z ? d->z : -1;
     s->n = n;
     s->x = dup_doubles(ax->fig, x, n);
     s->y = dup_doubles(ax->fig, y1, n);
     s->y_lo = dup_doubles(ax->fig, y2, n);
-    return ax->fig->err_code;
+    return ax->fig->err.code;
 }
 
 static int ref_line(stv_axes *ax, int kind, double v, const stv_line_desc *d)
@@ -472,7 +472,7 @@ static int ref_line(stv_axes *ax, int kind, double v, const stv_line_desc *d)
     stv_line_desc z = {0};
     if (!d) d = &z;
     stv__series *s = new_series(ax, kind, d->label, d->color, d->y2);
-    if (!s) return ax->fig->err_code;
+    if (!s) return ax->fig->err.code;
     if (color_is_default(s->color)) s->color = STV_GRAY;
     s->width = d->width > 0 ? d->width : 1.0f;
     s->dash = d->dash; /* zero is solid, as everywhere */
@@ -480,7 +480,7 @@ static int ref_line(stv_axes *ax, int kind, double v, const stv_line_desc *d)
     s->n = 1;
     s->x = dup_doubles(ax->fig, &v, 1);
     s->y = dup_doubles(ax->fig, &v, 1);
-    return ax->fig->err_code;
+    return ax->fig->err.code;
 }
 
 int stv_fig_hline(stv_axes *ax, double y, const stv_line_desc *d)
@@ -533,7 +533,7 @@ static int shape_pts(stv_axes *ax, int kind, const stv_shape_desc *d, const doub
     int rc = check_finite(ax, p, np);
     if (rc) return rc;
     stv__shape *s = new_shape(ax, kind, d);
-    if (!s) return ax->fig->err_code;
+    if (!s) return ax->fig->err.code;
     memcpy(s->p, p, (size_t)np * sizeof *p);
     return 0;
 }
@@ -553,7 +553,7 @@ int stv_fig_text(stv_axes *ax, double x, double y, const char *text, const stv_t
     int rc = check_finite(ax, p, 2);
     if (rc) return rc;
     stv__shape *s = new_shape(ax, STV__TEXT, NULL);
-    if (!s) return ax->fig->err_code;
+    if (!s) return ax->fig->err.code;
     text_defaults(&s->t, d);
     s->d.coord = s->t.coord;
     s->d.y2 = s->t.y2;
@@ -561,7 +561,7 @@ int stv_fig_text(stv_axes *ax, double x, double y, const char *text, const stv_t
     s->p[0] = x;
     s->p[1] = y;
     s->text = dup_str(ax->fig, text);
-    return ax->fig->err_code;
+    return ax->fig->err.code;
 }
 
 int stv_fig_figtext(stv_figure *f, double x, double y, const char *text, const stv_text_desc *d)
@@ -570,13 +570,13 @@ int stv_fig_figtext(stv_figure *f, double x, double y, const char *text, const s
     if (!text || !isfinite(x) || !isfinite(y))
         return stv__fig_fail(f, STV_ERR_INPUT, "figtext: bad argument");
     stv__shape *s = new_shape_in(f, &f->texts, &f->n_texts, &f->cap_texts, STV__TEXT);
-    if (!s) return f->err_code;
+    if (!s) return f->err.code;
     text_defaults(&s->t, d);
     s->t.coord = STV_COORD_PIXEL;
     s->p[0] = x;
     s->p[1] = y;
     s->text = dup_str(f, text);
-    return f->err_code;
+    return f->err.code;
 }
 
 int stv_fig_segment(stv_axes *ax, double x0, double y0, double x1, double y1,
@@ -631,9 +631,9 @@ int stv_fig_polygon(stv_axes *ax, const double *x, const double *y, size_t n,
     if (n < 3) return stv__fig_fail(ax->fig, STV_ERR_INPUT, "polygon: needs >= 3 points");
     if ((rc = check_finite(ax, x, (int)n)) || (rc = check_finite(ax, y, (int)n))) return rc;
     stv__shape *s = new_shape(ax, STV__POLYGON, d);
-    if (!s) return ax->fig->err_code;
+    if (!s) return ax->fig->err.code;
     s->n = n;
     s->x = dup_doubles(ax->fig, x, n);
     s->y = dup_doubles(ax->fig, y, n);
-    return ax->fig->err_code;
+    return ax->fig->err.code;
 }

@@ -962,7 +962,7 @@ int stv__layout(const stv_figure *f, stv__font *font, stv_figure_layout **out, s
 {
     *out = NULL;
     if (!f) return stv_error_set(err, STV_ERR_INPUT, "layout: NULL figure");
-    if (f->err_code) return stv_error_set(err, f->err_code, "%s", f->err_msg);
+    if (f->err.code) return stv_error_set(err, f->err.code, "%s", f->err.msg);
     stv_figure_layout *L = calloc(1, sizeof *L);
     stv_axes_layout *als = f->n_axes ? calloc(f->n_axes, sizeof *als) : NULL;
     panel_work *pw = f->n_axes ? calloc(f->n_axes, sizeof *pw) : NULL;

@@ -107,8 +107,7 @@ struct stv_figure {
     size_t n_axes, cap_axes;
     stv__shape *texts; /* figure-level texts, pixel coordinates */
     size_t n_texts, cap_texts;
-    int err_code; /* sticky first error */
-    char err_msg[256];
+    stv_error err; /* the first error of a builder call, kept until stv_figure_status */
 };
 
 int stv__fig_fail(stv_figure *f, int code, const char *fmt, ...)
