@@ -4,6 +4,7 @@ target_sources(libstv PRIVATE road_exact.c)
 # Complex division without C99 Annex G rescaling: the poles and residues here
 # are far from overflow, and the careful division was a fifth of an optimization.
 # The property must be set in the directory of the target (libstv is made at
-# the top): set here alone, it was silently ignored.
+# the top): set here alone, it was silently ignored. GCC's flag only: clang
+# before 18 has no such option (the fuzz tree is built with clang-14).
 set_source_files_properties(road_exact.c DIRECTORY ${PROJECT_SOURCE_DIR}
-  PROPERTIES COMPILE_OPTIONS -fcx-limited-range)
+  PROPERTIES COMPILE_OPTIONS $<$<C_COMPILER_ID:GNU>:-fcx-limited-range>)
