@@ -237,7 +237,7 @@ int stv_renderer_open(stv_renderer **out, const stv_render_options *opt, stv_err
     if (!r) return stv_error_set(err, STV_ERR_NOMEM, "render: out of memory");
     r->be = &stv__gl_backend_default;
     r->samples = opt->samples > 0 ? opt->samples : 1;
-    r->level = opt->png_level >= 1 && opt->png_level <= 12 ? opt->png_level : 1;
+    r->level = opt->png_level >= 1 && opt->png_level <= 12 ? opt->png_level : 6;
     r->max_w = opt->max_width > 0 ? opt->max_width : 8192;
     r->max_h = opt->max_height > 0 ? opt->max_height : 8192;
     r->dpi = opt->dpi > 0 ? opt->dpi : 200;
