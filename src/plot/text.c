@@ -4,6 +4,7 @@
 #include <ft2build.h>
 #include FT_FREETYPE_H
 #include FT_OUTLINE_H
+#include FT_TRUETYPE_TABLES_H
 #include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
@@ -43,7 +44,8 @@ struct stv__font {
     stv__atlas atlas;
     void (*on_full)(void *);
     void *on_full_ctx;
-    char path[1024]; /* the font file, for vector output */
+    char path[1024];       /* the font file, for vector output */
+    float asc_em, desc_em; /* line metrics in em, read from the font (font_metrics) */
 };
 
 /* fontconfig's default config is process-global and its thread safety has
@@ -111,6 +113,27 @@ static void atlas_clear(stv__atlas *a)
     a->generation++;
 }
 
+/* The ascent and descent a line of text is laid out with: the OS/2 table's
+ * typographic values (DejaVu Sans: 1556 and 492 of 2048 units, 0.760 and
+ * 0.240 em, so a label's box hugs its letters), else the hhea line metrics
+ * every scalable font has, else DejaVu's. */
+static void font_metrics(stv__font *f)
+{
+    const FT_Face face = f->face;
+    const TT_OS2 *os2 = FT_Get_Sfnt_Table(face, FT_SFNT_OS2);
+    const double upem = face->units_per_EM;
+    f->asc_em = 0.76f;
+    f->desc_em = 0.24f;
+    if (!(upem > 0)) return;
+    if (os2 && os2->version != 0xFFFF && os2->sTypoAscender > 0 && os2->sTypoDescender < 0) {
+        f->asc_em = (float)(os2->sTypoAscender / upem);
+        f->desc_em = (float)(-os2->sTypoDescender / upem);
+    } else if (face->ascender > 0 && face->descender < 0) {
+        f->asc_em = (float)(face->ascender / upem);
+        f->desc_em = (float)(-face->descender / upem);
+    }
+}
+
 int stv__font_open(stv__font **out, const char *pattern, stv_error *err)
 {
     *out = NULL;
@@ -129,6 +152,7 @@ int stv__font_open(stv__font **out, const char *pattern, stv_error *err)
         return stv_error_set(err, STV_ERR_GL, "font: cannot load %s", path);
     }
     snprintf(f->path, sizeof f->path, "%s", path);
+    font_metrics(f);
     f->atlas.w = ATLAS_W;
     f->atlas.h = ATLAS_H;
     f->atlas.pixels = malloc((size_t)ATLAS_W * ATLAS_H);
@@ -386,15 +410,14 @@ static void measure_emit(void *p, uint32_t cp, float px, float shift)
     uint32_t gi = FT_Get_Char_Index(m->f->face, cp);
     uint32_t s64 = (uint32_t)lroundf(px * 64);
     m->x += glyph_advance(m->f, gi, s64);
-    /* line metrics of DejaVu: ascent 0.76 em (cap height 0.73), descent 0.24 */
-    float a = 0.76f * px + shift, d = 0.24f * px - shift;
+    float a = m->f->asc_em * px + shift, d = m->f->desc_em * px - shift;
     if (a > m->asc) m->asc = a;
     if (d > m->desc) m->desc = d;
 }
 
 void stv__text_measure(stv__font *f, const char *s, float px, int raw, stv__text_ext *e)
 {
-    measure_ctx m = {f, 0, 0.76f * px, 0.24f * px, 0};
+    measure_ctx m = {f, 0, f->asc_em * px, f->desc_em * px, 0};
     if (s) walk(s, px, raw, measure_emit, &m);
     e->w = m.x;
     e->ascent = m.asc;
