@@ -27,7 +27,7 @@ echo "a smaller size is honoured"
 "$PY" "$here/e2e_check.py" "$work/small" 800 500
 
 echo "--embed writes one self-contained page"
-"$STV" report -q -j2 --embed -o "$work/embed"
+"$STV" report -q -j2 --size 400x250 --embed -o "$work/embed"
 grep -q 'src="data:image/png;base64,' "$work/embed/report.html"
 # an inlined figure is not linked a second time (`! cmd` would not stop set -e)
 if grep -q 'class="full-size"' "$work/embed/report.html"; then echo "FAIL: embed links"; exit 1; fi

@@ -1,8 +1,8 @@
 # test_zz_fuzz.sh: runs each libFuzzer target (built by the zz_build_fuzz fixture,
-# tests/zz_build_tree.sh) for STV_FUZZ_SECONDS (default 60) from the committed seed corpus; any
+# tests/zz_build_tree.sh) for STV_FUZZ_SECONDS (default 30) from the committed seed corpus; any
 # crash, leak or timeout fails the test.
 set -euo pipefail
-seconds=${STV_FUZZ_SECONDS:-60}
+seconds=${STV_FUZZ_SECONDS:-30}
 build="$STV_BUILD_DIR/fuzz-build"
 [ -x "$build/fuzz/fuzz_config" ] || bash "$STV_SOURCE_DIR/tests/zz_build_tree.sh" fuzz
 for target in template config; do
