@@ -2,8 +2,10 @@
  * a time from a list, builds each through the caller's builder and writes its PNG and CSV. */
 #include "report/render_figures.h"
 
+#include <malloc.h>
 #include <pthread.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <string.h>
@@ -212,8 +214,24 @@ static int finish_workers(render_pool *p, render_threads *t, int go, stv_error *
     return 0;
 }
 
+/* Each figure allocates and frees the same few megabytes (readback, indexed
+ * image, compressed stream, CSV). glibc hands blocks that large back to the
+ * kernel on free (mmap, or a worker arena trimmed with MADV_DONTNEED), so
+ * the next figure page-faults them in again, at ~15 us a page on a VM:
+ * measured 0.40 -> 0.26 s of system time per thesis report. Kept instead,
+ * they are reused. Not under an address-space limit (ulimit -v), where the
+ * room is the GL context's (gl_context_osmesa.c). */
+static void keep_freed_memory(void)
+{
+    struct rlimit as;
+    if (getrlimit(RLIMIT_AS, &as) || as.rlim_cur != RLIM_INFINITY) return;
+    mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024); /* glibc's largest: bigger blocks still mmap */
+    mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
+}
+
 int stv__render_figures(stv__render_request *rq, stv_outdir *od, const char *dir, stv_error *err)
 {
+    keep_freed_memory();
     render_pool pool = {.rq = rq, .od = od};
     render_threads threads = {.started = 0};
     rq->done = 0;
