@@ -525,7 +525,6 @@ int stv_figure_layout_has_overlap(const stv_figure_layout *l);
  * overlapping, a legend inside its plot area unless placed outside it, and
  * no annotation over a marker of its panel. Returns the number of problems
  * and describes the first in why (may be NULL). */
-int stv_figure_layout_check(const stv_figure *f, const stv_figure_layout *l, char *why,
-                            size_t n);
+int stv_figure_layout_check(const stv_figure *f, const stv_figure_layout *l, char *why, size_t n);
 
 #endif

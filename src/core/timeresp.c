@@ -59,8 +59,7 @@ int stv_time_analytic(const stv_model *m, const stv_modal *md, const stv_time_ca
         for (int j = 0; j < nn; j++) e[j] = cexp(md->pole[j].s * t[k]);
         for (int i = 0; i < n; i++) {
             double complex h = 0;
-            for (int j = 0; j < nn; j++)
-                h += (a[2 * j] + I * a[2 * j + 1]) * md->v[j][i] * e[j];
+            for (int j = 0; j < nn; j++) h += (a[2 * j] + I * a[2 * j + 1]) * md->v[j][i] * e[j];
             /* The homogeneous part is real in exact arithmetic; drop the rounding residue. */
             x[i][k] = p[i] * cw + q[i] * sw + creal(h);
         }
