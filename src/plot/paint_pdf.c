@@ -101,10 +101,7 @@ static void pdf_marker(stv__painter *p, stv_marker m, float x, float y, float si
     size_t n;
     int kind = stv__marker_shape(m, x, y, size, ew, xy, &n, &w);
     if (kind == '+') {
-        stv__pen pen = {w, NULL, 0, 0};
-        stv__rgba8 c = edge.c[3] ? edge : fill;
-        pdf_stroke(p, xy, 2, &pen, c);
-        pdf_stroke(p, xy + 4, 2, &pen, c);
+        stv__paint_plus(p, xy, w, fill, edge);
         return;
     }
     if (kind == 'o') {

@@ -284,6 +284,10 @@ struct stv__painter {
 
 int stv__paint(stv__painter *p, const stv_figure *f, const stv_figure_layout *L, stv_error *err);
 
+/* A '+' marker of stv__marker_shape as the painter's two strokes of width
+ * w, in the edge colour (the fill's when the edge is transparent). */
+void stv__paint_plus(stv__painter *p, const float xy[8], float w, stv__rgba8 fill, stv__rgba8 edge);
+
 /* The tessellating painter: triangles into geom (glyphs from the font's
  * atlas); clip(ctx, ...) sets the scissor (the renderer flushes there). */
 typedef struct stv__gl_painter {

@@ -295,7 +295,7 @@ int stv__fig_schematic(stv__figctx *c)
     stv_fig_segment(ax, xr, bot, xr, yd - 0.04, &ext);
     stv_fig_arrow(ax, 0, yd, xf, yd, &(stv_shape_desc){.heads = 2, .width = 1.2f});
     stv_fig_arrow(ax, xr, yd, 0, yd, &(stv_shape_desc){.heads = 2, .width = 1.2f});
-    char buf[96];
+    char buf[160]; /* the absorber line: three numbers of up to 31 bytes and their units */
     snprintf(buf, sizeof buf, "a = %.3f m", v->cg_to_front);
     stv_fig_text(
         ax, xf / 2, yd + 0.015, buf,
