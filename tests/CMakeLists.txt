@@ -50,3 +50,5 @@ file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/out)
 # The ulimit test needs a stv without sanitizers (they cannot start under ulimit -v): the
 # valgrind tree's, so it runs with that fixture and label.
 set_tests_properties(test_report_ulimit PROPERTIES FIXTURES_REQUIRED valgrind_tree LABELS valgrind)
+# So does the huge-pages test: the hints it checks are glibc malloc's, not a sanitizer's.
+set_tests_properties(test_report_hugepages PROPERTIES FIXTURES_REQUIRED valgrind_tree LABELS valgrind)

@@ -6,6 +6,7 @@
 
 #include "cli/commands.h"
 #include "stv/error.h"
+#include "stv/heap.h"
 
 /* Output that never reached stdout (a full disk, a closed pipe) is a
  * failure, not a success: `stv init > /dev/full` exits 1. */
@@ -17,6 +18,10 @@ static int check_stdout(int rc)
     return rc ? rc : 1;
 }
 
+/* What the main thread allocates in a report: the study's curves, the
+ * tables, results.json and the HTML. */
+#define MAIN_HEAP_BYTES (16u * 1024 * 1024)
+
 int main(int argc, char **argv)
 {
     /* GSL's default handler calls abort(): every return code is checked instead. */
@@ -25,6 +30,9 @@ int main(int argc, char **argv)
      * and under a memory limit the driver deadlocks waiting for threads it
      * could not create. The user's setting wins. */
     setenv("LP_NUM_THREADS", "0", 0);
+    /* the study's results, tables and HTML: a few MB, on huge pages */
+    stv_heap_keep_freed();
+    stv_heap_prefer_huge_pages(MAIN_HEAP_BYTES);
     if (argc < 2) {
         stv_cli_usage(stderr);
         return 2;

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "stv/config.h"
+#include "stv/heap.h"
 #include "stv/progress.h"
 #include "stv/render.h"
 
@@ -89,9 +90,15 @@ static int render_one(render_pool *p, stv_renderer *r, int i, stv_buf *csv, stv_
     return rc;
 }
 
+/* What a rendering thread allocates, most of it at its first figure: the
+ * driver's framebuffer and glyph textures, the readback, the indexed image
+ * and its runs, the JIT's working memory (~20 MB at 1600 x 1000). */
+#define RENDERER_HEAP_BYTES (40u * 1024 * 1024)
+
 static void *render_worker(void *arg)
 {
     render_pool *p = arg;
+    stv_heap_prefer_huge_pages(RENDERER_HEAP_BYTES);
     stv__render_request *rq = p->rq;
     stv_renderer *r = NULL;
     stv_error err = {0};
@@ -223,26 +230,11 @@ static int finish_workers(render_pool *p, int go, stv_error *err)
     return 0;
 }
 
-/* Each figure allocates and frees the same few megabytes (readback, indexed
- * image, compressed stream, CSV). glibc hands blocks that large back to the
- * kernel on free (mmap, or a worker arena trimmed with MADV_DONTNEED), so
- * the next figure page-faults them in again, at ~15 us a page on a VM:
- * measured 0.40 -> 0.26 s of system time per thesis report. Kept instead,
- * they are reused. Not under an address-space limit (ulimit -v), where the
- * room is the GL context's (gl_context_osmesa.c). */
-static void keep_freed_memory(void)
-{
-    struct rlimit as;
-    if (getrlimit(RLIMIT_AS, &as) || as.rlim_cur != RLIM_INFINITY) return;
-    mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024); /* glibc's largest: bigger blocks still mmap */
-    mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
-}
-
 int stv__render_pool_start(stv__render_pool **out, stv__render_request *rq, int max_jobs,
                            stv_error *err)
 {
     *out = NULL;
-    keep_freed_memory();
+    stv_heap_keep_freed();
     render_pool *p = calloc(1, sizeof *p);
     if (!p) return stv_error_set(err, STV_ERR_NOMEM, "out of memory");
     p->rq = rq;

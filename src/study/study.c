@@ -9,6 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "stv/heap.h"
 #include "stv/outdir.h"
 
 #include "study/optimize_stage.h"
@@ -246,6 +247,14 @@ static void *task_worker(void *p_)
     return NULL;
 }
 
+/* The second core's thread: its arena on huge pages first (stv/heap.h). */
+#define TASK_HEAP_BYTES (8u * 1024 * 1024)
+static void *task_thread(void *p)
+{
+    stv_heap_prefer_huge_pages(TASK_HEAP_BYTES);
+    return task_worker(p);
+}
+
 int stv_study_run(const stv_config *cfg, stv_study *out, stv_error *err)
 {
     int rc = modes_stage(cfg, out, err);
@@ -264,7 +273,7 @@ int stv_study_run(const stv_config *cfg, stv_study *out, stv_error *err)
     if (sysconf(_SC_NPROCESSORS_ONLN) > 1) {
         sigset_t saved;
         stv_outdir_block_signals(&saved);
-        threaded = pthread_create(&th, NULL, task_worker, p) == 0;
+        threaded = pthread_create(&th, NULL, task_thread, p) == 0;
         pthread_sigmask(SIG_SETMASK, &saved, NULL);
     }
     task_worker(p);

@@ -1,0 +1,55 @@
+/* heap.c: freed memory kept, and huge pages under a thread's allocations
+ * (heap.h). Both are hints to glibc's malloc and the kernel: with another
+ * allocator (a sanitizer's) or without transparent huge pages they change
+ * nothing but the speed. */
+#include "stv/heap.h"
+
+#include <malloc.h>
+#include <stdatomic.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <sys/mman.h>
+#include <sys/resource.h>
+
+#define HUGE_PAGE   ((uintptr_t)2 * 1024 * 1024)
+#define ARENA_BLOCK (32 * 1024 * 1024) /* glibc's largest mmap threshold */
+
+static atomic_int kept;
+
+void stv_heap_keep_freed(void)
+{
+    struct rlimit as;
+    if (getrlimit(RLIMIT_AS, &as) || as.rlim_cur != RLIM_INFINITY) return;
+    /* without these, a block past 128 KB is mmapped and unmapped on free, or
+     * an arena is trimmed with MADV_DONTNEED: either way the next figure
+     * faults its pages in again (measured 0.40 -> 0.26 s of system time per
+     * thesis report when they were first set) */
+    mallopt(M_MMAP_THRESHOLD, ARENA_BLOCK); /* bigger blocks still mmap */
+    mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
+    atomic_store(&kept, 1);
+}
+
+/* Advises the huge pages wholly inside [p, p + n). */
+static void advise(char *p, size_t n)
+{
+    uintptr_t lo = ((uintptr_t)p + HUGE_PAGE - 1) & ~(HUGE_PAGE - 1);
+    uintptr_t hi = ((uintptr_t)p + n) & ~(HUGE_PAGE - 1);
+    if (hi > lo) (void)madvise((void *)lo, hi - lo, MADV_HUGEPAGE);
+}
+
+void stv_heap_prefer_huge_pages(size_t bytes)
+{
+    if (!atomic_load(&kept)) return;
+    /* Blocks this big come from the top of the thread's arena, one after
+     * the other, and go back to it on free (nothing is trimmed): the
+     * arena's next `bytes` are those ranges, advised before any of them is
+     * touched. Each block stays under the mmap threshold. */
+    enum { MAX_BLOCKS = 8 };
+    size_t nblocks = (bytes + ARENA_BLOCK / 2 - 1) / (ARENA_BLOCK / 2);
+    if (nblocks > MAX_BLOCKS) nblocks = MAX_BLOCKS;
+    size_t each = nblocks ? bytes / nblocks : 0;
+    char *block[MAX_BLOCKS];
+    size_t got = 0;
+    while (got < nblocks && (block[got] = malloc(each))) advise(block[got++], each);
+    while (got) free(block[--got]);
+}
