@@ -6,6 +6,7 @@
 #include <math.h>
 
 #include "check.h"
+#include "plot/plot.h"
 #include "stv/render.h"
 
 static stv_renderer *R;
@@ -265,6 +266,47 @@ static void same_spec_should_give_the_same_bytes(void)
     stv_figure_free(f);
 }
 
+/* RGB of f drawn with the atlas filter forced (-1: the renderer's choice). */
+static unsigned char *drawn_with(stv_figure *f, int linear, size_t *n)
+{
+    stv__renderer_force_atlas_filter(R, linear);
+    img m = {0};
+    render(f, &m);
+    stv__renderer_force_atlas_filter(R, -1);
+    *n = (size_t)m.w * (size_t)m.h * 3;
+    return m.p;
+}
+
+static int same_pixels(stv_figure *f, int linear_a, int linear_b)
+{
+    size_t na, nb;
+    unsigned char *a = drawn_with(f, linear_a, &na), *b = drawn_with(f, linear_b, &nb);
+    int same = a && b && na == nb && !memcmp(a, b, na);
+    free(a);
+    free(b);
+    return same;
+}
+
+/* Glyphs upright or quarter-turned at whole pixels are sampled at the
+ * nearest texel, for speed: it must give the linear filter's pixels. A
+ * glyph at another angle must still be sampled linearly, and there the two
+ * filters differ (so this test sees a wrong choice). */
+static void glyph_sampling_should_never_change_the_pixels(void)
+{
+    stv_figure *f = diagonal(STV_RED, 1);
+    stv_axes *ax = stv_fig_axes(f, 0, 0, NULL);
+    stv_fig_text(ax, 0.2, 0.8, "k_F = 2·10^4 N/m, ω^2", NULL);
+    stv_fig_text(ax, 0.6, 0.5, "vertical ζ", &(stv_text_desc){.rotation = 90, .size = 13});
+    CHECK(same_pixels(f, -1, 1));
+    stv_figure *g = diagonal(STV_RED, 1);
+    stv_fig_text(stv_fig_axes(g, 0, 0, NULL), 0.3, 0.5, "slanted θ at 30°",
+                 &(stv_text_desc){.rotation = 30, .size = 13});
+    CHECK(same_pixels(g, -1, 1));
+    CHECK(!same_pixels(g, 0, 1));
+    stv_figure_free(f);
+    stv_figure_free(g);
+}
+
 typedef struct job {
     const stv_figure *f;
     stv_buf out;
@@ -332,6 +374,7 @@ int main(void)
     RUN(nan_should_leave_a_gap);
     RUN(log_axis_should_draw_decade_ticks);
     RUN(same_spec_should_give_the_same_bytes);
+    RUN(glyph_sampling_should_never_change_the_pixels);
     RUN(renderers_in_threads_should_agree);
     RUN(failures_should_be_reported_not_fatal);
     stv_renderer_close(R);

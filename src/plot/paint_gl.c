@@ -1,5 +1,7 @@
 /* paint_gl.c: the tessellating painter: paint.c's primitives as triangles
  * (draw.c) and glyph quads from the font's atlas, for the GL renderer. */
+#include <math.h>
+
 #include "plot/plot.h"
 
 static stv__gl_painter *gl(stv__painter *p)
@@ -65,6 +67,13 @@ static void put_glyph(void *p, const stv__glyph *gl, float pen_x, float pen_y)
         q[2 * i + 1] = s->oy - lx * s->sn + ly * s->cs;
     }
     float iw = 1.0f / (float)a->w, ih = 1.0f / (float)a->h;
+    /* Upright or quarter-turned at a whole pixel, the quad maps texels onto
+     * pixels one to one: the renderer samples the atlas at the nearest texel,
+     * the same pixels as a linear filter for less. Anything else needs the
+     * linear filter. */
+    int on_grid = (s->cs == 0 || s->sn == 0) && fabsf(s->cs) + fabsf(s->sn) == 1 &&
+                  s->ox == floorf(s->ox) && s->oy == floorf(s->oy);
+    if (!on_grid) s->gp->geom->smooth_glyphs = 1;
     stv__quad_uv(s->gp->geom, q, (float)gl->ax * iw, (float)gl->ay * ih,
                  (float)(gl->ax + gl->w) * iw, (float)(gl->ay + gl->h) * ih, s->col);
 }

@@ -190,6 +190,7 @@ typedef struct stv__geom {
     size_t n, cap;
     int failed;
     float white_u, white_v; /* atlas texel that is fully opaque */
+    int smooth_glyphs;      /* a glyph quad in the batch is rotated or off the pixel grid */
     size_t triangles;       /* statistics */
     int *boxes;             /* glyph quads' pixel boxes x0, y0, x1, y1 (for the PNG encoder) */
     size_t n_boxes, cap_boxes;
@@ -448,6 +449,10 @@ struct stv_renderer;
 const int *stv__renderer_glyph_boxes(const struct stv_renderer *r, size_t *n);
 /* Its drawing colours over the background (keys[0] = the background). */
 const uint32_t *stv__renderer_keys(const struct stv_renderer *r, int *n);
+
+/* Tests: sample the glyph atlas linearly (1), at the nearest texel (0), or
+ * as the renderer chooses per batch (-1, the default). */
+void stv__renderer_force_atlas_filter(struct stv_renderer *r, int linear);
 
 /* The renderer's font and pHYs dpi, which its vector output uses too. */
 stv__font *stv__renderer_font(const struct stv_renderer *r);
