@@ -62,6 +62,12 @@ typedef struct stv_render_options {
  * rather than fails when it runs out). Renderers open one at a time. */
 int stv_renderer_open(stv_renderer **out, const stv_render_options *opt, stv_error *err);
 
+/* Whether the GL library has been loaded (or failed to load) in this
+ * process. Loading it is ~50 ms on one core, the first time a renderer
+ * opens: a caller waiting for its renderers can use the other core until
+ * then. */
+int stv_renderer_library_loaded(void);
+
 /* Frees everything; NULL is a harmless no-op. */
 void stv_renderer_close(stv_renderer *r);
 

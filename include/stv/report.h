@@ -26,6 +26,7 @@ typedef struct stv_report_stats {
     double html_ms;     /* results.json, drift, report.html */
     double total_ms;
     int figures;
+    int figures_ahead;   /* of them, built while the GL library loaded */
     int drift_beyond;    /* keys that drift (opt->drift says which) */
     int check_failures;  /* thesis check items out of tolerance */
     char old_left[4096]; /* the previous report, when it could not be deleted; else "" */

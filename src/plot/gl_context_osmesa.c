@@ -11,6 +11,7 @@
 #include <dlfcn.h>
 #include <malloc.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <sys/resource.h>
@@ -33,6 +34,7 @@ static struct {
     char error[200];
 } osmesa;
 static pthread_once_t osmesa_once = PTHREAD_ONCE_INIT;
+static atomic_int osmesa_done; /* the load has ended, loaded or not */
 
 static void osmesa_load(void)
 {
@@ -56,6 +58,17 @@ static void osmesa_load(void)
                  STV_OSMESA_SONAME);
         osmesa.CreateContextAttribs = NULL;
     }
+}
+
+static void osmesa_load_once(void)
+{
+    osmesa_load();
+    atomic_store(&osmesa_done, 1);
+}
+
+static int osm_loaded(void)
+{
+    return atomic_load(&osmesa_done);
 }
 
 /* OSMesa needs a colour buffer to make a context current; everything is
@@ -117,7 +130,7 @@ static int room_for_context(double need, stv_error *err)
 static int osm_create(void **out, double need, stv_error *err)
 {
     *out = NULL;
-    pthread_once(&osmesa_once, osmesa_load);
+    pthread_once(&osmesa_once, osmesa_load_once);
     if (!osmesa.CreateContextAttribs) return stv_error_set(err, STV_ERR_GL, "gl: %s", osmesa.error);
     /* renderers open one at a time (render.c), so this sees what the
      * contexts before it took */
@@ -168,8 +181,8 @@ static void osm_destroy(void *p)
     free(o);
 }
 
-const stv__gl_backend stv__gl_backend_default = {"OSMesa", osm_create, osm_make_current,
-                                                 osm_get_proc, osm_destroy};
+const stv__gl_backend stv__gl_backend_default = {"OSMesa",         osm_loaded,   osm_create,
+                                                 osm_make_current, osm_get_proc, osm_destroy};
 
 /* LeakSanitizer: libOSMesa keeps a per-process framebuffer list and
  * per-thread state it never frees (Mesa's, not ours; same with any OSMesa

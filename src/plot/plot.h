@@ -343,6 +343,7 @@ size_t stv__utf8_put(uint32_t cp, char out[4]);
  * runs out (llvmpipe) can refuse when the address space has no room. */
 typedef struct stv__gl_backend {
     const char *name;
+    int (*loaded)(void); /* the GL library is loaded (NULL: linked, always) */
     int (*create)(void **ctx, double need, stv_error *err);
     int (*make_current)(void *ctx, stv_error *err);
     void *(*get_proc)(const char *name);

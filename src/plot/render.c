@@ -240,6 +240,11 @@ static int address_space_limited(void)
 
 static int open_gl(stv_renderer *r, const stv_render_options *opt, stv_error *err);
 
+int stv_renderer_library_loaded(void)
+{
+    return !stv__gl_backend_default.loaded || stv__gl_backend_default.loaded();
+}
+
 int stv_renderer_open(stv_renderer **out, const stv_render_options *opt, stv_error *err)
 {
     *out = NULL;

@@ -24,6 +24,7 @@ struct stv__render_pool {
     atomic_int next; /* next figure to take */
     atomic_int done;
     atomic_int failed;    /* stop taking work once one fails */
+    int ahead;            /* jobs 0..ahead-1 were built before the gate opened */
     pthread_mutex_t lock; /* progress lines, the summed timings, the start gate */
     pthread_cond_t gate;  /* workers wait here with their GL context until the folder is begun */
     int ready, go;        /* contexts opened (or failed); 1 go, -1 give up */
@@ -71,8 +72,16 @@ static int render_one(render_pool *p, stv_renderer *r, int i, stv_buf *csv, stv_
     STV_ASSERT(i >= 0 && i < rq->njobs);
     stv__figure_job *j = &rq->jobs[i];
     stv_figure *fig = NULL;
-    stv_buf_reset(csv);
-    int rc = rq->build(rq->ctx, j->figure, &rq->style, &fig, csv, &j->err);
+    int rc;
+    if (i < p->ahead) { /* built while the GL library loaded (build_ahead) */
+        fig = j->built;
+        j->built = NULL;
+        csv = &j->built_csv;
+        rc = j->rc;
+    } else {
+        stv_buf_reset(csv);
+        rc = rq->build(rq->ctx, j->figure, &rq->style, &fig, csv, &j->err);
+    }
     if (!rc) rc = stv_figure_status(fig, &j->err);
     if (!rc && (formats(rq) & STV_FORMAT_PNG)) {
         rc = stv_render_png_buf(r, fig, &j->png, &j->err);
@@ -85,6 +94,7 @@ static int render_one(render_pool *p, stv_renderer *r, int i, stv_buf *csv, stv_
     if (!rc) rc = stv_outdir_write(p->od, j->csv, csv->data ? csv->data : "", csv->len, &j->err);
     if (!rc && stv_buf_failed(csv)) rc = stv_error_set(&j->err, STV_ERR_NOMEM, "out of memory");
     stv_figure_free(fig);
+    if (csv == &j->built_csv) stv_buf_free(csv);
     if (rc) stv_error_wrap(&j->err, "%s", j->base);
     if (!rq->keep_png) stv_buf_free(&j->png);
     return rc;
@@ -210,6 +220,29 @@ static int job_failure(const render_pool *p, stv_error *err)
     return 0;
 }
 
+/* Figures built ahead hold their data until rendered: a few MB for the
+ * thesis study; beyond this the rest are built by the workers as usual. */
+#define AHEAD_CSV_BYTES (16u * 1024 * 1024)
+
+/* The GL library loads on one rendering thread for ~50 ms, with nothing
+ * else for the other core to do: the calling thread builds figures (spec
+ * and CSV) in order meanwhile, which the workers then only draw. It stops
+ * once the library is loaded, so it never competes with the contexts'
+ * warm-up. Before the gate opens: the workers see every built job. */
+static void build_ahead(render_pool *p)
+{
+    stv__render_request *rq = p->rq;
+    size_t bytes = 0;
+    while (p->ahead < rq->njobs && !stv_interrupted() &&
+           (p->ahead < rq->ahead_at_least ||
+            (bytes < AHEAD_CSV_BYTES && !stv_renderer_library_loaded()))) {
+        stv__figure_job *j = &rq->jobs[p->ahead++];
+        j->rc = rq->build(rq->ctx, j->figure, &rq->style, &j->built, &j->built_csv, &j->err);
+        bytes += j->built_csv.len;
+        if (j->rc) break; /* its worker reports it */
+    }
+}
+
 /* Opens the gate (go 1: render; -1: give up) and joins the workers. */
 static int finish_workers(render_pool *p, int go, stv_error *err)
 {
@@ -219,6 +252,11 @@ static int finish_workers(render_pool *p, int go, stv_error *err)
     pthread_mutex_unlock(&p->lock);
     for (int i = 0; i < p->started; i++) pthread_join(p->th[i], NULL);
     p->started = 0;
+    for (int i = 0; i < p->ahead; i++) { /* built but not drawn: a run that stopped */
+        stv_figure_free(p->rq->jobs[i].built);
+        p->rq->jobs[i].built = NULL;
+        stv_buf_free(&p->rq->jobs[i].built_csv);
+    }
     if (go < 0) return 0;
     int rc = job_failure(p, err);
     if (rc) return rc;
@@ -264,6 +302,7 @@ int stv__render_pool_run(stv__render_pool *p, stv_outdir *od, const char *dir, s
 {
     stv__render_request *rq = p->rq;
     p->od = od;
+    build_ahead(p);
     /* GL contexts first, the output folder second: see render_worker. */
     int rc = wait_ready(p, err);
     if (rc || (rc = stv_outdir_begin(od, dir, err))) {
@@ -272,6 +311,7 @@ int stv__render_pool_run(stv__render_pool *p, stv_outdir *od, const char *dir, s
     }
     rc = finish_workers(p, 1, err);
     rq->done = atomic_load(&p->done);
+    rq->built_ahead = p->ahead;
     pthread_cond_destroy(&p->gate);
     pthread_mutex_destroy(&p->lock);
     free(p);

@@ -22,6 +22,8 @@ typedef struct stv__figure_job {
     stv_buf png;             /* kept only with keep_png */
     stv_buf vec;             /* the SVG, kept with keep_png when no PNG is written */
     char *data_uri;          /* --embed (the caller's) */
+    stv_figure *built;       /* built ahead by the pool, with its CSV (render_figures.c) */
+    stv_buf built_csv;
     int rc;
     stv_error err;
 } stv__figure_job;
@@ -35,10 +37,12 @@ typedef struct stv__render_request {
     int formats;                      /* STV_FORMAT_* files to write; 0 = PNG */
     int dpi;                          /* PNG pHYs and vector page size; 0 = 200 */
     double memory_limit, study_bytes; /* bytes: the budget and the studies' estimate */
+    int ahead_at_least;               /* tests: jobs built ahead whatever the GL library does */
     stv__figure_job *jobs;            /* figure, base, src and csv set by the caller */
     int njobs;
     /* Filled by stv__render_figures. */
     int done;
+    int built_ahead;             /* jobs built by the calling thread while the GL library loaded */
     double render_ms, encode_ms; /* summed over threads */
     double svg_ms, pdf_ms;       /* summed over threads: layout, painting, writing */
 } stv__render_request;

@@ -147,6 +147,7 @@ int stv_report_run(const stv_config *cfg, const stv_report_options *opt, stv_rep
     stats->svg_ms = pool.svg_ms;
     stats->pdf_ms = pool.pdf_ms;
     stats->figures = pool.done;
+    stats->figures_ahead = pool.built_ahead;
     if (rc) goto done;
 
     const double t2 = now_ms();
