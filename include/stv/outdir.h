@@ -65,9 +65,15 @@ int stv_outdir_path(const stv_outdir *o, const char *rel, char *path, size_t cap
 /* Creates rel ("report.html", "figures/fig01-x.png") inside the temporary
  * folder with openat(O_EXCL|O_NOFOLLOW|O_CLOEXEC) relative to its fd (so
  * nothing planted there is followed or overwritten), writes n bytes, checks
- * every write, fsyncs and closes. Safe from several threads at once. */
+ * every write and closes; the commit puts it on disk. Safe from several
+ * threads at once. */
 int stv_outdir_write(const stv_outdir *o, const char *rel, const void *data, size_t n,
                      stv_error *err);
+
+/* Puts what has been written into the temporary folder so far on disk now,
+ * ahead of the commit, whose own sync then has less left to wait for. Only
+ * a head start: an error here is the commit's to report. */
+void stv_outdir_sync_early(const stv_outdir *o);
 
 /* Puts the temporary folder in place of DIR (see above). On failure DIR is
  * as it was and the temporary folder is kept for stv_outdir_abort. Failing

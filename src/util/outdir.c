@@ -784,6 +784,11 @@ static int commit_swap(stv_outdir *o, stv_error *err)
     return 0;
 }
 
+void stv_outdir_sync_early(const stv_outdir *o)
+{
+    if (o->tmp[0] && o->tmp_fd >= 0) (void)syncfs(o->tmp_fd);
+}
+
 int stv_outdir_commit(stv_outdir *o, stv_error *err)
 {
     if (!o->tmp[0]) return stv_error_set(err, STV_ERR_INPUT, "output folder not begun");
