@@ -75,3 +75,9 @@ for c in "--version" "modes" "check" "results -o $out/res"; do
 done
 verdict "stv optimize (ms)" "$(wall "$build/stv" optimize)" 1000 ms
 echo "  llvmpipe threads at -j2: LP_NUM_THREADS=0 ${lp0} ms, LP_NUM_THREADS=2 ${lp2} ms (default: ${cli} ms)"
+# Page faults cost ~8 us each on the VMs this runs on (docs/performance.md): the count says
+# whether the huge-page hints took (GNU time's minor faults; skipped without it).
+if [ -x /usr/bin/time ]; then
+    faults=$(/usr/bin/time -f %R "$build/stv" report -q -j2 -o "$out/faults" 2>&1 > /dev/null | tail -1)
+    echo "  page faults of one stv report -j2: $faults (huge pages: $(cat /sys/kernel/mm/transparent_hugepage/enabled 2> /dev/null || echo unknown))"
+fi

@@ -88,5 +88,5 @@ static void egl_destroy(void *p)
     free(e);
 }
 
-const stv__gl_backend stv__gl_backend_default = {"EGL", NULL, egl_create, egl_make_current, egl_get_proc,
-                                                 egl_destroy};
+const stv__gl_backend stv__gl_backend_default = {
+    "EGL", NULL, egl_create, egl_make_current, egl_get_proc, egl_destroy};

@@ -104,7 +104,8 @@ static int render_one(render_pool *p, stv_renderer *r, int i, stv_buf *csv, stv_
 
 /* What a rendering thread allocates, most of it at its first figure: the
  * driver's framebuffer and glyph textures, the readback, the indexed image
- * and its runs, the JIT's working memory (~20 MB at 1600 x 1000). */
+ * and its runs, the JIT's working memory. Its arena grows to ~40 MB at
+ * 1600 x 1000 (malloc_stats); a larger figure's extra is on small pages. */
 #define RENDERER_HEAP_BYTES (40u * 1024 * 1024)
 
 static void *render_worker(void *arg)
