@@ -378,7 +378,41 @@ void stv__placer_block_axes(stv__placer *p, double pt)
     if (px > 0 && px < W) take(p, px - r, 0, px + r, H);
 }
 
-static int free_at(const stv__placer *p, double bx0, double by0, double bx1, double by1)
+void stv__placer_block_line(stv__placer *p, const double *x, const double *y, size_t n)
+{
+    const int cap = (int)(sizeof p->seg / sizeof p->seg[0]);
+    for (size_t i = 1; i < n && p->nseg < cap; i++) {
+        if (!isfinite(x[i - 1] + y[i - 1] + x[i] + y[i])) continue;
+        double *s = p->seg[p->nseg++];
+        s[0] = (x[i - 1] - p->x0) * p->sx, s[1] = (y[i - 1] - p->y0) * p->sy;
+        s[2] = (x[i] - p->x0) * p->sx, s[3] = (y[i] - p->y0) * p->sy;
+    }
+}
+
+/* Does the segment s cross the box (Liang-Barsky: the part of the segment's
+ * parameter range inside all four slabs is not empty)? */
+static int crosses(const double *s, double bx0, double by0, double bx1, double by1)
+{
+    const double dx = s[2] - s[0], dy = s[3] - s[1];
+    const double q[4] = {s[0] - bx0, bx1 - s[0], s[1] - by0, by1 - s[1]};
+    const double d[4] = {-dx, dx, -dy, dy};
+    double t0 = 0, t1 = 1;
+    for (int k = 0; k < 4; k++) {
+        if (d[k] == 0) {
+            if (q[k] < 0) return 0; /* parallel to this edge and outside it */
+            continue;
+        }
+        const double t = q[k] / d[k];
+        if (d[k] < 0)
+            t0 = fmax(t0, t);
+        else
+            t1 = fmin(t1, t);
+        if (t0 > t1) return 0;
+    }
+    return 1;
+}
+
+static int free_at(const stv__placer *p, double bx0, double by0, double bx1, double by1, int lines)
 {
     if (bx0 < 0 || by0 < 0 || bx1 > (p->x1 - p->x0) * p->sx || by1 > (p->y1 - p->y0) * p->sy)
         return 0;
@@ -386,6 +420,8 @@ static int free_at(const stv__placer *p, double bx0, double by0, double bx1, dou
         const double *b = p->box[i];
         if (bx0 < b[2] && b[0] < bx1 && by0 < b[3] && b[1] < by1) return 0;
     }
+    for (int i = 0; lines && i < p->nseg; i++)
+        if (crosses(p->seg[i], bx0, by0, bx1, by1)) return 0;
     return 1;
 }
 
@@ -406,15 +442,11 @@ void stv__placer_block_text(stv__placer *p, double x, double y, const char *text
     take(p, bx, by, bx + w, by + h);
 }
 
-int stv__placer_text(stv__placer *p, stv_axes *ax, double x, double y, const char *text, float pt,
-                     stv_color color)
+/* The first free spot around (px, py) for a w x h box, rings of distance g
+ * outwards (lines: clear of the blocked lines too); draws the text there. */
+static int place(stv__placer *p, stv_axes *ax, double px, double py, double w, double h, double g,
+                 int lines, const char *text, float pt, stv_color color)
 {
-    const int nchar = utf8_chars(text);
-    const double em = pt * p->dpi / 72.0;
-    /* 0.6 em a character and 1.3 em a line: a little more than DejaVu Sans
-     * needs, for the estimate's error */
-    const double w = nchar * 0.6 * em, h = 1.3 * em, g = 0.5 * em;
-    const double px = (x - p->x0) * p->sx, py = (y - p->y0) * p->sy;
     for (int ring = 1; ring <= 6; ring++) {
         const double d = g * ring;
         /* below, above, right, left, then the four diagonals: box corners
@@ -429,7 +461,7 @@ int stv__placer_text(stv__placer *p, stv_axes *ax, double x, double y, const cha
                                    {px - d - w, py + d, px - d, py + d + h}};
         for (int k = 0; k < 8; k++) {
             const double *b = cand[k];
-            if (!free_at(p, b[0], b[1], b[2], b[3])) continue;
+            if (!free_at(p, b[0], b[1], b[2], b[3], lines)) continue;
             take(p, b[0], b[1], b[2], b[3]);
             const double cx = p->x0 + (b[0] + b[2]) / 2 / p->sx,
                          cy = p->y0 + (b[1] + b[3]) / 2 / p->sy;
@@ -437,11 +469,27 @@ int stv__placer_text(stv__placer *p, stv_axes *ax, double x, double y, const cha
                          &(stv_text_desc){.size = pt,
                                           .halign = STV_ALIGN_CENTER,
                                           .valign = STV_ALIGN_MIDDLE,
-                                          .color = color});
+                                          .color = color,
+                                          /* over a line: on a white box, legible */
+                                          .box = !lines});
             return 1;
         }
     }
     return 0;
+}
+
+int stv__placer_text(stv__placer *p, stv_axes *ax, double x, double y, const char *text, float pt,
+                     stv_color color)
+{
+    const int nchar = utf8_chars(text);
+    const double em = pt * p->dpi / 72.0;
+    /* 0.6 em a character and 1.3 em a line: a little more than DejaVu Sans
+     * needs, for the estimate's error */
+    const double w = nchar * 0.6 * em, h = 1.3 * em, g = 0.5 * em;
+    const double px = (x - p->x0) * p->sx, py = (y - p->y0) * p->sy;
+    /* clear of the lines too if any spot is; else over a line, not lost */
+    return place(p, ax, px, py, w, h, g, 1, text, pt, color) ||
+           place(p, ax, px, py, w, h, g, 0, text, pt, color);
 }
 
 /* ------------------------------------------------------------ families */

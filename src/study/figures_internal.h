@@ -87,6 +87,8 @@ typedef struct stv__placer {
     double dpi;
     int n;
     double box[96][4]; /* taken boxes, px from the plot's bottom-left: x0, y0, x1, y1 */
+    int nseg;
+    double seg[1024][4]; /* lines labels should not cross, px: x0, y0, x1, y1 */
 } stv__placer;
 void stv__placer_init(stv__placer *p, const stv__figctx *c, double x0, double x1, double y0,
                       double y1, double frac_w, double frac_h);
@@ -95,6 +97,10 @@ void stv__placer_block(stv__placer *p, double x, double y, double pt);
 /* The lines x = 0 and y = 0, drawn pt points wide, that labels must not
  * cross (the axes of the s-plane). */
 void stv__placer_block_axes(stv__placer *p, double pt);
+/* A line (data coordinates, n points, NaN breaks it) that labels should
+ * not cross: guides a label would hide a stretch of, and text over a line
+ * reads badly. A label goes over one only when every spot crosses some. */
+void stv__placer_block_line(stv__placer *p, const double *x, const double *y, size_t n);
 /* A text drawn elsewhere (anchor, alignment as stv_fig_text) that labels
  * must not cover. */
 void stv__placer_block_text(stv__placer *p, double x, double y, const char *text, float pt,
