@@ -5,8 +5,12 @@
 #include <gsl/gsl_integration.h>
 
 #include "check.h"
+#include "core/absorber_minmax.h"
 #include "stv/absorber.h"
+#include "stv/config.h"
 #include "stv/freqresp.h"
+#include "stv/modal.h"
+#include "vehicles.h"
 
 /* |X1/x_st| from a direct complex solve of the 2-DOF primary + absorber
  * (m = 1, k = 1 so ωp = 1 and x_st = 1), built here by hand. */
@@ -292,6 +296,72 @@ static void minmax_without_primary_damping_and_second_mode_should_tend_to_den_ha
     }
 }
 
+/* One vehicle's min-max by stv_absorber_minmax (the equal-peak root) and by
+ * the simplex alone: the same optimum, the simplex's no lower. */
+static void same_optimum_as_the_simplex(const char *name, const stv_vehicle *v, double mu, double e)
+{
+    stv_model m;
+    stv_modal md;
+    stv_model_vehicle(&m, v, 10.0);
+    CHECK(stv_modal_analyze(&m, &md, NULL) == 0);
+    double w1 = 0;
+    for (int k = 0; k < md.npoles; k++) w1 = fmax(w1, 3 * md.pole[k].wn);
+    stv_absorber_tuning dh;
+    if (stv_absorber_tune_den_hartog(v, mu * v->mass, e, &dh, NULL)) return; /* a node */
+    stv_absorber fast, slow;
+    int nf = 0, ns = 0;
+    CHECK(stv_absorber_minmax(v, 10.0, &dh.absorber, w1, &fast, &nf, NULL) == 0);
+    CHECK(stv__absorber_minmax_simplex(v, 10.0, &dh.absorber, w1, &slow, &ns, NULL) == 0);
+    const double pf = stv_absorber_highest_peak(v, &fast, 10.0, w1, 201, NULL);
+    const double ps = stv_absorber_highest_peak(v, &slow, 10.0, w1, 201, NULL);
+    fprintf(stderr,
+            "  %-24s mu %.2f e %+.2f: kA %.12g / %.12g, cA %.12g / %.12g, peak %.15g / %.15g "
+            "(%d / %d searches)\n",
+            name, mu, e, fast.stiffness, slow.stiffness, fast.damping, slow.damping, pf, ps, nf,
+            ns);
+    /* The simplex stops where the flat top of the highest peak no longer
+     * tells (about 1e-8 in cA); the root is the optimum to rounding. */
+    CHECK_REL(fast.stiffness, slow.stiffness, 1e-6);
+    CHECK_REL(fast.damping, slow.damping, 1e-6);
+    CHECK_MSG(pf <= ps * (1 + 1e-13), "%s: %.17g above the simplex's %.17g", name, pf, ps);
+    /* With a vehicle whose Den Hartog tuning shows one peak, a coarse
+     * simplex comes first; a full simplex is ~350 searches. */
+    CHECK_MSG(nf < 150 || !strncmp(name, "random", 6), "%s: %d searches", name, nf);
+}
+
+static void minmax_should_find_the_simplexs_optimum_faster(void)
+{
+    const stv_vehicle thesis = stv_vehicle_thesis(), bike = test_bike();
+    same_optimum_as_the_simplex("thesis", &thesis, 0.1, 0);
+    same_optimum_as_the_simplex("test bike", &bike, 0.1, 0);
+    static const char *files[] = {STV_TEST_DATA "/vehicles/heavy-2000kg.ini",
+                                  STV_TEST_DATA "/vehicles/light-50kg.ini",
+                                  STV_TEMPLATE_DIR "/vehicles/yamaha-mt07.ini"};
+    for (int i = 0; i < 3; i++) {
+        stv_config cfg;
+        stv_error err = {0};
+        CHECK_MSG(stv_config_load(&cfg, files[i], &err) == 0, "%s: %s", files[i], err.msg);
+        same_optimum_as_the_simplex(strrchr(files[i], '/') + 1, &cfg.vehicle, 0.1, 0);
+    }
+    /* The thesis vehicle's parts scaled at random (a fixed seed), with other
+     * absorber masses and positions. */
+    unsigned seed = 12345;
+    for (int t = 0; t < 12; t++) {
+        stv_vehicle v = thesis;
+        double *parts[] = {&v.mass,          &v.pitch_inertia,   &v.cg_to_front,
+                           &v.cg_to_rear,    &v.front_stiffness, &v.rear_stiffness,
+                           &v.front_damping, &v.rear_damping};
+        for (int k = 0; k < 8; k++) {
+            seed = seed * 1103515245u + 12345u;
+            *parts[k] *= 0.6 + 0.8 * (double)((seed >> 8) & 0xffff) / 65535.0;
+        }
+        static const double mus[3] = {0.05, 0.1, 0.2}, es[3] = {0, 0.4, -0.3};
+        char name[32];
+        snprintf(name, sizeof name, "random %d", t);
+        same_optimum_as_the_simplex(name, &v, mus[t % 3], es[(t / 3) % 3]);
+    }
+}
+
 int main(void)
 {
     stv_gsl_quiet();
@@ -303,5 +373,6 @@ int main(void)
     RUN(tuned_damper_on_the_thesis_vehicle_should_beat_the_undamped_absorber);
     RUN(minmax_damper_on_the_thesis_vehicle_should_be_a_local_min_max);
     RUN(minmax_without_primary_damping_and_second_mode_should_tend_to_den_hartog);
+    RUN(minmax_should_find_the_simplexs_optimum_faster);
     return check_finish();
 }

@@ -95,8 +95,10 @@ int stv_absorber_band(const stv_vehicle *v, const stv_absorber *a, double force,
 double stv_absorber_highest_peak(const stv_vehicle *v, const stv_absorber *a, double force,
                                  double w1, size_t points, double *at);
 
-/* The damper that minimises that highest peak over (kA, cA), mA and e held:
- * GSL nmsimplex2 in (ln kA, ln cA) from `start` (Den Hartog's tuning),
+/* The damper that minimises that highest peak over (kA, cA), mA and e held,
+ * from `start` (Den Hartog's tuning): the point where two peaks are equal and
+ * their gradients opposite, found as a root (docs/peaks-and-absorber.md §3);
+ * where the optimum is not of that kind, GSL nmsimplex2 in (ln kA, ln cA),
  * restarted until a restart no longer improves. On the vehicle the body's
  * damping and its second mode, which Den Hartog's single-mass rule ignores,
  * both move the optimum. *evaluations (may be NULL) counts the peak searches. */
