@@ -4,6 +4,7 @@
 
 #include "check.h"
 #include "core/clu.h"
+#include "core/small_solve.h"
 #include "stv/freqresp.h"
 #include "stv/modal.h"
 
@@ -168,10 +169,129 @@ static void small_complex_lu_should_agree_with_gsl_and_refuse_singular(void)
     gsl_rng_free(r);
 }
 
+/* core/small_solve.c (Cramer's rule) against core/clu.c (LU with pivoting)
+ * on random 2×2 and 3×3 systems, a general right-hand side and the study's
+ * (a force on the first coordinate alone), at every distance from singular
+ * down to rank-deficient: where Cramer's rule answers, it agrees with LU to
+ * cond(D) ε; where D is near singular it declines, and LU (which then
+ * decides) still answers, or refuses only the rank-deficient. */
+static void cramer_should_agree_with_lu_and_decline_near_singular(void)
+{
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    int solved = 0, declined = 0;
+    for (int n = 2; n <= 3; n++)
+        for (int trial = 0; trial < 4000; trial++) {
+            stv_clu lu = {.n = n};
+            double complex A[3][3], b[3], x[3], xl[3];
+            /* A rank-one nudge of size eps from a singular matrix (row n−1 a
+             * mix of the others), eps from 1 down to 0. */
+            const double eps = trial % 10 == 9 ? 0 : pow(10, -(double)(trial % 10) * 2);
+            double scale = 0;
+            for (int i = 0; i < n; i++)
+                for (int j = 0; j < n; j++)
+                    A[i][j] = (gsl_rng_uniform(r) - 0.5) + I * (gsl_rng_uniform(r) - 0.5);
+            const double complex mix = gsl_rng_uniform(r) + I * gsl_rng_uniform(r);
+            for (int j = 0; j < n; j++)
+                A[n - 1][j] = mix * A[0][j] + (n == 3 ? A[1][j] : 0) +
+                              eps * ((gsl_rng_uniform(r) - 0.5) + I * (gsl_rng_uniform(r) - 0.5));
+            for (int i = 0; i < n; i++) {
+                for (int j = 0; j < n; j++) {
+                    lu.re[i][j] = creal(A[i][j]), lu.im[i][j] = cimag(A[i][j]);
+                    scale = fmax(scale, fabs(creal(A[i][j])) + fabs(cimag(A[i][j])));
+                }
+                b[i] = trial % 2 && i > 0 ? 0 : gsl_rng_uniform(r) - 0.5 + I * gsl_rng_uniform(r);
+            }
+            const double scale_mult = pow(10, (double)(trial % 7) * 3 - 9); /* units */
+            for (int i = 0; i < n; i++)
+                for (int j = 0; j < n; j++) lu.re[i][j] *= scale_mult, lu.im[i][j] *= scale_mult;
+            scale *= scale_mult;
+            const int cramer = stv__small_solve(&lu, scale, b, x) == 0;
+            const int lu_rc = stv__clu_factor(&lu, 64 * 2.220446049250313e-16 * scale);
+            if (!cramer) {
+                declined++;
+                /* Declined only near singular: |det| ≤ 1e-8 scaleⁿ needs eps
+                 * small (a random matrix is that close ~never by chance). */
+                CHECK_MSG(eps <= 1e-6, "n %d eps %g: declined", n, eps);
+                continue;
+            }
+            solved++;
+            CHECK_MSG(lu_rc == 0, "n %d eps %g: Cramer answered where LU refuses", n, eps);
+            if (lu_rc) continue;
+            stv__clu_solve(&lu, b, xl);
+            /* cond(D) is about 1/eps here; both errors are cond ε |x|. */
+            double xmax = 0, dmax = 0;
+            for (int i = 0; i < n; i++) {
+                xmax = fmax(xmax, cabs(xl[i]));
+                dmax = fmax(dmax, cabs(x[i] - xl[i]));
+            }
+            CHECK_MSG(dmax <= 1e-13 / fmax(eps, 1e-8) * xmax, "n %d eps %g: |x - x_lu| %g of %g", n,
+                      eps, dmax, xmax);
+        }
+    fprintf(stderr, "  %d solved by Cramer's rule, %d declined to LU\n", solved, declined);
+    /* Six of the ten distances are within 1e-6 of singular. */
+    CHECK(solved > 2800 && declined > 4000);
+    /* Sizes other than 2 and 3 are LU's. */
+    stv_clu one = {.n = 1};
+    one.re[0][0] = 2;
+    double complex b1 = 1, x1 = 7;
+    CHECK(stv__small_solve(&one, 2, &b1, &x1) != 0 && x1 == 7);
+    gsl_rng_free(r);
+}
+
+/* The curves (Cramer's rule) against stv_frf_solve (LU) point by point on
+ * the thesis vehicle, with and without the absorber and on the 4-DOF model;
+ * at an undamped resonance both say unbounded. */
+static void curves_should_equal_lu_solves(void)
+{
+    stv_vehicle v = stv_vehicle_thesis();
+    stv_absorber ab = {.mass = 57, .stiffness = 57 * 2.0481 * 2.0481, .damping = 20};
+    stv_vehicle wheels = v;
+    wheels.front_unsprung_mass = wheels.rear_unsprung_mass = 20;
+    wheels.front_tyre_stiffness = wheels.rear_tyre_stiffness = 1e5;
+    stv_model ms[4];
+    stv_model_vehicle(&ms[0], &v, 10);
+    stv_model_with_absorber(&ms[1], &v, &ab, 10);
+    stv_model_vehicle(&ms[2], &wheels, 10);
+    ms[3] = ms[0];
+    for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 2; j++) ms[3].C[i][j] = 0; /* undamped */
+    stv_modal md;
+    CHECK(stv_modal_analyze(&ms[3], &md, NULL) == 0);
+    double grid[402];
+    for (int k = 0; k < 401; k++) grid[k] = 9.0 * k / 400;
+    grid[401] = md.undamped_wn[0]; /* on the resonance: singular */
+    for (int c = 0; c < 4; c++) {
+        stv_frf f;
+        CHECK(stv_frf_compute(&ms[c], grid, c == 3 ? 402 : 401, &f, NULL) == 0);
+        double worst = 0;
+        for (size_t k = 0; k < f.points; k++) {
+            double complex F[STV_MAX_DOF], X[STV_MAX_DOF];
+            for (int i = 0; i < ms[c].n; i++) F[i] = ms[c].f[i];
+            const int rc = stv_frf_solve(&ms[c], grid[k], F, X);
+            for (int j = 0; j < ms[c].n; j++) {
+                if (rc) {
+                    CHECK_MSG(isinf(f.amp[j][k]), "model %d: finite at a singular point", c);
+                    continue;
+                }
+                worst = fmax(worst, fabs(f.amp[j][k] - cabs(X[j])) / cabs(X[j]));
+                CHECK_NEAR(f.phase_deg[j][k],
+                           carg(X[j]) * 180 / M_PI +
+                               360 * round((f.phase_deg[j][k] - carg(X[j]) * 180 / M_PI) / 360),
+                           1e-9);
+            }
+        }
+        fprintf(stderr, "  model %d (n = %d): amplitude within %.3g of LU's\n", c, ms[c].n, worst);
+        CHECK(worst < 1e-12);
+        stv_frf_free(&f);
+    }
+}
+
 int main(void)
 {
     stv_gsl_quiet();
     RUN(small_complex_lu_should_agree_with_gsl_and_refuse_singular);
+    RUN(cramer_should_agree_with_lu_and_decline_near_singular);
+    RUN(curves_should_equal_lu_solves);
     RUN(complex_solve_should_equal_the_thesis_block_system);
     RUN(complex_solution_should_satisfy_the_dynamic_equation);
     RUN(peaks_should_be_refined_independently_of_the_grid);

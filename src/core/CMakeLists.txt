@@ -1,4 +1,4 @@
-target_sources(libstv PRIVATE model.c freqresp.c clu.c modal.c gensymm.c timeresp.c sensitivity.c)
+target_sources(libstv PRIVATE model.c freqresp.c clu.c small_solve.c modal.c gensymm.c timeresp.c sensitivity.c)
 target_sources(libstv PRIVATE road.c iso2631.c optimize.c absorber.c absorber_minmax.c stability.c)
 target_sources(libstv PRIVATE road_exact.c)
 # Complex division without C99 Annex G rescaling: the poles and residues here

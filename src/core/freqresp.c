@@ -8,11 +8,13 @@
 #include <string.h>
 
 #include "core/clu.h"
+#include "core/small_solve.h"
 
 /* D(ω) = K − ω²M + iωC factored by complex LU, for one or more solves. */
 typedef stv_clu frf_lu;
 
-static int lu_factor(const stv_model *m, double omega, frf_lu *lu)
+/* D into lu; returns the largest |Re| + |Im| of its entries. */
+static double fill_d(const stv_model *m, double omega, frf_lu *lu)
 {
     const int n = m->n;
     const double w2 = omega * omega;
@@ -26,6 +28,12 @@ static int lu_factor(const stv_model *m, double omega, frf_lu *lu)
             const double a = fabs(re) + fabs(im); /* cheaper than hypot, same role */
             scale = a > scale ? a : scale;        /* fmax is a libm call here */
         }
+    return scale;
+}
+
+static int lu_factor(const stv_model *m, double omega, frf_lu *lu)
+{
+    const double scale = fill_d(m, omega, lu);
     /* A pivot at rounding level of the matrix means D is singular: an
      * undamped resonance. Say so plainly rather than return inf or NaN. */
     return stv__clu_factor(lu, 64 * DBL_EPSILON * scale);
@@ -333,6 +341,16 @@ static void find_peaks(const stv_model *m, stv_frf *f, int j)
     }
 }
 
+/* |z| as √(Re² + Im²) where neither square can overflow nor lose digits to
+ * underflow (|Re|, |Im| within 1e±150), hypot's careful scaling elsewhere:
+ * hypot was a quarter of a curve's cost. Within 1 ulp of hypot's. */
+static inline double magnitude(double complex z)
+{
+    const double a = fabs(creal(z)), b = fabs(cimag(z)), big = a > b ? a : b;
+    if (big < 1e150 && big > 1e-150) return sqrt(a * a + b * b);
+    return cabs(z);
+}
+
 static int frf_compute(const stv_model *m, const double *omega, size_t points, int phases,
                        stv_frf *out, stv_error *err)
 {
@@ -354,9 +372,17 @@ static int frf_compute(const stv_model *m, const double *omega, size_t points, i
     double complex F[STV_MAX_DOF], X[STV_MAX_DOF];
     for (int i = 0; i < m->n; i++) F[i] = m->f[i];
     for (size_t k = 0; k < points; k++) {
-        int bad = stv_frf_solve(m, omega[k], F, X);
+        /* The curves (not the peaks, refined by LU below) by Cramer's rule on
+         * 2×2 and 3×3 models, LU where D is near singular or larger. */
+        frf_lu lu;
+        const double scale = fill_d(m, omega[k], &lu);
+        int bad = 0;
+        if (stv__small_solve(&lu, scale, F, X)) {
+            bad = stv__clu_factor(&lu, 64 * DBL_EPSILON * scale);
+            if (!bad) stv__clu_solve(&lu, F, X);
+        }
         for (int j = 0; j < m->n; j++) {
-            out->amp[j][k] = bad ? INFINITY : cabs(X[j]);
+            out->amp[j][k] = bad ? INFINITY : magnitude(X[j]);
             /* x = Im(X e^{iωt}) = |X| sin(ωt + arg X). */
             if (phases) out->phase_deg[j][k] = bad ? NAN : carg(X[j]) * (180.0 / M_PI);
         }
