@@ -184,16 +184,28 @@ int stv_study_modes(const stv_config *cfg, stv_study *out, stv_error *err)
  * stage (and, within a task, what the task made before), so two threads
  * can take them in any order and the results are the same bits as in one.
  * Heaviest first, so the two threads end together. */
-enum { T_RIDE, T_SENS, T_TIME, T_SWEEP0, T_FRF_ABS = T_SWEEP0 + STV_NSWEEPS, T_STAB, NTASKS };
+enum {
+    T_RIDE,
+    T_SENS,
+    T_TIME,
+    T_TIME_ABS,
+    T_SWEEP0,
+    T_FRF_ABS = T_SWEEP0 + STV_NSWEEPS,
+    T_STAB,
+    NTASKS
+};
 
-static int time_task(stv_study *out, stv_error *err)
+/* The time response without the absorber (absorber 0) or with it: two tasks,
+ * each ~13 % of the study (the closed form and its cross-check), which one
+ * thread ran back to back while the other had finished. */
+static int time_task(stv_study *out, int absorber, stv_error *err)
 {
     const stv_config *c = &out->cfg;
     stv_time_case tc = {.omega = out->omega,
                         .x0 = {c->time.bounce0, c->time.pitch0},
                         .v0 = {c->time.bounce_rate0, c->time.pitch_rate0}};
-    int rc = time_response(&out->model, &out->modal, &tc, c, &out->time, err);
-    if (rc || stv_model_absorber_dof(&out->model_abs) < 0) return rc;
+    if (!absorber) return time_response(&out->model, &out->modal, &tc, c, &out->time, err);
+    if (stv_model_absorber_dof(&out->model_abs) < 0) return 0;
     /* The absorber starts unstretched and at rest: xA(0) = y0 − e θ0. */
     tc.x0[stv_model_absorber_dof(&out->model_abs)] =
         c->time.bounce0 - out->absorber.position * c->time.pitch0;
@@ -221,7 +233,9 @@ static int run_task(stv_study *out, int t, stv_error *err)
         if ((rc = param_sweep(out, STV_P_KF, &out->psweep[0], err))) return rc;
         return param_sweep(out, STV_P_MASS, &out->psweep[1], err);
     case T_TIME:
-        return time_task(out, err);
+        return time_task(out, 0, err);
+    case T_TIME_ABS:
+        return time_task(out, 1, err);
     case T_FRF_ABS:
         return stv_study_frf(&out->model_abs, &out->modal_abs, out->wmax, c->frequency.points,
                              &out->frf_abs, err);
@@ -280,9 +294,9 @@ int stv_study_run(const stv_config *cfg, stv_study *out, stv_error *err)
     if (threaded) pthread_join(th, NULL);
     /* The first failure in the order the stages ran in one thread before
      * (figure grid, time, sweeps, sensitivities, ride), whichever thread met it. */
-    static const int order[NTASKS] = {T_SENS,       T_FRF_ABS,    T_TIME,       T_SWEEP0,
-                                      T_SWEEP0 + 1, T_SWEEP0 + 2, T_SWEEP0 + 3, T_SWEEP0 + 4,
-                                      T_RIDE,       T_STAB};
+    static const int order[NTASKS] = {T_SENS,       T_FRF_ABS,    T_TIME,       T_TIME_ABS,
+                                      T_SWEEP0,     T_SWEEP0 + 1, T_SWEEP0 + 2, T_SWEEP0 + 3,
+                                      T_SWEEP0 + 4, T_RIDE,       T_STAB};
     for (int k = 0; k < NTASKS && !rc; k++)
         if ((rc = p->rc[order[k]]) && err) *err = p->err[order[k]];
     free(p);
