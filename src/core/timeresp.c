@@ -74,11 +74,10 @@ typedef struct ode_params {
     double omega;
 } ode_params;
 
-static int rhs(double t, const double y[], double dydt[], void *params)
+static inline __attribute__((always_inline)) int rhs_n(double t, const double y[], double dydt[],
+                                                       const ode_params *P, const int n)
 {
-    const ode_params *P = params;
     const stv_model *m = P->m;
-    const int n = m->n;
     double s = sin(P->omega * t);
     for (int i = 0; i < n; i++) {
         double f = m->f[i] * s;
@@ -88,6 +87,25 @@ static int rhs(double t, const double y[], double dydt[], void *params)
     }
     return GSL_SUCCESS;
 }
+
+/* One body per model size, the loops unrolled for n a constant (the same
+ * operations in the same order, so the same bits): rk8pd calls this 13 times
+ * a step, and the loop overhead was half of its cost. */
+static int rhs(double t, const double y[], double dydt[], void *params)
+{
+    const ode_params *P = params;
+    return rhs_n(t, y, dydt, P, P->m->n);
+}
+#define RHS_OF(k)                                                                                  \
+    static int rhs##k(double t, const double y[], double dydt[], void *params)                     \
+    {                                                                                              \
+        return rhs_n(t, y, dydt, params, k);                                                       \
+    }
+RHS_OF(2)
+RHS_OF(3)
+RHS_OF(4)
+RHS_OF(5)
+#undef RHS_OF
 
 int stv_time_integrate(const stv_model *m, const stv_time_case *c, const double *t, size_t ns,
                        double *x[STV_MAX_DOF], stv_error *err)
@@ -101,7 +119,12 @@ int stv_time_integrate(const stv_model *m, const stv_time_case *c, const double 
                                      "integrator expects a diagonal mass matrix");
         P.minv[i] = 1.0 / m->M[i][i];
     }
-    gsl_odeiv2_system sys = {rhs, NULL, (size_t)(2 * n), &P};
+    int (*const f)(double, const double[], double[], void *) = n == 2   ? rhs2
+                                                               : n == 3 ? rhs3
+                                                               : n == 4 ? rhs4
+                                                               : n == 5 ? rhs5
+                                                                        : rhs;
+    gsl_odeiv2_system sys = {f, NULL, (size_t)(2 * n), &P};
     gsl_odeiv2_driver *d =
         gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-3, 1e-12, 1e-12);
     if (!d) return stv_error_set(err, STV_ERR_NOMEM, "out of memory for the ODE driver");
