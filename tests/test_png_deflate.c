@@ -2,8 +2,8 @@
  * decoders. The zlib stream of png_deflate.c is inflated by libdeflate and
  * by zlib and must give back every byte; the run scan of the palette must
  * give back every pixel, for runs of every length 1..40 starting at every
- * alignment of a word, rows shifted by a pixel or two, repeated rows and
- * noise. */
+ * alignment of a word, in rows from 1 px wide up, rows shifted by a pixel
+ * or two, repeated rows and noise. */
 #include <libdeflate.h>
 #include <zlib.h>
 
@@ -117,8 +117,12 @@ static void run_scan_should_keep_every_pixel(void)
 {
     stv__colours t;
     CHECK(stv__colours_open(&t) == 0);
-    for (int W = 33; W <= 1601; W += 392) {
-        int H = 48;
+    /* below 17 px a row's end is scanned pixel by pixel, above it 16 at a
+     * time with any remainder (2..7 px rows of these runs have more than a
+     * run per 4 pixels: RGB material, not this test's) */
+    const int widths[] = {1, 8, 15, 16, 17, 18, 31, 33, 425, 817, 1209, 1600, 1601};
+    for (size_t wi = 0; wi < sizeof widths / sizeof *widths; wi++) {
+        int W = widths[wi], H = 48;
         uint8_t *rgba = malloc((size_t)W * H * 4), *img = malloc((size_t)(W + 1) * H);
         /* runs of every length 1..40, from every alignment, of 200 colours */
         int len = 1, c = 0, total = 0;

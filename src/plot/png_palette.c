@@ -101,57 +101,94 @@ static int grow_array(void **p, size_t *cap, size_t need, size_t size)
     return 0;
 }
 
-/* The end of the run of colour w that goes on at x: the first x' >= x
- * with row[x'] != w, or W. Sixteen pixels a step through long runs (the
- * white of a figure), then four (SSE2, which every x86-64 has; elsewhere
- * eight, then two, in 64-bit words). */
-static inline int run_end(const uint32_t *row, int x, int W, uint32_t w)
+/* The last colours looked up, direct-mapped on the pixel word, and their
+ * numbers: antialiased edges go back and forth between a few colours,
+ * whose slots in the big table would each be a cache miss. Word 0 (alpha
+ * 0) is no pixel, so it marks an empty entry. */
+#define CACHE_BITS 10
+typedef struct cached {
+    uint32_t w[1 << CACHE_BITS];
+    uint16_t id[1 << CACHE_BITS];
+} cached;
+
+/* The number of the colour of the pixel at p, through the cache; -1 when
+ * it is one too many. */
+static inline int cached_id(stv__colours *t, cached *cache, const uint32_t *p)
 {
-    if (x < W && row[x] != w) return x; /* one pixel: most runs of an antialiased edge */
-#if defined(__SSE2__)
-    const __m128i w4 = _mm_set1_epi32((int)w);
-    for (; x + 16 <= W; x += 16) {
-        const __m128i *p = (const __m128i *)(const void *)(row + x);
-        __m128i a = _mm_cmpeq_epi32(_mm_loadu_si128(p), w4);
-        __m128i b = _mm_cmpeq_epi32(_mm_loadu_si128(p + 1), w4);
-        __m128i c = _mm_cmpeq_epi32(_mm_loadu_si128(p + 2), w4);
-        __m128i d = _mm_cmpeq_epi32(_mm_loadu_si128(p + 3), w4);
-        if (_mm_movemask_epi8(_mm_and_si128(_mm_and_si128(a, b), _mm_and_si128(c, d))) != 0xffff)
-            break;
+    const uint32_t w = *p, h = (w * 2654435761u) >> (32 - CACHE_BITS);
+    if (cache->w[h] != w) {
+        int s = id_of(t, px((const uint8_t *)p));
+        if (s < 0) return -1;
+        cache->w[h] = w;
+        cache->id[h] = (uint16_t)s;
     }
-    for (; x + 4 <= W; x += 4) {
-        __m128i a = _mm_loadu_si128((const __m128i *)(const void *)(row + x));
-        unsigned m = (unsigned)_mm_movemask_epi8(_mm_cmpeq_epi32(a, w4));
-        if (m != 0xffff) return x + __builtin_ctz(~m) / 4;
-    }
-#else
-    const uint64_t w2 = (uint64_t)w << 32 | w;
-    for (uint64_t a[4]; x + 8 <= W; x += 8) {
-        memcpy(a, row + x, sizeof a);
-        if ((a[0] ^ w2) | (a[1] ^ w2) | (a[2] ^ w2) | (a[3] ^ w2)) break;
-    }
-    for (uint64_t a; x + 2 <= W; x += 2) {
-        memcpy(&a, row + x, sizeof a);
-        if (a != w2) return row[x] == w ? x + 1 : x;
-    }
-#endif
-    while (x < W && row[x] == w) x++;
-    return x;
+    return cache->id[h];
 }
 
-/* The last colours looked up, direct-mapped on the pixel word, and their
- * pixels counted since: antialiased edges go back and forth between a few
- * colours, whose slots in the big table would each be a cache miss. Word 0
- * (alpha 0) is no pixel, so it marks an empty entry. */
-#define CACHE_BITS 8
-typedef struct cached {
-    uint32_t w, id, count;
-} cached;
+/* Where runs start among p[0..15]: bit i set when p[i] != p[i-1] (p[-1]
+ * must be readable). Each 4-pixel vector is compared with itself one pixel
+ * back, so a step costs the same for 16 short runs as for one long one;
+ * the runs are then the set bits, not a scalar step each. SSE2, which every
+ * x86-64 has; elsewhere plain C. */
+static inline unsigned starts16(const uint32_t *p)
+{
+#if defined(__SSE2__)
+    const __m128i *q = (const __m128i *)(const void *)p;
+    const __m128i *r = (const __m128i *)(const void *)(p - 1);
+    __m128i e0 = _mm_cmpeq_epi32(_mm_loadu_si128(q), _mm_loadu_si128(r));
+    __m128i e1 = _mm_cmpeq_epi32(_mm_loadu_si128(q + 1), _mm_loadu_si128(r + 1));
+    __m128i e2 = _mm_cmpeq_epi32(_mm_loadu_si128(q + 2), _mm_loadu_si128(r + 2));
+    __m128i e3 = _mm_cmpeq_epi32(_mm_loadu_si128(q + 3), _mm_loadu_si128(r + 3));
+    __m128i e = _mm_packs_epi16(_mm_packs_epi32(e0, e1), _mm_packs_epi32(e2, e3));
+    return ~(unsigned)_mm_movemask_epi8(e) & 0xffffu;
+#else
+    unsigned m = 0;
+    for (int i = 0; i < 16; i++) m |= (unsigned)(p[i] != p[i - 1]) << i;
+    return m;
+#endif
+}
+
+/* One row as runs, appended to t->runs and counted: the run starts found
+ * 16 pixels at a time. Returns the number of runs, -1 when there are too
+ * many colours. (The arrays are held in locals: stores through them would
+ * otherwise make the compiler reload t's fields for every run.) */
+static int scan_row(stv__colours *t, cached *cache, const uint32_t *row, int W)
+{
+    uint16_t(*run)[2] = t->runs + t->nruns, (*const first)[2] = run;
+    uint32_t *count = t->count;
+    int start = 0, x = 1;
+#define ADD_RUN(end)                                                                               \
+    do {                                                                                           \
+        int id_ = cached_id(t, cache, row + start);                                                \
+        if (id_ < 0) return -1;                                                                    \
+        count[id_] += (uint32_t)((end)-start);                                                     \
+        (*run)[0] = (uint16_t)id_;                                                                 \
+        (*run)[1] = (uint16_t)((end)-start);                                                       \
+        run++;                                                                                     \
+        start = (end);                                                                             \
+    } while (0)
+    for (; x + 16 <= W; x += 16)
+        for (unsigned m = starts16(row + x); m; m &= m - 1) ADD_RUN(x + __builtin_ctz(m));
+    if (x < W) { /* the last < 16 pixels: the 16 that end the row, less those seen */
+        unsigned m = 0;
+        if (W >= 17) {
+            m = starts16(row + W - 16) >> (x - (W - 16));
+        } else {
+            for (int i = x; i < W; i++) m |= (unsigned)(row[i] != row[i - 1]) << (i - x);
+        }
+        for (; m; m &= m - 1) ADD_RUN(x + __builtin_ctz(m));
+    }
+    ADD_RUN(W);
+#undef ADD_RUN
+    return (int)(run - first);
+}
 
 /* Counts the distinct colours of an RGBA image (alpha 255, so equal words
  * are equal colours) and keeps it as runs; -1 when there are too many
  * colours or runs (shorter than 4 px on average: not palette material).
- * Rows are scanned in memory order, so first-seen order is reproducible. */
+ * Rows are scanned in memory order, so first-seen order is reproducible.
+ * A row equal to the one before it (a memcmp, before any scan) shares its
+ * runs and only adds their counts. */
 static int count_colours(stv__colours *t, const uint8_t *rgba, int W, int H)
 {
     for (int i = 0; i < t->n; i++) t->key[t->order[i]] = 0; /* the last image's */
@@ -160,48 +197,32 @@ static int count_colours(stv__colours *t, const uint8_t *rgba, int W, int H)
     const size_t max_runs = (size_t)W * (size_t)H / 4 + (size_t)W;
     if (grow_array((void **)&t->rows, &t->cap_rows, (size_t)H, sizeof *t->rows)) return -1;
     const uint32_t *img = (const uint32_t *)(const void *)rgba;
-    cached cache[1 << CACHE_BITS];
-    memset(cache, 0, sizeof cache);
+    cached cache;
+    memset(cache.w, 0, sizeof cache.w);
     int rc = 0;
-    for (int y = 0; y < H && !rc; y++) {
+    for (int y = 0; y < H; y++) {
         const uint32_t *row = img + (size_t)y * (size_t)W;
         if (t->nruns + (size_t)W > max_runs ||
             grow_array((void **)&t->runs, &t->cap_runs, t->nruns + (size_t)W, sizeof *t->runs)) {
             rc = -1;
             break;
         }
-        size_t first = t->nruns;
-        for (int x = 0; x < W;) {
-            const uint32_t w = row[x];
-            const int x0 = x;
-            x = run_end(row, x + 1, W, w);
-            cached *c = &cache[(w * 2654435761u) >> (32 - CACHE_BITS)];
-            if (c->w != w) {
-                if (c->w) t->count[c->id] += c->count;
-                int s = id_of(t, px((const uint8_t *)(row + x0)));
-                if (s < 0) {
-                    c->w = 0;
-                    rc = -1;
-                    break;
-                }
-                *c = (cached){w, (uint32_t)s, 0};
-            }
-            c->count += (uint32_t)(x - x0);
-            t->runs[t->nruns][0] = (uint16_t)c->id;
-            t->runs[t->nruns][1] = (uint16_t)(x - x0);
-            t->nruns++;
+        if (y > 0 && !memcmp(row, row - W, (size_t)W * sizeof *row)) {
+            const uint16_t(*r)[2] = t->runs + t->rows[y - 1][0];
+            for (uint32_t k = 0; k < t->rows[y - 1][1]; k++) t->count[r[k][0]] += r[k][1];
+            t->rows[y][0] = t->rows[y - 1][0];
+            t->rows[y][1] = t->rows[y - 1][1];
+            continue;
         }
-        uint32_t n = (uint32_t)(t->nruns - first);
-        if (y > 0 && t->rows[y - 1][1] == n &&
-            !memcmp(t->runs + t->rows[y - 1][0], t->runs + first, n * sizeof *t->runs)) {
-            t->nruns = first; /* the row above again: it shares its runs */
-            first = t->rows[y - 1][0];
+        int n = scan_row(t, &cache, row, W);
+        if (n < 0) {
+            rc = -1;
+            break;
         }
-        t->rows[y][0] = (uint32_t)first;
-        t->rows[y][1] = n;
+        t->rows[y][0] = (uint32_t)t->nruns;
+        t->rows[y][1] = (uint32_t)n;
+        t->nruns += (size_t)n;
     }
-    for (size_t i = 0; i < sizeof cache / sizeof *cache; i++)
-        if (cache[i].w) t->count[cache[i].id] += cache[i].count;
     return rc;
 }
 
