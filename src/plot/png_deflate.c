@@ -15,15 +15,17 @@
 
 #include "plot/plot.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #define MIN_MATCH 3
 #define MAX_MATCH 258
 #define MAX_DIST  32768
-#define BLOCK                                                                                      \
-    (1 << 13) /* items per Huffman block: of 4K..64K, 8K measured smallest */ /* items per Huffman \
-                                                                                 block */
-#define NLITLEN 286
-#define NDIST   30
-#define NCLEN   19
+#define BLOCK     (1 << 13) /* items per Huffman block: of 4K..64K, 8K measured smallest */
+#define NLITLEN   286
+#define NDIST     30
+#define NCLEN     19
 
 /* One literal (dist 0, len = the byte) or one match. */
 typedef struct item {
@@ -36,9 +38,16 @@ struct stv__zrows {
     item it[BLOCK];
     uint32_t len_sym[MAX_MATCH + 1]; /* a length's symbol | extra bits << 16 | their count << 24 */
     uint32_t head[1 << HASH_BITS];   /* 1 + the last position of a 4-byte hash */
+    /* a distance's symbol: dist_sym[d - 1] below 257, else dist_sym[256 +
+     * ((d - 1) >> 7)] (zlib's table); each symbol's first distance - 1 and
+     * number of extra bits */
+    uint8_t dist_sym[512];
+    uint16_t dist_base[NDIST];
+    uint8_t dist_extra[NDIST];
 };
 
 static inline void len_code(int len, int *sym, int *nextra, int *extra);
+static inline void dist_code(int dist, int *sym, int *nextra, int *extra);
 
 stv__zrows *stv__zrows_new(void)
 {
@@ -48,6 +57,12 @@ stv__zrows *stv__zrows_new(void)
         int s, ne, ex;
         len_code(l, &s, &ne, &ex);
         z->len_sym[l] = (uint32_t)s | (uint32_t)ex << 16 | (uint32_t)ne << 24;
+    }
+    for (int k = 0; k < 512; k++) { /* every symbol's first distance is one of these */
+        int v = k < 256 ? k : (k - 256) * 128, s, ne, ex;
+        dist_code(v + 1, &s, &ne, &ex);
+        z->dist_sym[k] = (uint8_t)s;
+        if (!ex) z->dist_base[s] = (uint16_t)v, z->dist_extra[s] = (uint8_t)ne;
     }
     return z;
 }
@@ -90,10 +105,20 @@ static inline void dist_code(int dist, int *sym, int *nextra, int *extra)
     }
 }
 
-/* How many bytes from a equal those from b, up to max. */
+/* How many bytes from a equal those from b, up to max: 16 bytes a step
+ * (SSE2, which every x86-64 has; elsewhere 8, in a 64-bit word), as most
+ * matches here are long (white, the row above). */
 static inline int match_len(const uint8_t *a, const uint8_t *b, int max)
 {
     int n = 0;
+#if defined(__SSE2__)
+    for (; n + 16 <= max; n += 16) {
+        __m128i x = _mm_loadu_si128((const __m128i *)(const void *)(a + n));
+        __m128i y = _mm_loadu_si128((const __m128i *)(const void *)(b + n));
+        unsigned m = (unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(x, y)) ^ 0xffffu;
+        if (m) return n + __builtin_ctz(m);
+    }
+#endif
     for (uint64_t x, y; n + 8 <= max; n += 8) {
         memcpy(&x, a + n, 8);
         memcpy(&y, b + n, 8);
@@ -128,16 +153,19 @@ static void code_lengths(const uint32_t *freq0, int n, int limit, uint8_t *len)
             len[sym[0]] = 1;
             return;
         }
-        /* sort by frequency, then symbol (insertion sort: n <= 286) */
-        for (int i = 1; i < m; i++) {
-            int s = sym[i], j = i;
-            while (j > 0 && (freq[sym[j - 1]] > freq[s] ||
-                             (freq[sym[j - 1]] == freq[s] && sym[j - 1] > s))) {
-                sym[j] = sym[j - 1];
-                j--;
-            }
-            sym[j] = s;
+        /* sort by frequency, then symbol: the key freq << 9 | symbol (a
+         * frequency is at most BLOCK, so 23 bits), three byte-wise radix
+         * passes (an insertion sort was most of this function's time) */
+        uint32_t key[NLITLEN], tmp[NLITLEN];
+        for (int i = 0; i < m; i++) key[i] = freq[sym[i]] << 9 | (uint32_t)sym[i];
+        for (int shift = 0; shift < 24; shift += 8) {
+            int pos[257] = {0};
+            for (int i = 0; i < m; i++) pos[(key[i] >> shift & 255) + 1]++;
+            for (int d = 1; d < 257; d++) pos[d] += pos[d - 1];
+            for (int i = 0; i < m; i++) tmp[pos[key[i] >> shift & 255]++] = key[i];
+            memcpy(key, tmp, (size_t)m * sizeof *key);
         }
+        for (int i = 0; i < m; i++) sym[i] = (int)(key[i] & 511);
         /* two queues: leaves 0..m-1 in order, internal nodes m.. as made */
         for (int i = 0; i < m; i++) w[i] = freq[sym[i]];
         int leaf = 0, node = m, next = m;
@@ -179,9 +207,12 @@ static void canonical(const uint8_t *len, int n, uint16_t *code)
     }
     for (int i = 0; i < n; i++) {
         if (!len[i]) continue;
-        unsigned v = (unsigned)next[len[i]]++, r = 0;
-        for (int b = 0; b < len[i]; b++) r |= ((v >> b) & 1u) << (len[i] - 1 - b);
-        code[i] = (uint16_t)r;
+        unsigned v = (unsigned)next[len[i]]++; /* its len bits reversed: all 16, then shifted */
+        v = (v >> 1 & 0x5555u) | (v & 0x5555u) << 1;
+        v = (v >> 2 & 0x3333u) | (v & 0x3333u) << 2;
+        v = (v >> 4 & 0x0f0fu) | (v & 0x0f0fu) << 4;
+        v = (v >> 8 & 0x00ffu) | (v & 0x00ffu) << 8;
+        code[i] = (uint16_t)(v >> (16 - len[i]));
     }
 }
 
@@ -190,6 +221,22 @@ typedef struct bits {
     uint64_t acc;
     int n, full;
 } bits;
+
+/* The 8 bytes of v at p, least significant first. */
+static inline void store_le64(uint8_t *p, uint64_t v)
+{
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+    v = __builtin_bswap64(v);
+#endif
+    memcpy(p, &v, 8);
+}
+
+/* The symbol of distance d (1..32768). */
+static inline int dist_sym(const stv__zrows *z, int d)
+{
+    int v = d - 1;
+    return z->dist_sym[v < 256 ? v : 256 + (v >> 7)];
+}
 
 static inline void put(bits *b, uint32_t v, int n)
 {
@@ -230,14 +277,12 @@ static void write_block(bits *b, const stv__zrows *z, const item *it, int n, int
 {
     uint32_t fl[NLITLEN] = {0}, fd[NDIST] = {0};
     for (int i = 0; i < n; i++) {
-        int s, ne, ex;
         if (!it[i].dist) {
             fl[it[i].len]++;
             continue;
         }
         fl[z->len_sym[it[i].len] & 0xffff]++;
-        dist_code(it[i].dist, &s, &ne, &ex);
-        fd[s]++;
+        fd[dist_sym(z, it[i].dist)]++;
     }
     fl[256] = 1;
     /* two distance codes at least, so the code is complete for any inflater */
@@ -305,12 +350,44 @@ static void write_block(bits *b, const stv__zrows *z, const item *it, int n, int
         if (s >= 16) put(b, rl[i][1], rl_extra[s - 16]);
     }
     const uint8_t *dl = ll + NLITLEN;
-    for (int i = 0; i < n && !b->full; i++) {
+    /* Where the block's worst case (48 bits an item) fits, the items go out
+     * through a 64-bit accumulator stored 8 bytes at a time, unchecked;
+     * else through put, which checks every word. */
+    int i = 0;
+    if ((size_t)(b->end - b->p) >= (size_t)n * 6 + 16) {
+        uint8_t *p = b->p;
+        uint64_t acc = b->acc;
+        int nb = b->n;
+        store_le64(p, acc); /* fewer than 8 bits left over, so an item fits */
+        p += nb >> 3;
+        acc >>= nb & ~7;
+        nb &= 7;
+        for (; i < n; i++) {
+            if (!it[i].dist) {
+                acc |= (uint64_t)lc[it[i].len] << nb;
+                nb += ll[it[i].len];
+            } else { /* a code and its extra bits in one: at most 15 + 5, then 15 + 13 bits */
+                const uint32_t ls = z->len_sym[it[i].len];
+                const int s = (int)(ls & 0xffff), v = it[i].dist - 1, d = dist_sym(z, it[i].dist);
+                acc |= (uint64_t)(lc[s] | (ls >> 16 & 0xff) << ll[s]) << nb;
+                nb += ll[s] + (int)(ls >> 24);
+                acc |= (uint64_t)(dc[d] | (uint32_t)(v - z->dist_base[d]) << dl[d]) << nb;
+                nb += dl[d] + z->dist_extra[d];
+            }
+            store_le64(p, acc);
+            p += nb >> 3;
+            acc >>= nb & ~7;
+            nb &= 7;
+        }
+        b->p = p;
+        b->acc = acc;
+        b->n = nb;
+    }
+    for (; i < n && !b->full; i++) {
         if (!it[i].dist) {
             put(b, lc[it[i].len], ll[it[i].len]);
             continue;
         }
-        /* a code and its extra bits in one: at most 15 + 13 bits */
         const uint32_t ls = z->len_sym[it[i].len];
         int s = (int)(ls & 0xffff), ne, ex;
         put(b, lc[s] | (ls >> 16 & 0xff) << ll[s], ll[s] + (int)(ls >> 24));
