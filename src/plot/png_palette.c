@@ -442,6 +442,11 @@ static int text_error(stv__colours *t, const uint8_t *rgba, int W, int H, const 
 {
     int worst = 0;
     const uint32_t *img = (const uint32_t *)(const void *)rgba;
+    /* each pixel word's error, direct-mapped as in count_colours: a glyph's
+     * edge goes back and forth between a few colours */
+    cached cache;
+    memset(cache.w, 0, sizeof cache.w);
+    const uint8_t *err = t->err;
     for (size_t b = 0; b < nboxes; b++) {
         const int *q = boxes + 4 * b; /* x0, y0, x1, y1, top-left origin, exclusive */
         int x0 = q[0] < 0 ? 0 : q[0], x1 = q[2] > W ? W : q[2];
@@ -453,8 +458,8 @@ static int text_error(stv__colours *t, const uint8_t *rgba, int W, int H, const 
             for (int x = x0; x < x1; x++) {
                 if (row[x] == last) continue;
                 last = row[x];
-                int s = id_of(t, px((const uint8_t *)(row + x)));
-                if (s >= 0 && t->err[s] > worst) worst = t->err[s];
+                int s = cached_id(t, &cache, row + x); /* every colour is counted: s >= 0 */
+                if (s >= 0 && err[s] > worst) worst = err[s];
             }
         }
     }
@@ -487,7 +492,7 @@ int stv__palette_try(stv__colours *t, const stv__palette_in *in, stv__palette *p
     if (info->psnr < STV__PNG_MIN_PSNR || info->text_err > STV__PNG_MAX_TEXT_ERR) return 0;
     /* the filtered image, top row first: filter byte 0 (none), then one
      * index per pixel, expanded from the runs */
-    const uint8_t *end = img + (size_t)H * (size_t)(W + 1);
+    const uint8_t *end = img + (size_t)H * (size_t)(W + 1), *index = t->index;
     for (int y = 0; y < H; y++) {
         int m = H - 1 - y; /* memory row (GL rows are bottom-up) */
         uint8_t *o = img + (size_t)y * (size_t)(W + 1);
@@ -496,18 +501,24 @@ int stv__palette_try(stv__colours *t, const stv__palette_in *in, stv__palette *p
             memcpy(o, o - (W + 1), (size_t)W);
             continue;
         }
+        /* the arrays in locals: every byte stored could alias t's fields */
         const uint16_t(*r)[2] = t->runs + t->rows[m][0];
-        for (uint32_t k = 0; k < t->rows[m][1]; k++) {
-            /* a short run as 16 bytes of its index: what goes past its end
-             * is written over by the runs and rows after it */
-            const uint8_t v = t->index[r[k][0]];
+        const uint32_t nr = t->rows[m][1];
+        if (end - (o + W) < 64) { /* the last rows: nothing may go past the image */
+            for (uint32_t k = 0; k < nr; o += r[k++][1]) memset(o, index[r[k][0]], r[k][1]);
+            continue;
+        }
+        for (uint32_t k = 0; k < nr; k++) {
+            /* a run as 16 or 64 bytes of its index, stored whole: what goes
+             * past its end is written over by the runs and rows after it */
+            const uint64_t v8 = index[r[k][0]] * 0x0101010101010101ull;
             const int n = r[k][1];
-            if (n <= 16 && o + 16 <= end) {
-                const uint64_t v8 = v * 0x0101010101010101ull;
-                memcpy(o, &v8, 8);
-                memcpy(o + 8, &v8, 8);
-            } else {
-                memset(o, v, (size_t)n);
+            memcpy(o, &v8, 8);
+            memcpy(o + 8, &v8, 8);
+            if (n > 64) {
+                memset(o + 16, (int)(v8 & 255), (size_t)n - 16);
+            } else if (n > 16) {
+                for (int j = 16; j < 64; j += 8) memcpy(o + j, &v8, 8);
             }
             o += n;
         }
