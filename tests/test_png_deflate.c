@@ -113,7 +113,7 @@ static void streams_should_inflate_to_the_same_bytes(void)
 
 /* every pixel's palette entry has its colour (below 257 colours the
  * palette is exact) */
-static void run_scan_should_keep_every_pixel(void)
+static void run_scan_should_keep_every_pixel_at(int level)
 {
     stv__colours t;
     CHECK(stv__colours_open(&t) == 0);
@@ -146,9 +146,10 @@ static void run_scan_should_keep_every_pixel(void)
         stv__palette_in in = {rgba, W, H, keys, 1, NULL, 0};
         stv__palette pal;
         stv__palette_info info;
-        CHECK_MSG(stv__palette_try(&t, &in, &pal, img, &info) == 1, "W %d: not indexed", W);
+        CHECK_MSG(stv__palette_try(&t, &in, &pal, img, &info) == 1, "W %d level %d: not indexed", W,
+                  level);
         CHECK_MSG(info.unique > 0 && info.unique <= 200 && isinf(info.psnr),
-                  "W %d: %d colours, %.1f dB", W, info.unique, info.psnr);
+                  "W %d level %d: %d colours, %.1f dB", W, level, info.unique, info.psnr);
         int bad = 0;
         for (int y = 0; y < H && info.indexed; y++) {
             const uint8_t *o = img + (size_t)y * (W + 1);
@@ -158,11 +159,22 @@ static void run_scan_should_keep_every_pixel(void)
                 bad += memcmp(pal.rgb[o[1 + x]], p, 3) != 0;
             }
         }
-        CHECK_MSG(bad == 0, "W %d: %d pixels wrong", W, bad);
+        CHECK_MSG(bad == 0, "W %d level %d: %d pixels wrong", W, level, bad);
         free(rgba);
         free(img);
     }
     stv__colours_close(&t);
+}
+
+/* at every level of vector instructions this CPU has (png_simd.c) */
+static void run_scan_should_keep_every_pixel(void)
+{
+    int best = stv__png_simd(-1);
+    for (int level = STV__SIMD_C; level <= best; level++) {
+        CHECK(stv__png_simd(level) == level);
+        run_scan_should_keep_every_pixel_at(level);
+    }
+    stv__png_simd(best);
 }
 
 int main(void)

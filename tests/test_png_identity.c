@@ -4,7 +4,9 @@
  * templates/vehicles, the render is encoded, its IDAT stream is inflated
  * by libdeflate and the whole file decoded by libpng (zlib), and both must
  * give, pixel for pixel, what the plain palette of png_reference.h gives
- * for the same render (or the render itself, for an RGB PNG). */
+ * for the same render (or the render itself, for an RGB PNG). The thesis
+ * figures are then encoded at each lower level of vector instructions the
+ * CPU has (png_simd.c) and must be the same bytes. */
 #include <dirent.h>
 #include <libdeflate.h>
 #include <png.h>
@@ -19,6 +21,11 @@
 
 static stv_renderer *R;
 static ref_colours REF;
+
+/* the thesis PNGs at the default level, for the other levels to match */
+#define MAX_FIGS 128
+static stv_buf THESIS[MAX_FIGS];
+static int NTHESIS;
 
 typedef struct totals {
     int figures, indexed, lossy;
@@ -109,7 +116,7 @@ static size_t pixels_off(const uint8_t *a, const uint8_t *b, size_t n)
     return off;
 }
 
-static void check_figure(stv_figure *f, const char *name, totals *t)
+static void check_figure(stv_figure *f, const char *name, totals *t, stv_buf *keep)
 {
     uint8_t *rgb = NULL, *want = NULL, *zl = NULL, *ld = NULL;
     int W = 0, H = 0, dw = 0, dh = 0, indexed = 0;
@@ -139,6 +146,7 @@ static void check_figure(stv_figure *f, const char *name, totals *t)
     t->indexed += indexed;
     t->lossy += ref_indexed && memcmp(want, rgb, (size_t)W * H * 3) != 0;
     t->bytes += png.len;
+    if (keep) stv_buf_add(keep, png.data, png.len);
 done:
     free(rgb);
     free(want);
@@ -147,7 +155,7 @@ done:
     stv_buf_free(&png);
 }
 
-static totals check_study(const stv_config *cfg, const char *what)
+static totals check_study(const stv_config *cfg, const char *what, int keep)
 {
     totals t = {0};
     stv_study s;
@@ -165,7 +173,7 @@ static totals check_study(const stv_config *cfg, const char *what)
         stv_figures_basename(stv_figures_entry(i), base, sizeof base);
         snprintf(name, sizeof name, "%s %s", what, base);
         if (stv_figures_build(&s, i, &st, &f, &csv, &err) == 0)
-            check_figure(f, name, &t);
+            check_figure(f, name, &t, keep && NTHESIS < MAX_FIGS ? &THESIS[NTHESIS++] : NULL);
         else
             CHECK_MSG(0, "%s: %s", name, err.msg);
         stv_figure_free(f);
@@ -181,7 +189,7 @@ static void thesis_figures_should_decode_as_before(void)
 {
     stv_config cfg;
     stv_config_default(&cfg);
-    totals t = check_study(&cfg, "thesis");
+    totals t = check_study(&cfg, "thesis", 1);
     CHECK(t.figures >= 41);
     /* the reference is more than the render: most figures are lossy, so
      * comparing with the render alone would not see a changed palette */
@@ -214,7 +222,7 @@ static int vehicles_in(const char *dir)
         if (stv_config_load(&cfg, path, &err))
             CHECK_MSG(0, "%s: %s", path, err.msg);
         else
-            CHECK(check_study(&cfg, names[i]).figures >= 41);
+            CHECK(check_study(&cfg, names[i], 0).figures >= 41);
         free(names[i]);
     }
     return n;
@@ -230,6 +238,44 @@ static void every_vehicle_should_decode_as_before(void)
     CHECK(vehicles_in(dir) >= 1);
 }
 
+static void every_simd_level_should_give_the_same_bytes(void)
+{
+    int best = stv__png_simd(-1), levels = 0;
+    stv_config cfg;
+    stv_config_default(&cfg);
+    stv_study s;
+    stv_error err = {0};
+    CHECK(NTHESIS >= 41);
+    if (stv_study_run(&cfg, &s, &err)) {
+        CHECK_MSG(0, "study: %s", err.msg);
+        return;
+    }
+    for (int level = STV__SIMD_C; level < best; level++) {
+        CHECK(stv__png_simd(level) == level);
+        levels++;
+        for (int i = 0, k = 0; i < stv_figures_count() && k < NTHESIS; i++) {
+            if (!stv_figures_applies(&s, i)) continue;
+            stv_figure_style st = {.width = 1600, .height = 1000, .source = "test"};
+            stv_figure *f = NULL;
+            stv_buf csv = {0}, png = {0};
+            if (stv_figures_build(&s, i, &st, &f, &csv, &err) == 0 &&
+                stv_render_png_buf(R, f, &png, &err) == 0) {
+                CHECK_MSG(png.len == THESIS[k].len && !memcmp(png.data, THESIS[k].data, png.len),
+                          "figure %d: other bytes at SIMD level %d than at %d", i, level, best);
+            } else {
+                CHECK_MSG(0, "figure %d: %s", i, err.msg);
+            }
+            k++;
+            stv_figure_free(f);
+            stv_buf_free(&csv);
+            stv_buf_free(&png);
+        }
+    }
+    stv__png_simd(best);
+    printf("SIMD levels below %d checked: %d\n", best, levels);
+    stv_study_free(&s);
+}
+
 int main(void)
 {
     stv_error err = {0};
@@ -239,6 +285,8 @@ int main(void)
     }
     RUN(thesis_figures_should_decode_as_before);
     RUN(every_vehicle_should_decode_as_before);
+    RUN(every_simd_level_should_give_the_same_bytes);
+    for (int i = 0; i < NTHESIS; i++) stv_buf_free(&THESIS[i]);
     stv_renderer_close(R);
     return check_finish();
 }

@@ -1,5 +1,5 @@
 # plot: figure spec, ticks, layout, text, geometry, GL renderer, PNG writer.
-target_sources(libstv PRIVATE figure.c ticks.c layout.c layout_check.c text.c draw.c paint.c paint_gl.c paint_vec.c paint_svg.c paint_pdf.c render.c render_vector.c png_palette.c png_deflate.c png_write.c)
+target_sources(libstv PRIVATE figure.c ticks.c layout.c layout_check.c text.c draw.c paint.c paint_gl.c paint_vec.c paint_svg.c paint_pdf.c render.c render_vector.c png_palette.c png_deflate.c png_write.c png_simd.c)
 target_link_libraries(libstv PUBLIC PkgConfig::PNG PkgConfig::DEFLATE PkgConfig::FREETYPE PkgConfig::FONTCONFIG PkgConfig::CAIRO)
 # The GL context is the one backend-specific file (see plot.h, stv__gl_backend).
 if(STV_GL_BACKEND STREQUAL "EGL")

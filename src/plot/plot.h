@@ -426,6 +426,20 @@ void stv__zrows_free(stv__zrows *z);
 size_t stv__zrows_compress(stv__zrows *z, const uint8_t *in, size_t len, size_t stride,
                            uint8_t *out, size_t cap);
 
+/* The vector instructions the encoder's inner loops use (png_simd.c):
+ * every level gives the same bytes. stv__png_simd(-1) says which is in
+ * use (the widest this CPU has, unless set); stv__png_simd(level) sets it
+ * (to at most what the CPU has: tests run each) and returns it. Set it
+ * before encoders run on other threads. */
+#if (defined(__x86_64__) || defined(__i386__)) && defined(__SSE2__) &&                             \
+    (defined(__GNUC__) || defined(__clang__))
+#define STV__PNG_X86 1
+#else
+#define STV__PNG_X86 0
+#endif
+enum { STV__SIMD_C, STV__SIMD_SSE2, STV__SIMD_AVX2 };
+int stv__png_simd(int want);
+
 /* The PNG encoder of one renderer: its deflate compressor and buffers. */
 typedef struct stv__png_enc stv__png_enc;
 int stv__png_enc_open(stv__png_enc **out, int level, stv_error *err);

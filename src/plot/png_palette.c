@@ -17,8 +17,8 @@
 
 #include "plot/plot.h"
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
+#if STV__PNG_X86
+#include <immintrin.h>
 #endif
 
 #define TABLE_BITS  16
@@ -126,13 +126,20 @@ static inline int cached_id(stv__colours *t, cached *cache, const uint32_t *p)
 }
 
 /* Where runs start among p[0..15]: bit i set when p[i] != p[i-1] (p[-1]
- * must be readable). Each 4-pixel vector is compared with itself one pixel
- * back, so a step costs the same for 16 short runs as for one long one;
- * the runs are then the set bits, not a scalar step each. SSE2, which every
- * x86-64 has; elsewhere plain C. */
-static inline unsigned starts16(const uint32_t *p)
+ * must be readable). The pixels are compared with themselves one pixel
+ * back, a vector at a time, so a step costs the same for 16 short runs as
+ * for one long one; the runs are then the set bits, not a scalar step
+ * each. One version per instruction set (png_simd.c). */
+static inline unsigned starts16_c(const uint32_t *p)
 {
-#if defined(__SSE2__)
+    unsigned m = 0;
+    for (int i = 0; i < 16; i++) m |= (unsigned)(p[i] != p[i - 1]) << i;
+    return m;
+}
+
+#if STV__PNG_X86
+static inline unsigned starts16_sse2(const uint32_t *p)
+{
     const __m128i *q = (const __m128i *)(const void *)p;
     const __m128i *r = (const __m128i *)(const void *)(p - 1);
     __m128i e0 = _mm_cmpeq_epi32(_mm_loadu_si128(q), _mm_loadu_si128(r));
@@ -141,18 +148,28 @@ static inline unsigned starts16(const uint32_t *p)
     __m128i e3 = _mm_cmpeq_epi32(_mm_loadu_si128(q + 3), _mm_loadu_si128(r + 3));
     __m128i e = _mm_packs_epi16(_mm_packs_epi32(e0, e1), _mm_packs_epi32(e2, e3));
     return ~(unsigned)_mm_movemask_epi8(e) & 0xffffu;
-#else
-    unsigned m = 0;
-    for (int i = 0; i < 16; i++) m |= (unsigned)(p[i] != p[i - 1]) << i;
-    return m;
-#endif
 }
+
+__attribute__((target("avx2"))) static inline unsigned starts16_avx2(const uint32_t *p)
+{
+    const __m256i *q = (const __m256i *)(const void *)p;
+    const __m256i *r = (const __m256i *)(const void *)(p - 1);
+    __m256i e0 = _mm256_cmpeq_epi32(_mm256_loadu_si256(q), _mm256_loadu_si256(r));
+    __m256i e1 = _mm256_cmpeq_epi32(_mm256_loadu_si256(q + 1), _mm256_loadu_si256(r + 1));
+    unsigned m = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(e0)) |
+                 (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(e1)) << 8;
+    return ~m & 0xffffu;
+}
+#endif
 
 /* One row as runs, appended to t->runs and counted: the run starts found
  * 16 pixels at a time. Returns the number of runs, -1 when there are too
  * many colours. (The arrays are held in locals: stores through them would
- * otherwise make the compiler reload t's fields for every run.) */
-static int scan_row(stv__colours *t, cached *cache, const uint32_t *row, int W)
+ * otherwise make the compiler reload t's fields for every run.) Inlined
+ * into one function per instruction set, with its starts16. */
+static inline __attribute__((always_inline)) int scan_row(stv__colours *t, cached *cache,
+                                                          const uint32_t *row, int W,
+                                                          unsigned (*starts16)(const uint32_t *))
 {
     uint16_t(*run)[2] = t->runs + t->nruns, (*const first)[2] = run;
     uint32_t *count = t->count;
@@ -183,6 +200,36 @@ static int scan_row(stv__colours *t, cached *cache, const uint32_t *row, int W)
     return (int)(run - first);
 }
 
+typedef int (*scan_fn)(stv__colours *t, cached *cache, const uint32_t *row, int W);
+
+static int scan_row_c(stv__colours *t, cached *cache, const uint32_t *row, int W)
+{
+    return scan_row(t, cache, row, W, starts16_c);
+}
+
+#if STV__PNG_X86
+static int scan_row_sse2(stv__colours *t, cached *cache, const uint32_t *row, int W)
+{
+    return scan_row(t, cache, row, W, starts16_sse2);
+}
+
+__attribute__((target("avx2"))) static int scan_row_avx2(stv__colours *t, cached *cache,
+                                                         const uint32_t *row, int W)
+{
+    return scan_row(t, cache, row, W, starts16_avx2);
+}
+#endif
+
+static scan_fn scan_for(int level)
+{
+#if STV__PNG_X86
+    if (level >= STV__SIMD_AVX2) return scan_row_avx2;
+    if (level >= STV__SIMD_SSE2) return scan_row_sse2;
+#endif
+    (void)level;
+    return scan_row_c;
+}
+
 /* Counts the distinct colours of an RGBA image (alpha 255, so equal words
  * are equal colours) and keeps it as runs; -1 when there are too many
  * colours or runs (shorter than 4 px on average: not palette material).
@@ -199,6 +246,7 @@ static int count_colours(stv__colours *t, const uint8_t *rgba, int W, int H)
     const uint32_t *img = (const uint32_t *)(const void *)rgba;
     cached cache;
     memset(cache.w, 0, sizeof cache.w);
+    const scan_fn scan = scan_for(stv__png_simd(-1));
     int rc = 0;
     for (int y = 0; y < H; y++) {
         const uint32_t *row = img + (size_t)y * (size_t)W;
@@ -214,7 +262,7 @@ static int count_colours(stv__colours *t, const uint8_t *rgba, int W, int H)
             t->rows[y][1] = t->rows[y - 1][1];
             continue;
         }
-        int n = scan_row(t, &cache, row, W);
+        int n = scan(t, &cache, row, W);
         if (n < 0) {
             rc = -1;
             break;
@@ -403,7 +451,7 @@ static void build(stv__colours *t, const uint32_t *keys, int nkeys, stv__palette
             const float c0 = (float)(c >> 16), c1 = (float)(c >> 8 & 255), c2 = (float)(c & 255);
             float least = INFINITY;
             int j = 0;
-#if defined(__SSE2__)
+#if STV__PNG_X86
             __m128 v0 = _mm_set1_ps(c0), v1 = _mm_set1_ps(c1), v2 = _mm_set1_ps(c2);
             __m128 vl = _mm_set1_ps(INFINITY);
             for (; j + 4 <= ne; j += 4) {
