@@ -359,6 +359,95 @@ static void sort_first(stv__colour_count *v, int n, int k)
     qsort(v, (size_t)(k < n ? k : n), sizeof *v, by_count);
 }
 
+/* The extra palette entries as floats, a channel an array, padded to a
+ * multiple of 8 with entries far from every colour. */
+typedef struct extras {
+    float r[256], g[256], b[256];
+    int n;
+} extras;
+
+/* The first extra entry nearer to colour c than e2 (squared error), or -1:
+ * the squared errors to all of them and their least in one vector loop (in
+ * float, exact: they are integers below 2^18), then the first entry with
+ * that error. One version per instruction set (png_simd.c). */
+typedef int (*nearest_fn)(const extras *x, uint32_t c, float e2);
+
+static int nearest_c(const extras *x, uint32_t c, float e2)
+{
+    const float c0 = (float)(c >> 16), c1 = (float)(c >> 8 & 255), c2 = (float)(c & 255);
+    float least = INFINITY;
+    int best = -1;
+    for (int j = 0; j < x->n; j++) {
+        float e = (x->r[j] - c0) * (x->r[j] - c0) + (x->g[j] - c1) * (x->g[j] - c1) +
+                  (x->b[j] - c2) * (x->b[j] - c2);
+        if (e < least) least = e, best = j;
+    }
+    return least < e2 ? best : -1;
+}
+
+#if STV__PNG_X86
+static int nearest_sse2(const extras *x, uint32_t c, float e2)
+{
+    const __m128 c0 = _mm_set1_ps((float)(c >> 16)), c1 = _mm_set1_ps((float)(c >> 8 & 255)),
+                 c2 = _mm_set1_ps((float)(c & 255));
+    __m128 least = _mm_set1_ps(INFINITY);
+    float e[256];
+    for (int j = 0; j < x->n; j += 4) {
+        __m128 d0 = _mm_sub_ps(_mm_loadu_ps(x->r + j), c0);
+        __m128 d1 = _mm_sub_ps(_mm_loadu_ps(x->g + j), c1);
+        __m128 d2 = _mm_sub_ps(_mm_loadu_ps(x->b + j), c2);
+        __m128 v =
+            _mm_add_ps(_mm_add_ps(_mm_mul_ps(d0, d0), _mm_mul_ps(d1, d1)), _mm_mul_ps(d2, d2));
+        _mm_storeu_ps(e + j, v);
+        least = _mm_min_ps(least, v);
+    }
+    least = _mm_min_ps(least, _mm_shuffle_ps(least, least, _MM_SHUFFLE(1, 0, 3, 2)));
+    least = _mm_min_ps(least, _mm_shuffle_ps(least, least, _MM_SHUFFLE(2, 3, 0, 1)));
+    if (!(_mm_cvtss_f32(least) < e2)) return -1;
+    for (int j = 0;; j += 4) {
+        int m = _mm_movemask_ps(_mm_cmpeq_ps(_mm_loadu_ps(e + j), least));
+        if (m) return j + __builtin_ctz((unsigned)m);
+    }
+}
+
+__attribute__((target("avx2"))) static int nearest_avx2(const extras *x, uint32_t c, float e2)
+{
+    const __m256 c0 = _mm256_set1_ps((float)(c >> 16)), c1 = _mm256_set1_ps((float)(c >> 8 & 255)),
+                 c2 = _mm256_set1_ps((float)(c & 255));
+    __m256 least = _mm256_set1_ps(INFINITY);
+    float e[256];
+    for (int j = 0; j < x->n; j += 8) {
+        /* no fused multiply-add: the same roundings as the other versions
+         * (exact anyway, but then plainly so) */
+        __m256 d0 = _mm256_sub_ps(_mm256_loadu_ps(x->r + j), c0);
+        __m256 d1 = _mm256_sub_ps(_mm256_loadu_ps(x->g + j), c1);
+        __m256 d2 = _mm256_sub_ps(_mm256_loadu_ps(x->b + j), c2);
+        __m256 v = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(d0, d0), _mm256_mul_ps(d1, d1)),
+                                 _mm256_mul_ps(d2, d2));
+        _mm256_storeu_ps(e + j, v);
+        least = _mm256_min_ps(least, v);
+    }
+    least = _mm256_min_ps(least, _mm256_permute2f128_ps(least, least, 1));
+    least = _mm256_min_ps(least, _mm256_shuffle_ps(least, least, _MM_SHUFFLE(1, 0, 3, 2)));
+    least = _mm256_min_ps(least, _mm256_shuffle_ps(least, least, _MM_SHUFFLE(2, 3, 0, 1)));
+    if (!(_mm256_cvtss_f32(least) < e2)) return -1;
+    for (int j = 0;; j += 8) {
+        int m = _mm256_movemask_ps(_mm256_cmp_ps(_mm256_loadu_ps(e + j), least, _CMP_EQ_OQ));
+        if (m) return j + __builtin_ctz((unsigned)m);
+    }
+}
+#endif
+
+static nearest_fn nearest_for(int level)
+{
+#if STV__PNG_X86
+    if (level >= STV__SIMD_AVX2) return nearest_avx2;
+    if (level >= STV__SIMD_SSE2) return nearest_sse2;
+#endif
+    (void)level;
+    return nearest_c;
+}
+
 /* Builds the palette for the counted colours; fills t->index/t->err. */
 static void build(stv__colours *t, const uint32_t *keys, int nkeys, stv__palette *pal)
 {
@@ -436,45 +525,21 @@ static void build(stv__colours *t, const uint32_t *keys, int nkeys, stv__palette
             set_entry(pal, n++, e);
         }
         /* every missed colour takes the nearest of the extra entries if
-         * nearer (the first of equals): squared errors to all of them and
-         * their least in one SIMD loop (in float, exact: they are integers
-         * below 2^18), then the first entry with that error */
+         * nearer (the first of equals) */
         int ne = n - first_extra;
-        float er[256], eg[256], eb[256], e2[256];
+        extras x;
         for (int j = 0; j < ne; j++) {
-            er[j] = pal->rgb[first_extra + j][0];
-            eg[j] = pal->rgb[first_extra + j][1];
-            eb[j] = pal->rgb[first_extra + j][2];
+            x.r[j] = pal->rgb[first_extra + j][0];
+            x.g[j] = pal->rgb[first_extra + j][1];
+            x.b[j] = pal->rgb[first_extra + j][2];
         }
+        x.n = (ne + 7) & ~7;
+        for (int j = ne; j < x.n; j++) x.r[j] = x.g[j] = x.b[j] = 1e6f; /* never the least */
+        const nearest_fn nearest = nearest_for(stv__png_simd(-1));
         for (int i = 0; i < nmiss; i++) {
             uint32_t s = miss[i].id, c = miss[i].rgb;
-            const float c0 = (float)(c >> 16), c1 = (float)(c >> 8 & 255), c2 = (float)(c & 255);
-            float least = INFINITY;
-            int j = 0;
-#if STV__PNG_X86
-            __m128 v0 = _mm_set1_ps(c0), v1 = _mm_set1_ps(c1), v2 = _mm_set1_ps(c2);
-            __m128 vl = _mm_set1_ps(INFINITY);
-            for (; j + 4 <= ne; j += 4) {
-                __m128 d0 = _mm_sub_ps(_mm_loadu_ps(er + j), v0);
-                __m128 d1 = _mm_sub_ps(_mm_loadu_ps(eg + j), v1);
-                __m128 d2 = _mm_sub_ps(_mm_loadu_ps(eb + j), v2);
-                __m128 e = _mm_add_ps(_mm_add_ps(_mm_mul_ps(d0, d0), _mm_mul_ps(d1, d1)),
-                                      _mm_mul_ps(d2, d2));
-                _mm_storeu_ps(e2 + j, e);
-                vl = _mm_min_ps(vl, e);
-            }
-            float l4[4];
-            _mm_storeu_ps(l4, vl);
-            for (int k = 0; k < 4; k++) least = l4[k] < least ? l4[k] : least;
-#endif
-            for (; j < ne; j++) {
-                e2[j] = (er[j] - c0) * (er[j] - c0) + (eg[j] - c1) * (eg[j] - c1) +
-                        (eb[j] - c2) * (eb[j] - c2);
-                least = e2[j] < least ? e2[j] : least;
-            }
-            if (!(least < (float)t->e2[s])) continue; /* no extra entry is nearer */
-            int bj = 0;
-            while (e2[bj] != least) bj++;
+            int bj = nearest(&x, c, (float)t->e2[s]);
+            if (bj < 0) continue; /* no extra entry is nearer */
             int m;
             t->e2[s] = err2_of(pal->rgb[first_extra + bj], c, &m);
             t->err[s] = (uint8_t)m;
