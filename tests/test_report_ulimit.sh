@@ -2,7 +2,8 @@
 # or with exit 1 and a message saying what it could not get -- never a crash, a hang or a
 # temporary folder left behind. (llvmpipe segfaults in its context creation, aborts when LLVM's
 # JIT gets no memory and waits for ever for raster threads it could not start; stv refuses up
-# front instead.) A sanitized stv cannot start under ulimit -v at all (its shadow memory is
+# front instead.) Under a data limit (ulimit -d) a small report still works. A sanitized stv
+# cannot start under ulimit -v at all (its shadow memory is
 # terabytes of address space), so this runs the valgrind tree's plain build (a ctest fixture).
 set -uo pipefail
 work="$STV_TEST_OUT/ulimit"
@@ -46,6 +47,15 @@ for run in 200:1: 330:2: 350:2: 380:2: 350:1: 700:2: 420:2:2 560:2:2 900:2:2; do
     124) bad "$what: still running after 60 s" ;;
     *) bad "$what: exit $rc: $(head -c 300 "$work/err")" ;;
     esac
+done
+# Under a data limit (ulimit -d) malloc keeps its defaults (src/util/heap.c): memory kept or
+# grown ahead for huge pages would leave no room to map the GL library (seen: exit 1 at -j4
+# under 200 MB, which a report at this size needs far less than).
+for j in 2 4; do
+    rm -rf "$work/out"
+    (ulimit -d 200000 && exec timeout 60 "$stv" report -q -j"$j" --size 400x250 -o "$work/out") \
+        > /dev/null 2> "$work/err" || bad "ulimit -d 200000 KiB, -j$j: exit $?: $(head -c 300 "$work/err")"
+    no_temps "$work" || bad "ulimit -d, -j$j: temporary folder left behind"
 done
 echo "$worked runs worked, $refused were refused with a message"
 [ $worked -gt 0 ] || bad "no run worked, even at 700 MB"

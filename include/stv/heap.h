@@ -12,8 +12,9 @@
 
 /* Big blocks (up to 32 MB) from malloc's arenas, never given back to the
  * kernel on free, so a buffer freed and allocated again keeps its pages.
- * Once a process, before its threads start; nothing under an address-space
- * limit (ulimit -v), where the room is what was asked for. */
+ * Once a process, before its threads start; nothing under a limit on
+ * address space or data (ulimit -v, -d), where the room is what was asked
+ * for. */
 void stv_heap_keep_freed(void);
 
 /* The calling thread's next `bytes` of malloc'd memory on transparent huge

@@ -104,14 +104,23 @@ static int render_one(render_pool *p, stv_renderer *r, int i, stv_buf *csv, stv_
 
 /* What a rendering thread allocates, most of it at its first figure: the
  * driver's framebuffer and glyph textures, the readback, the indexed image
- * and its runs, the JIT's working memory. Its arena grows to ~40 MB at
- * 1600 x 1000 (malloc_stats); a larger figure's extra is on small pages. */
-#define RENDERER_HEAP_BYTES (40u * 1024 * 1024)
+ * and its runs, the JIT's working memory. Its arena grows to about 14 MB and
+ * 16 bytes a pixel (malloc_stats: 15 MB at 200 x 200, 40 MB at 1600 x 1000).
+ * That much goes on huge pages when the figures are large enough for their
+ * buffers' faults to matter (26 MB of them at 1600 x 1000): a huge page is
+ * backed whole, so on small figures it would only add memory (measured: 3.6
+ * MB a thread more at 200 x 200, -j16). */
+#define HUGE_PAGES_FROM_PIXELS 500000.0
+static size_t renderer_heap_bytes(const stv__render_request *rq)
+{
+    const double px = (double)rq->style.width * rq->style.height;
+    return px < HUGE_PAGES_FROM_PIXELS ? 0 : (size_t)(14.0 * 1048576 + 16.0 * px);
+}
 
 static void *render_worker(void *arg)
 {
     render_pool *p = arg;
-    stv_heap_prefer_huge_pages(RENDERER_HEAP_BYTES);
+    stv_heap_prefer_huge_pages(renderer_heap_bytes(p->rq));
     stv__render_request *rq = p->rq;
     stv_renderer *r = NULL;
     stv_error err = {0};

@@ -16,10 +16,18 @@
 
 static atomic_int kept;
 
+/* Under a limit on address space (ulimit -v) or data (ulimit -d) memory kept
+ * and arenas grown ahead would take the room the GL library and the figures
+ * need: there, malloc keeps its defaults. */
+static int limited(int resource)
+{
+    struct rlimit r;
+    return getrlimit(resource, &r) || r.rlim_cur != RLIM_INFINITY;
+}
+
 void stv_heap_keep_freed(void)
 {
-    struct rlimit as;
-    if (getrlimit(RLIMIT_AS, &as) || as.rlim_cur != RLIM_INFINITY) return;
+    if (limited(RLIMIT_AS) || limited(RLIMIT_DATA)) return;
     /* without these, a block past 128 KB is mmapped and unmapped on free, or
      * an arena is trimmed with MADV_DONTNEED: either way the next figure
      * faults its pages in again (measured 0.40 -> 0.26 s of system time per
