@@ -27,6 +27,33 @@ static void reference(double x, char *out)
     if (strtod(out, NULL) != x) snprintf(out, 40, "%.17g", x);
 }
 
+/* cJSON 1.7.15's print_number, as it is written: NaN and inf as null, else
+ * "%1.15g" when sscanf reads it back within DBL_EPSILON of x relative. */
+static void cjson_reference(double x, char *out)
+{
+    if (isnan(x) || isinf(x)) {
+        strcpy(out, "null");
+        return;
+    }
+    double t = 0;
+    snprintf(out, 40, "%1.15g", x);
+    if (sscanf(out, "%lg", &t) != 1 || !(fabs(t - x) <= fmax(fabs(t), fabs(x)) * DBL_EPSILON))
+        snprintf(out, 40, "%1.17g", x);
+}
+
+static long cjson_differences;
+
+static void same_cjson(double x)
+{
+    if (isnan(x) || isinf(x)) return; /* the JSON writer prints null itself */
+    char a[40], b[40];
+    cjson_reference(x, a);
+    size_t n = stv_format_double_cjson(x, b);
+    if (strcmp(a, b) || n != strlen(b)) {
+        if (cjson_differences++ < 10) fprintf(stderr, "%a: cJSON %s, ours %s\n", x, a, b);
+    }
+}
+
 static long differences;
 
 static void same(double x)
@@ -37,6 +64,7 @@ static void same(double x)
     if (strcmp(a, b) || n != strlen(b)) {
         if (differences++ < 10) fprintf(stderr, "%a: printf %s, ours %s\n", x, a, b);
     }
+    same_cjson(x);
 }
 
 static uint64_t state = 0x9e3779b97f4a7c15ull;
@@ -50,7 +78,7 @@ static uint64_t next(void)
 
 static void random_doubles_should_match_printf(void)
 {
-    differences = 0;
+    differences = cjson_differences = 0;
     for (long i = 0; i < 400000; i++) {
         uint64_t r = next();
         double x;
@@ -70,11 +98,12 @@ static void random_doubles_should_match_printf(void)
         same(x);
     }
     CHECK_MSG(differences == 0, "%ld differences", differences);
+    CHECK_MSG(cjson_differences == 0, "%ld differences from cJSON", cjson_differences);
 }
 
 static void boundaries_should_match_printf(void)
 {
-    differences = 0;
+    differences = cjson_differences = 0;
     const double sp[] = {0.0,     -0.0, 5e-324,   -5e-324,  2.2250738585072014e-308,
                          DBL_MAX, 1e23, 0.1,      0.3,      1.0 / 3,
                          1e15,    1e16, 1e17,     4.35,     9007199254740993.0,
@@ -97,6 +126,33 @@ static void boundaries_should_match_printf(void)
         same(x * 1.5);
     }
     CHECK_MSG(differences == 0, "%ld differences", differences);
+    CHECK_MSG(cjson_differences == 0, "%ld differences from cJSON", cjson_differences);
+}
+
+/* Where the two rules part: a double one, two or three gaps from a 15-digit
+ * decimal (cJSON keeps the 15 digits for one gap, and for a gap and a half
+ * on a tie), on either side, at every magnitude; the others above ran
+ * same_cjson too. */
+static void cjson_spelling_should_match_cjson_next_to_15_digit_decimals(void)
+{
+    cjson_differences = 0;
+    for (long i = 0; i < 200000; i++) {
+        uint64_t r = next();
+        char d[40];
+        snprintf(d, sizeof d, "%.14e", (double)(r % 1000000000000000ull) * 1e-15 + 1.0);
+        d[sizeof d - 1] = 0;
+        char *e = strchr(d, 'e');
+        snprintf(e, 8, "e%d", (int)(r >> 50) % 600 - 300);
+        double y = strtod(d, NULL), up = y, down = y;
+        for (int k = 0; k < 3; k++) {
+            up = nextafter(up, INFINITY);
+            down = nextafter(down, -INFINITY);
+            same_cjson(up);
+            same_cjson(-down);
+        }
+        same_cjson(y);
+    }
+    CHECK_MSG(cjson_differences == 0, "%ld differences", cjson_differences);
 }
 
 static void every_number_of_the_report_csvs_should_match_printf(void)
@@ -150,6 +206,7 @@ int main(void)
 {
     RUN(random_doubles_should_match_printf);
     RUN(boundaries_should_match_printf);
+    RUN(cjson_spelling_should_match_cjson_next_to_15_digit_decimals);
     RUN(every_number_of_the_report_csvs_should_match_printf);
     return check_finish();
 }

@@ -31,6 +31,12 @@ void stv_buf_add_double(stv_buf *b, double x);
  * with integers (no printf or strtod). Writes at most 25 bytes and a NUL
  * into out; returns the length. */
 size_t stv_format_double(double x, char out[32]);
+
+/* x as cJSON 1.7 prints a non-integral number: "%1.15g" when those digits
+ * read back within DBL_EPSILON of x relative, "%1.17g" otherwise (no
+ * printf or strtod but for zero, subnormals, inf, NaN, powers of two and
+ * binade tops). results.json's writer; byte-identical to cJSON_Print. */
+size_t stv_format_double_cjson(double x, char out[32]);
 int stv_buf_failed(const stv_buf *b);
 void stv_buf_reset(stv_buf *b); /* len = 0, keeps memory */
 void stv_buf_free(stv_buf *b);  /* frees; NULL or zeroed buffer is a no-op */

@@ -3,6 +3,8 @@
 
 #include "stv/optimize.h"
 
+#include "report/json_print.h"
+
 #include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
@@ -578,12 +580,12 @@ int stv_results_json(const stv_study *s, const stv_check *check, stv_buf *out, s
     if (check) cJSON_AddItemToObject(root, "thesis_check", check_json(check));
     cJSON_AddItemToObject(root, "config", stv_config_to_json(&s->cfg));
 
-    char *txt = cJSON_Print(root);
+    /* cJSON_Print's bytes, without its printf and sscanf per number
+     * (report/json_print.h): 14.5 M of 17.4 M instructions were printing. */
+    const int bad = stv__json_print(root, out);
     cJSON_Delete(root);
-    if (!txt) return stv_error_set(err, STV_ERR_NOMEM, "out of memory printing results.json");
-    stv_buf_adds(out, txt);
     stv_buf_addc(out, '\n');
-    free(txt);
+    if (bad) return stv_error_set(err, STV_ERR_NUMERIC, "results.json: an item cJSON cannot print");
     return stv_buf_failed(out) ? stv_error_set(err, STV_ERR_NOMEM, "out of memory for results.json")
                                : 0;
 }

@@ -11,7 +11,11 @@
  * so the test is exact). For the common magnitudes (1e-16 <= |x| < 1e17)
  * everything fits unsigned 128-bit integers; other magnitudes use a small
  * fixed-size big integer. */
+#include <float.h>
+#include <math.h>
 #include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "stv/buf.h"
@@ -372,6 +376,84 @@ size_t stv_format_double(double x, char out[32])
         return (size_t)(o - out) + spell(o, d15, 15, X);
     }
     int h = half_cmp(&s);
+    uint64_t d17 = s.F + (uint64_t)(h > 0 || (h == 0 && (s.F & 1)));
+    int X = E;
+    if (d17 == POW10[17]) {
+        d17 = POW10[16];
+        X++;
+    }
+    return (size_t)(o - out) + spell(o, d17, 17, X);
+}
+
+/* ------------------------------------------------ cJSON's spelling */
+
+/* Compares 2 |k Den − R| with 3 H: the decimal's distance to x against one
+ * and a half gaps (the fast, 128-bit scaling only). */
+static int dist_cmp_3half(const scaled *s, int k)
+{
+    u128 kd = (u128)(k < 0 ? -k : k) * s->Den, d;
+    if (k >= 0)
+        d = kd > s->R ? kd - s->R : s->R - kd;
+    else
+        d = kd + s->R;
+    d <<= 1; /* |k| <= 50, Den <= 2^119: below 2^127 */
+    const u128 h3 = s->H * 3;
+    return d < h3 ? -1 : d > h3;
+}
+
+/* cJSON 1.7's own rule, through printf and strtod as cJSON does it. */
+static size_t cjson_slow(double x, char out[32])
+{
+    int n = snprintf(out, 32, "%1.15g", x);
+    const double t = strtod(out, NULL);
+    if (!(fabs(t - x) <= fmax(fabs(t), fabs(x)) * DBL_EPSILON)) n = snprintf(out, 32, "%1.17g", x);
+    return (size_t)n;
+}
+
+size_t stv_format_double_cjson(double x, char out[32])
+{
+    uint64_t bits;
+    memcpy(&bits, &x, sizeof bits);
+    const int be = (int)(bits >> 52 & 0x7ff);
+    const uint64_t frac = bits & ((1ull << 52) - 1);
+    /* zero, subnormals, inf and NaN; and two mantissas from either end of a
+     * binade, where a neighbour within 1.5 gaps has the other binade's gap */
+    if (be == 0x7ff || be == 0 || frac <= 1 || frac >= (1ull << 52) - 2) return cjson_slow(x, out);
+    char *o = out;
+    if (bits >> 63) *o++ = '-';
+    const uint64_t m = frac | 1ull << 52;
+    const int e = be - 1075, bitlen = 53;
+    int E = (int)((e + bitlen - 1) * 0.30102999566398120);
+    if ((e + bitlen - 1) < 0) E -= 1;
+    scaled s;
+    for (;;) {
+        scale(m, e, 16 - E, &s);
+        if (s.F >= POW10[17])
+            E++;
+        else if (s.F < POW10[16])
+            E--;
+        else
+            break;
+    }
+    if (s.wide) return cjson_slow(x, out);
+    uint64_t q = s.F / 100, r = s.F % 100;
+    int up = r > 50 || (r == 50 && (!rem_zero(&s) || (q & 1)));
+    uint64_t d15 = q + (uint64_t)up;
+    const int k = (int)((int64_t)(d15 * 100) - (int64_t)s.F);
+    /* cJSON keeps the 15 digits when they read back within DBL_EPSILON of x
+     * relative: as x itself or as either neighbour (a gap u, and x ε >= u),
+     * i.e. nearer than 1.5 u; on the tie strtod takes the even mantissa, the
+     * neighbour when m is odd. */
+    const int c = dist_cmp_3half(&s, k);
+    if (c < 0 || (c == 0 && (m & 1))) {
+        int X = E;
+        if (d15 == POW10[15]) {
+            d15 = POW10[14];
+            X++;
+        }
+        return (size_t)(o - out) + spell(o, d15, 15, X);
+    }
+    const int h = half_cmp(&s);
     uint64_t d17 = s.F + (uint64_t)(h > 0 || (h == 0 && (s.F & 1)));
     int X = E;
     if (d17 == POW10[17]) {
