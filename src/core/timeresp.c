@@ -4,10 +4,31 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
 #include <gsl/gsl_odeiv2.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 
 #include "stv/freqresp.h"
+
+/* sincos is glibc's (not declared in strict C11). */
+void sincos(double x, double *s, double *c);
+
+/* e^z as glibc's cexp computes it for Re z <= 709 and finite Im z:
+ * exp(Re z) times sincos(Im z), or times (1, Im z) when |Im z| <= DBL_MIN.
+ * The same calls in the same order, so the same bits, without cexp's
+ * classification of both parts (a third of the closed form's time). */
+static inline double complex exp_of(double complex z)
+{
+    const double re = creal(z), im = cimag(z);
+    if (!(re <= 700) || !isfinite(im)) return cexp(z);
+    double sn = im, cs = 1;
+    if (fabs(im) > DBL_MIN) sincos(im, &sn, &cs);
+    const double ev = exp(re);
+    double complex w;
+    ((double *)&w)[0] = ev * cs; /* C11 6.2.5p13: laid out as double[2] */
+    ((double *)&w)[1] = ev * sn;
+    return w;
+}
 
 int stv_time_analytic(const stv_model *m, const stv_modal *md, const stv_time_case *c,
                       const double *t, size_t ns, double *x[STV_MAX_DOF], stv_error *err)
@@ -54,13 +75,18 @@ int stv_time_analytic(const stv_model *m, const stv_modal *md, const stv_time_ca
     if (gsl_linalg_complex_LU_solve(&Vv.matrix, &perm, &bv.vector, &av.vector))
         return stv_error_set(err, STV_ERR_NUMERIC, "eigenvector matrix solve failed");
 
+    /* a_j r_j once, not per sample: (a_j r_j) e^{s_j t} multiplies in the
+     * order the product was written in, so the same bits. */
+    double complex ar[STV_MAX_DOF][STV_MAX_STATE];
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < nn; j++) ar[i][j] = (a[2 * j] + I * a[2 * j + 1]) * md->v[j][i];
     for (size_t k = 0; k < ns; k++) {
         double wt = c->omega * t[k], cw = cos(wt), sw = sin(wt);
         double complex e[STV_MAX_STATE]; /* e^{s_j t}, once per pole, not per coordinate */
-        for (int j = 0; j < nn; j++) e[j] = cexp(md->pole[j].s * t[k]);
+        for (int j = 0; j < nn; j++) e[j] = exp_of(md->pole[j].s * t[k]);
         for (int i = 0; i < n; i++) {
             double complex h = 0;
-            for (int j = 0; j < nn; j++) h += (a[2 * j] + I * a[2 * j + 1]) * md->v[j][i] * e[j];
+            for (int j = 0; j < nn; j++) h += ar[i][j] * e[j];
             /* The homogeneous part is real in exact arithmetic; drop the rounding residue. */
             x[i][k] = p[i] * cw + q[i] * sw + creal(h);
         }
