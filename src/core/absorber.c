@@ -288,16 +288,17 @@ static double bounce_amp(double w, void *p_)
 }
 
 /* The highest |Y| over [w0, w1]: the band's ends, and each interior grid
- * maximum refined as a root of d|Y|²/dω (stv_frf_refine_peak). */
-static void band_peak(const stv_model *m, double w0, double w1, size_t points, struct band_param *p,
+ * maximum refined as a root of d|Y|²/dω (stv_frf_refine_peak). y holds |Y|
+ * on the grid (the RMS's: computing it again was half of a band's cost). */
+static void band_peak(const stv_model *m, double w0, double w1, size_t points, const double *y,
                       double *peak, double *at)
 {
     const double h = (w1 - w0) / (double)(points - 1);
-    double prev2 = bounce_amp(w0, p), prev = bounce_amp(w0 + h, p);
+    double prev2 = y[0], prev = y[1];
     *peak = prev2;
     *at = w0;
     for (size_t i = 2; i < points; i++) {
-        const double w = i == points - 1 ? w1 : w0 + h * (double)i, cur = bounce_amp(w, p);
+        const double w = i == points - 1 ? w1 : w0 + h * (double)i, cur = y[i];
         if (prev > prev2 && prev >= cur) {
             double wp, ap = prev, wm = w - h;
             if (!stv_frf_refine_peak(m, STV_DOF_BOUNCE, w - 2 * h, wm, w, &wp))
@@ -337,24 +338,24 @@ int stv_absorber_band(const stv_vehicle *v, const stv_absorber *a, double force,
     stv_model_with_absorber(&m, v, a ? a : &none, force);
     struct band_param p = {&m, 0};
     const double h = (w1 - w0) / (double)(points - 1);
-    double sum = 0;
+    double sum = 0, *y = amp ? amp : malloc(points * sizeof *y);
+    if (!y) return stv_error_set(err, STV_ERR_NOMEM, "absorber band: out of memory");
     for (size_t i = 0; i < points; i++) {
         double w = i == points - 1 ? w1 : w0 + h * (double)i;
-        double y = bounce_amp(w, &p);
+        y[i] = bounce_amp(w, &p);
         double simpson = (i == 0 || i == points - 1) ? 1.0 : (i % 2 ? 4.0 : 2.0);
-        sum += simpson * y * y;
+        sum += simpson * y[i] * y[i];
         if (omega) omega[i] = w;
-        if (amp) amp[i] = y;
     }
+    if (!p.failed) {
+        out->rms = sqrt(sum * h / 3.0 / (w1 - w0));
+        band_peak(&m, w0, w1, points, y, &out->peak, &out->peak_omega);
+    }
+    if (y != amp) free(y);
     if (p.failed)
         return stv_error_set(
             err, STV_ERR_NUMERIC,
             "absorber band: singular dynamic stiffness (undamped resonance) in the band");
-    out->rms = sqrt(sum * h / 3.0 / (w1 - w0));
-    band_peak(&m, w0, w1, points, &p, &out->peak, &out->peak_omega);
-    if (p.failed)
-        return stv_error_set(err, STV_ERR_NUMERIC,
-                             "absorber band: singular dynamic stiffness at the peak");
     return 0;
 }
 
