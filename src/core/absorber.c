@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "core/gensymm.h"
+#include "core/small_solve.h"
 #include "stv/freqresp.h"
 
 void stv_den_hartog_optimum(double mu, double *f, double *zeta)
@@ -280,11 +281,13 @@ static double bounce_amp(double w, void *p_)
     struct band_param *p = p_;
     double complex F[STV_MAX_DOF] = {0}, X[STV_MAX_DOF];
     for (int i = 0; i < p->m->n; i++) F[i] = p->m->f[i];
-    if (stv_frf_solve(p->m, w, F, X)) {
+    /* a curve for the band's integral and for placing its maxima (each
+     * refined and recomputed by LU): Cramer's rule (core/small_solve.h) */
+    if (stv__frf_solve_curve(p->m, w, F, X)) {
         p->failed = 1;
         return INFINITY;
     }
-    return cabs(X[STV_DOF_BOUNCE]);
+    return stv__magnitude(X[STV_DOF_BOUNCE]);
 }
 
 /* The highest |Y| over [w0, w1]: the band's ends, and each interior grid

@@ -52,6 +52,17 @@ int stv_frf_solve(const stv_model *m, double omega, const double complex *F, dou
     return rc ? rc : lu_solve(&lu, F, X);
 }
 
+int stv__frf_solve_curve(const stv_model *m, double omega, const double complex *F,
+                         double complex *X)
+{
+    frf_lu lu;
+    const double scale = fill_d(m, omega, &lu);
+    if (!stv__small_solve(&lu, scale, F, X)) return 0;
+    const int rc = stv__clu_factor(&lu, 64 * DBL_EPSILON * scale);
+    if (!rc) stv__clu_solve(&lu, F, X);
+    return rc;
+}
+
 double stv_frf_peak_amplitude(const stv_model *m, int j, double omega)
 {
     const int n = m->n;
@@ -341,16 +352,6 @@ static void find_peaks(const stv_model *m, stv_frf *f, int j)
     }
 }
 
-/* |z| as √(Re² + Im²) where neither square can overflow nor lose digits to
- * underflow (|Re|, |Im| within 1e±150), hypot's careful scaling elsewhere:
- * hypot was a quarter of a curve's cost. Within 1 ulp of hypot's. */
-static inline double magnitude(double complex z)
-{
-    const double a = fabs(creal(z)), b = fabs(cimag(z)), big = a > b ? a : b;
-    if (big < 1e150 && big > 1e-150) return sqrt(a * a + b * b);
-    return cabs(z);
-}
-
 static int frf_compute(const stv_model *m, const double *omega, size_t points, int phases,
                        stv_frf *out, stv_error *err)
 {
@@ -374,15 +375,9 @@ static int frf_compute(const stv_model *m, const double *omega, size_t points, i
     for (size_t k = 0; k < points; k++) {
         /* The curves (not the peaks, refined by LU below) by Cramer's rule on
          * 2×2 and 3×3 models, LU where D is near singular or larger. */
-        frf_lu lu;
-        const double scale = fill_d(m, omega[k], &lu);
-        int bad = 0;
-        if (stv__small_solve(&lu, scale, F, X)) {
-            bad = stv__clu_factor(&lu, 64 * DBL_EPSILON * scale);
-            if (!bad) stv__clu_solve(&lu, F, X);
-        }
+        const int bad = stv__frf_solve_curve(m, omega[k], F, X);
         for (int j = 0; j < m->n; j++) {
-            out->amp[j][k] = bad ? INFINITY : magnitude(X[j]);
+            out->amp[j][k] = bad ? INFINITY : stv__magnitude(X[j]);
             /* x = Im(X e^{iωt}) = |X| sin(ωt + arg X). */
             if (phases) out->phase_deg[j][k] = bad ? NAN : carg(X[j]) * (180.0 / M_PI);
         }
