@@ -2,6 +2,8 @@
 #include <cjson/cJSON.h>
 
 #include "check.h"
+#include "stv/freqresp.h"
+#include "stv/modal.h"
 #include "stv/results_json.h"
 #include "stv/study.h"
 
@@ -43,6 +45,39 @@ static void sweeps_should_start_at_nominal_and_step_equally(void)
     /* More mass: lower frequencies, level after level. */
     for (int i = 1; i < 5; i++)
         CHECK(m->level[i].modal.pole[0].wn < m->level[i - 1].modal.pole[0].wn);
+    stv_study_free(&s);
+}
+
+/* Every level's response as if made on its own: the levels that are the
+ * study's own model (copied from its response, not made again) and the
+ * others alike, bit for bit against stv_study_frf on the level's model. */
+static void every_sweep_level_should_be_its_own_response(void)
+{
+    stv_study s = run_default();
+    int copies = 0;
+    for (int k = 0; k < STV_NSWEEPS; k++)
+        for (int i = 0; i < s.sweep[k].nlevels; i++) {
+            const stv_sweep_level *lv = &s.sweep[k].level[i];
+            stv_modal md;
+            stv_frf f;
+            CHECK(stv_modal_analyze(&lv->model, &md, NULL) == 0);
+            CHECK(!memcmp(&md, &lv->modal, sizeof md));
+            CHECK(stv_study_frf(&lv->model, &md, s.wmax, s.cfg.frequency.points, &f, NULL) == 0);
+            int same = f.n == lv->frf.n && f.points == lv->frf.points &&
+                       !memcmp(f.omega, lv->frf.omega, f.points * sizeof *f.omega) &&
+                       !memcmp(f.npeaks, lv->frf.npeaks, sizeof f.npeaks) &&
+                       !memcmp(f.peaks, lv->frf.peaks, sizeof f.peaks);
+            for (int j = 0; j < f.n && same; j++)
+                same = !memcmp(f.amp[j], lv->frf.amp[j], f.points * sizeof(double)) &&
+                       !memcmp(f.phase_deg[j], lv->frf.phase_deg[j], f.points * sizeof(double));
+            CHECK_MSG(same, "sweep %s level %d", s.sweep[k].key, i + 1);
+            const stv_frf *own = k >= STV_SWEEP_ABSORBER_STIFFNESS ? &s.frf_abs : &s.frf;
+            copies += lv->frf.amp[0] != own->amp[0] &&
+                      !memcmp(lv->frf.amp[0], own->amp[0], own->points * sizeof(double));
+            stv_frf_free(&f);
+        }
+    /* m, kF, cF at × 1, kA at × 1, μ = 0.10: the study's own. */
+    CHECK_MSG(copies == 5, "%d levels equal the study's own response", copies);
     stv_study_free(&s);
 }
 
@@ -261,6 +296,7 @@ int main(void)
     stv_gsl_quiet();
     RUN(excitation_auto_should_be_the_first_undamped_frequency);
     RUN(sweeps_should_start_at_nominal_and_step_equally);
+    RUN(every_sweep_level_should_be_its_own_response);
     RUN(retuned_absorbers_should_each_cancel_the_primary);
     RUN(time_response_should_agree_with_its_ode_cross_check);
     RUN(sensitivity_sweeps_should_pass_through_nominal_with_slope_theta);

@@ -59,6 +59,9 @@ int stv_frf_compute_peaks(const stv_model *m, const double *omega, size_t points
 
 /* The highest finite peak of coordinate j, or NULL (none, or all unbounded). */
 const stv_peak *stv_frf_highest_peak(const stv_frf *f, int j);
+/* dst = a deep copy of src (its arrays malloc'd); 0 or STV_ERR_NOMEM (dst
+ * then empty). */
+int stv_frf_copy(stv_frf *dst, const stv_frf *src);
 void stv_frf_free(stv_frf *f);
 
 /* g = |X_j|² and its first two ω-derivatives at ω for the model's force

@@ -218,6 +218,25 @@ int stv_frf_modal_grid(const stv_modal *md, double wmax, size_t points, double *
     return stv_frf_grid(wmax, points, extra, ne, out, n_out, err);
 }
 
+int stv_frf_copy(stv_frf *dst, const stv_frf *src)
+{
+    *dst = *src;
+    const size_t bytes = src->points * sizeof(double);
+    dst->omega = NULL;
+    for (int j = 0; j < STV_MAX_DOF; j++) dst->amp[j] = dst->phase_deg[j] = NULL;
+    int ok = (dst->omega = malloc(bytes)) != NULL;
+    if (ok) memcpy(dst->omega, src->omega, bytes);
+    for (int j = 0; j < src->n && ok; j++) {
+        if (src->amp[j] && (ok = (dst->amp[j] = malloc(bytes)) != NULL))
+            memcpy(dst->amp[j], src->amp[j], bytes);
+        if (ok && src->phase_deg[j] && (ok = (dst->phase_deg[j] = malloc(bytes)) != NULL))
+            memcpy(dst->phase_deg[j], src->phase_deg[j], bytes);
+    }
+    if (ok) return 0;
+    stv_frf_free(dst);
+    return STV_ERR_NOMEM;
+}
+
 void stv_frf_free(stv_frf *f)
 {
     if (!f) return;

@@ -292,6 +292,13 @@ int stv_study_run(const stv_config *cfg, stv_study *out, stv_error *err)
     }
     task_worker(p);
     if (threaded) pthread_join(th, NULL);
+    /* The sweeps' nominal levels, copied from the study's own response. */
+    for (int k = 0; k < STV_NSWEEPS; k++) {
+        const int abs = k == STV_SWEEP_ABSORBER_STIFFNESS || k == STV_SWEEP_ABSORBER_MASS;
+        if (!p->rc[T_SWEEP0 + k] && !p->rc[abs ? T_FRF_ABS : T_SENS])
+            p->rc[T_SWEEP0 + k] =
+                stv_sweep_fill_nominal(out, &out->sweep[k], &p->err[T_SWEEP0 + k]);
+    }
     /* The first failure in the order the stages ran in one thread before
      * (figure grid, time, sweeps, sensitivities, ride), whichever thread met it. */
     static const int order[NTASKS] = {T_SENS,       T_FRF_ABS,    T_TIME,       T_TIME_ABS,

@@ -63,6 +63,18 @@ static void build_level(const stv_study *s, stv_sweep_kind kind, int i, stv_swee
     }
 }
 
+/* The nominal model a level of kind may equal: the vehicle's, or with the absorber. */
+static int absorber_kind(stv_sweep_kind kind)
+{
+    return kind == STV_SWEEP_ABSORBER_STIFFNESS || kind == STV_SWEEP_ABSORBER_MASS;
+}
+
+static int same_model(const stv_model *a, const stv_model *b)
+{
+    return a->n == b->n && !memcmp(a->M, b->M, sizeof a->M) && !memcmp(a->C, b->C, sizeof a->C) &&
+           !memcmp(a->K, b->K, sizeof a->K) && !memcmp(a->f, b->f, sizeof a->f);
+}
+
 int stv_sweep_run(const stv_study *s, stv_sweep_kind kind, stv_sweep *out, stv_error *err)
 {
     memset(out, 0, sizeof *out);
@@ -78,6 +90,11 @@ int stv_sweep_run(const stv_study *s, stv_sweep_kind kind, stv_sweep *out, stv_e
     for (int i = 0; i < L; i++) {
         stv_sweep_level *lv = &out->level[i];
         build_level(s, kind, i, lv);
+        /* The nominal level (× 1, or the study's μ) is the study's own
+         * model to the bit: its modes and response are copied from the
+         * study's once they are made (stv_sweep_fill_nominal), not made
+         * again (five of the 27 responses on the figure grid). */
+        if (same_model(&lv->model, absorber_kind(kind) ? &s->model_abs : &s->model)) continue;
         int rc = stv_modal_analyze(&lv->model, &lv->modal, err);
         if (!rc)
             rc = stv_study_frf(&lv->model, &lv->modal, s->wmax, s->cfg.frequency.points, &lv->frf,
@@ -87,6 +104,19 @@ int stv_sweep_run(const stv_study *s, stv_sweep_kind kind, stv_sweep *out, stv_e
             stv_sweep_free(out);
             return rc;
         }
+    }
+    return 0;
+}
+
+int stv_sweep_fill_nominal(const stv_study *s, stv_sweep *sw, stv_error *err)
+{
+    const int abs = absorber_kind(sw->kind);
+    for (int i = 0; i < sw->nlevels; i++) {
+        stv_sweep_level *lv = &sw->level[i];
+        if (lv->frf.omega) continue;
+        lv->modal = abs ? s->modal_abs : s->modal;
+        if (stv_frf_copy(&lv->frf, abs ? &s->frf_abs : &s->frf))
+            return stv_error_set(err, STV_ERR_NOMEM, "out of memory for sweep %s", sw->key);
     }
     return 0;
 }

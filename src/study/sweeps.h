@@ -4,8 +4,13 @@
 
 #include "stv/study.h"
 
-/* Runs one family from the already resolved nominal models of s. */
+/* Runs one family from the already resolved nominal models of s. A level
+ * whose model is the study's own (s->model, or s->model_abs for the
+ * absorber's families) is left without modes and response (frf.omega NULL):
+ * stv_sweep_fill_nominal copies them from s->modal and s->frf (or _abs)
+ * once those are made. */
 int stv_sweep_run(const stv_study *s, stv_sweep_kind kind, stv_sweep *out, stv_error *err);
+int stv_sweep_fill_nominal(const stv_study *s, stv_sweep *sw, stv_error *err);
 void stv_sweep_free(stv_sweep *sw);
 
 #endif
