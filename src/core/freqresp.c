@@ -55,9 +55,9 @@ int stv_frf_solve(const stv_model *m, double omega, const double complex *F, dou
 int stv__frf_solve_curve(const stv_model *m, double omega, const double complex *F,
                          double complex *X)
 {
+    if (!stv__small_solve_model(m, omega, F, X)) return 0;
     frf_lu lu;
     const double scale = fill_d(m, omega, &lu);
-    if (!stv__small_solve(&lu, scale, F, X)) return 0;
     const int rc = stv__clu_factor(&lu, 64 * DBL_EPSILON * scale);
     if (!rc) stv__clu_solve(&lu, F, X);
     return rc;

@@ -50,18 +50,21 @@ static inline int inverse(cz det, double scale_n, cz *inv)
     return 0;
 }
 
-int stv__small_solve(const stv_clu *lu, double scale, const double complex *b, double complex *x)
+#define STV_INLINE static inline __attribute__((always_inline))
+
+/* Cramer's rule on a (n = 2 or 3, a constant where inlined). */
+STV_INLINE int cramer(const int n, const cz a[3][3], double scale, const double complex *b,
+                      double complex *x)
 {
-#define A(i, j) ((cz){lu->re[i][j], lu->im[i][j]})
+#define A(i, j) (a[i][j])
     cz inv;
-    if (lu->n == 2) {
+    if (n == 2) {
         const cz b0 = {creal(b[0]), cimag(b[0])}, b1 = {creal(b[1]), cimag(b[1])};
         if (inverse(det2(A(0, 0), A(0, 1), A(1, 0), A(1, 1)), scale * scale, &inv)) return -1;
         x[0] = cx(mul(sub(mul(A(1, 1), b0), mul(A(0, 1), b1)), inv));
         x[1] = cx(mul(sub(mul(A(0, 0), b1), mul(A(1, 0), b0)), inv));
         return 0;
     }
-    if (lu->n != 3) return -1;
     /* The cofactors of the first row give det; a force on the first
      * coordinate alone (the study's) needs no other. */
     const cz c00 = det2(A(1, 1), A(1, 2), A(2, 1), A(2, 2));
@@ -90,4 +93,41 @@ int stv__small_solve(const stv_clu *lu, double scale, const double complex *b, d
     x[2] = cx(mul(add(add(mul(c02, b0), mul(c12, b1)), mul(c22, b2)), inv));
     return 0;
 #undef A
+}
+
+int stv__small_solve(const stv_clu *lu, double scale, const double complex *b, double complex *x)
+{
+    const int n = lu->n;
+    if (n != 2 && n != 3) return -1;
+    cz a[3][3];
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) a[i][j] = (cz){lu->re[i][j], lu->im[i][j]};
+    return n == 2 ? cramer(2, a, scale, b, x) : cramer(3, a, scale, b, x);
+}
+
+/* D(ω) entry by entry as freqresp.c's fill_d makes it (the same operations,
+ * so the same bits), into a small array rather than the LU's 10 × 10 one:
+ * half of a curve point's cost was filling and reading that. */
+STV_INLINE int solve_model(const int n, const stv_model *m, double omega, const double complex *F,
+                           double complex *X)
+{
+    const double w2 = omega * omega;
+    double scale = 0;
+    cz a[3][3];
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) {
+            const double re = m->K[i][j] - w2 * m->M[i][j], im = omega * m->C[i][j];
+            a[i][j] = (cz){re, im};
+            const double s = fabs(re) + fabs(im);
+            scale = s > scale ? s : scale;
+        }
+    return cramer(n, a, scale, F, X);
+}
+
+int stv__small_solve_model(const stv_model *m, double omega, const double complex *F,
+                           double complex *X)
+{
+    if (m->n == 2) return solve_model(2, m, omega, F, X);
+    if (m->n == 3) return solve_model(3, m, omega, F, X);
+    return -1;
 }

@@ -17,6 +17,12 @@
  * of 2,000 points on a 2×2 or 3×3 model costs a third of the LU's. */
 int stv__small_solve(const stv_clu *lu, double scale, const double complex *b, double complex *x);
 
+/* The same on D(ω) = K − ω²M + iωC of m made here (2×2 and 3×3 models; -1,
+ * X untouched, for others and near singular): the same bits as filling an
+ * stv_clu as freqresp.c does and calling stv__small_solve. */
+int stv__small_solve_model(const stv_model *m, double omega, const double complex *F,
+                           double complex *X);
+
 /* D(ω) X = F as the curves solve it (freqresp.c): Cramer's rule on 2×2 and
  * 3×3 models, LU otherwise and near singular; STV_ERR_NUMERIC where LU finds
  * D singular (as stv_frf_solve). Within cond(D) ε of stv_frf_solve, not the
