@@ -45,9 +45,31 @@ static void advise(char *p, size_t n)
     if (hi > lo) (void)madvise((void *)lo, hi - lo, MADV_HUGEPAGE);
 }
 
+/* The stretch from where the arena's top begins to the next huge-page
+ * boundary would be handed out first, on small pages (measured: about 450
+ * faults in each of the two threads of `stv results`). A block over it, never
+ * touched past its header and never freed, makes what follows begin on the
+ * boundary: it holds address space, not memory. Kept reachable here. */
+static void *pads[64];
+static atomic_int npads;
+
+static void pad_to_boundary(size_t each)
+{
+    char *b = malloc(each); /* where a block that big begins: the top */
+    if (!b) return;
+    const uintptr_t at = (uintptr_t)b;
+    free(b);
+    const size_t gap = (size_t)(((at + HUGE_PAGE - 1) & ~(HUGE_PAGE - 1)) - at);
+    if (gap < 64 * 1024) return; /* too little to matter */
+    const int k = atomic_fetch_add(&npads, 1);
+    /* a chunk of gap bytes: its request plus malloc's 8-byte size field,
+     * rounded up to 16, so the next chunk's memory begins at the boundary */
+    if (k < (int)(sizeof pads / sizeof *pads)) pads[k] = malloc(gap - 2 * sizeof(size_t));
+}
+
 void stv_heap_prefer_huge_pages(size_t bytes)
 {
-    if (!atomic_load(&kept)) return;
+    if (!atomic_load(&kept) || !bytes) return;
     /* Blocks this big come from the top of the thread's arena, one after
      * the other, and go back to it on free (nothing is trimmed): the
      * arena's next `bytes` are those ranges, advised before any of them is
@@ -58,6 +80,7 @@ void stv_heap_prefer_huge_pages(size_t bytes)
     size_t each = nblocks ? bytes / nblocks : 0;
     char *block[MAX_BLOCKS];
     size_t got = 0;
+    pad_to_boundary(each);
     while (got < nblocks && (block[got] = malloc(each))) advise(block[got++], each);
     while (got) free(block[--got]);
 }
