@@ -300,27 +300,40 @@ static inline int round_half_up(double x)
     return x - i >= 0.5 ? i + 1 : i;
 }
 
-/* Nearest ramp level of colour c: projects c onto each ramp's line. */
+/* Nearest ramp level of colour c: projects c onto each ramp's line (the
+ * first of equals, the background before any). Every entry of a ramp lies
+ * within sqrt(3)/2 of its line (each channel is rounded), so the error to
+ * a ramp whose line is farther from c than that plus the square root of
+ * the best error so far is larger than the best: its level is not computed
+ * (0.8661 > sqrt(3)/2 leaves room for the doubles' rounding). */
 static void nearest_on_ramps(const stv__palette *pal, const ramp *rp, int nr, uint32_t c,
                              int *best_i, int *best_e2, int *best_max)
 {
     const uint8_t *bg = pal->rgb[0];
     const int w[3] = {(int)(c >> 16) - bg[0], (int)(c >> 8 & 255) - bg[1], (int)(c & 255) - bg[2]};
-    *best_i = 0;
-    *best_e2 = err2_of(bg, c, best_max);
-    for (int r = 0; r < nr && *best_e2; r++) {
+    const double ww = (double)w[0] * w[0] + (double)w[1] * w[1] + (double)w[2] * w[2];
+    int bm, be = err2_of(bg, c, &bm), bi = 0;
+    double reach = sqrt((double)be) + 0.8661, reach2 = reach * reach;
+    for (int r = 0; r < nr && be; r++) {
         int dw = rp[r].d[0] * w[0] + rp[r].d[1] * w[1] + rp[r].d[2] * w[2];
         if (dw <= 0 || !rp[r].dd) continue;
+        /* dd * (squared distance to the line), exact in a double (< 2^53) */
+        if (rp[r].dd * ww - (double)dw * dw > reach2 * rp[r].dd) continue;
         int lv = round_half_up((double)dw / rp[r].dd * rp[r].n);
         if (lv < 1) lv = 1;
         if (lv > rp[r].n) lv = rp[r].n;
         int i = rp[r].first + lv - 1, m, e2 = err2_of(pal->rgb[i], c, &m);
-        if (e2 < *best_e2) {
-            *best_e2 = e2;
-            *best_max = m;
-            *best_i = i;
+        if (e2 < be) {
+            be = e2;
+            bm = m;
+            bi = i;
+            reach = sqrt((double)be) + 0.8661;
+            reach2 = reach * reach;
         }
     }
+    *best_i = bi;
+    *best_e2 = be;
+    *best_max = bm;
 }
 
 /* Most frequent first; equal counts by colour, so the palette is deterministic. */
