@@ -1,7 +1,8 @@
 /* test_png_deflate.c: the encoder's own fast paths against independent
  * decoders. The zlib stream of png_deflate.c is inflated by libdeflate and
- * by zlib and must give back every byte; the run scan of the palette must
- * give back every pixel, for runs of every length 1..40 starting at every
+ * by zlib and must give back every byte (and be the same stream at every
+ * level of vector instructions); the run scan of the palette must give
+ * back every pixel, for runs of every length 1..40 starting at every
  * alignment of a word, in rows from 1 px wide up, rows shifted by a pixel
  * or two, repeated rows and noise. */
 #include <libdeflate.h>
@@ -74,6 +75,18 @@ static void check_roundtrip(stv__zrows *z, const uint8_t *img, int W, int H, con
         int zr = uncompress(back, &zl, zb, (uLong)zlen);
         CHECK_MSG(zr == Z_OK && zl == len && !memcmp(back, img, len), "%s %dx%d: zlib gives %d",
                   what, W, H, zr);
+        /* every lower level of vector instructions the CPU has (png_simd.c):
+         * the same stream */
+        int best = stv__png_simd(-1);
+        uint8_t *again = malloc(cap);
+        for (int level = STV__SIMD_C; level < best; level++) {
+            CHECK(stv__png_simd(level) == level);
+            size_t n = stv__zrows_compress(z, img, len, S, again, cap);
+            CHECK_MSG(n == zlen && !memcmp(again, zb, zlen), "%s %dx%d: another stream at level %d",
+                      what, W, H, level);
+        }
+        stv__png_simd(best);
+        free(again);
         /* a buffer too small for the stream is refused, never overrun */
         size_t small = zlen - 1;
         uint8_t *tight = malloc(small + 16);

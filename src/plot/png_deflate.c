@@ -15,8 +15,8 @@
 
 #include "plot/plot.h"
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
+#if STV__PNG_X86
+#include <immintrin.h>
 #endif
 
 #define MIN_MATCH 3
@@ -105,20 +105,12 @@ static inline void dist_code(int dist, int *sym, int *nextra, int *extra)
     }
 }
 
-/* How many bytes from a equal those from b, up to max: 16 bytes a step
- * (SSE2, which every x86-64 has; elsewhere 8, in a 64-bit word), as most
- * matches here are long (white, the row above). */
-static inline int match_len(const uint8_t *a, const uint8_t *b, int max)
+/* How many bytes from a equal those from b, up to max: most matches here
+ * are long (white, the row above), so a vector of bytes a step. One
+ * version per instruction set (png_simd.c): 8 bytes (a 64-bit word), 16
+ * (SSE2) or 32 (AVX2); each ends in the 8-byte and 1-byte steps. */
+static inline int match_tail(const uint8_t *a, const uint8_t *b, int n, int max)
 {
-    int n = 0;
-#if defined(__SSE2__)
-    for (; n + 16 <= max; n += 16) {
-        __m128i x = _mm_loadu_si128((const __m128i *)(const void *)(a + n));
-        __m128i y = _mm_loadu_si128((const __m128i *)(const void *)(b + n));
-        unsigned m = (unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(x, y)) ^ 0xffffu;
-        if (m) return n + __builtin_ctz(m);
-    }
-#endif
     for (uint64_t x, y; n + 8 <= max; n += 8) {
         memcpy(&x, a + n, 8);
         memcpy(&y, b + n, 8);
@@ -134,6 +126,38 @@ static inline int match_len(const uint8_t *a, const uint8_t *b, int max)
     while (n < max && a[n] == b[n]) n++;
     return n;
 }
+
+static inline int match_len_c(const uint8_t *a, const uint8_t *b, int max)
+{
+    return match_tail(a, b, 0, max);
+}
+
+#if STV__PNG_X86
+static inline int match_len_sse2(const uint8_t *a, const uint8_t *b, int max)
+{
+    int n = 0;
+    for (; n + 16 <= max; n += 16) {
+        __m128i x = _mm_loadu_si128((const __m128i *)(const void *)(a + n));
+        __m128i y = _mm_loadu_si128((const __m128i *)(const void *)(b + n));
+        unsigned m = (unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(x, y)) ^ 0xffffu;
+        if (m) return n + __builtin_ctz(m);
+    }
+    return match_tail(a, b, n, max);
+}
+
+__attribute__((target("avx2"))) static inline int match_len_avx2(const uint8_t *a, const uint8_t *b,
+                                                                 int max)
+{
+    int n = 0;
+    for (; n + 32 <= max; n += 32) {
+        __m256i x = _mm256_loadu_si256((const __m256i *)(const void *)(a + n));
+        __m256i y = _mm256_loadu_si256((const __m256i *)(const void *)(b + n));
+        unsigned m = ~(unsigned)_mm256_movemask_epi8(_mm256_cmpeq_epi8(x, y));
+        if (m) return n + __builtin_ctz(m);
+    }
+    return match_tail(a, b, n, max);
+}
+#endif
 
 /* Huffman code lengths (at most limit bits) for freq[0..n-1]; symbols of
  * frequency 0 get length 0. Frequencies are halved until the tree fits:
@@ -397,8 +421,11 @@ static void write_block(bits *b, const stv__zrows *z, const item *it, int n, int
     put(b, lc[256], ll[256]);
 }
 
-size_t stv__zrows_compress(stv__zrows *z, const uint8_t *in, size_t len, size_t stride,
-                           uint8_t *out, size_t cap)
+/* The stream; inlined into one function per instruction set, with its
+ * match_len. */
+static inline __attribute__((always_inline)) size_t
+compress(stv__zrows *z, const uint8_t *in, size_t len, size_t stride, uint8_t *out, size_t cap,
+         int (*match_len)(const uint8_t *, const uint8_t *, int))
 {
     if (cap < 16) return 0;
     bits b = {out, out + cap - 4, 0, 0, 0}; /* 4 bytes kept for the Adler-32 */
@@ -461,4 +488,35 @@ size_t stv__zrows_compress(stv__zrows *z, const uint8_t *in, size_t len, size_t 
     uint32_t a = libdeflate_adler32(1, in, len);
     for (int k = 3; k >= 0; k--) *b.p++ = (uint8_t)(a >> (8 * k));
     return (size_t)(b.p - out);
+}
+
+static size_t compress_c(stv__zrows *z, const uint8_t *in, size_t len, size_t stride, uint8_t *out,
+                         size_t cap)
+{
+    return compress(z, in, len, stride, out, cap, match_len_c);
+}
+
+#if STV__PNG_X86
+static size_t compress_sse2(stv__zrows *z, const uint8_t *in, size_t len, size_t stride,
+                            uint8_t *out, size_t cap)
+{
+    return compress(z, in, len, stride, out, cap, match_len_sse2);
+}
+
+__attribute__((target("avx2"))) static size_t
+compress_avx2(stv__zrows *z, const uint8_t *in, size_t len, size_t stride, uint8_t *out, size_t cap)
+{
+    return compress(z, in, len, stride, out, cap, match_len_avx2);
+}
+#endif
+
+size_t stv__zrows_compress(stv__zrows *z, const uint8_t *in, size_t len, size_t stride,
+                           uint8_t *out, size_t cap)
+{
+#if STV__PNG_X86
+    int level = stv__png_simd(-1);
+    if (level >= STV__SIMD_AVX2) return compress_avx2(z, in, len, stride, out, cap);
+    if (level >= STV__SIMD_SSE2) return compress_sse2(z, in, len, stride, out, cap);
+#endif
+    return compress_c(z, in, len, stride, out, cap);
 }
