@@ -296,18 +296,11 @@ static void flush_bits(bits *b)
     b->n = 0;
 }
 
-/* One dynamic Huffman block of items it[0..n-1] (and the end of block). */
-static void write_block(bits *b, const stv__zrows *z, const item *it, int n, int final)
+/* One dynamic Huffman block of items it[0..n-1] (and the end of block),
+ * whose symbols' frequencies the parse counted in fl and fd. */
+static void write_block(bits *b, const stv__zrows *z, const item *it, int n, int final,
+                        uint32_t *fl, uint32_t *fd)
 {
-    uint32_t fl[NLITLEN] = {0}, fd[NDIST] = {0};
-    for (int i = 0; i < n; i++) {
-        if (!it[i].dist) {
-            fl[it[i].len]++;
-            continue;
-        }
-        fl[z->len_sym[it[i].len] & 0xffff]++;
-        fd[dist_sym(z, it[i].dist)]++;
-    }
     fl[256] = 1;
     /* two distance codes at least, so the code is complete for any inflater */
     if (!fd[0]) fd[0] = 1;
@@ -439,6 +432,7 @@ compress(stv__zrows *z, const uint8_t *in, size_t len, size_t stride, uint8_t *o
     memset(z->head, 0, sizeof z->head);
     size_t i = 0;
     int n = 0;
+    uint32_t fl[NLITLEN] = {0}, fd[NDIST] = {0}; /* the block's frequencies, counted as it goes */
     while (i < len) {
         int max = len - i < MAX_MATCH ? (int)(len - i) : MAX_MATCH, best = 0;
         size_t bd = 0;
@@ -471,18 +465,23 @@ compress(stv__zrows *z, const uint8_t *in, size_t len, size_t stride, uint8_t *o
         }
         if (best >= MIN_MATCH) {
             z->it[n++] = (item){(uint16_t)best, (uint16_t)bd};
+            fl[z->len_sym[best] & 0xffff]++;
+            fd[dist_sym(z, (int)bd)]++;
             i += (size_t)best;
         } else {
             z->it[n++] = (item){in[i], 0};
+            fl[in[i]]++;
             i++;
         }
         if (n == BLOCK) {
-            write_block(&b, z, z->it, n, i >= len);
+            write_block(&b, z, z->it, n, i >= len, fl, fd);
             n = 0;
+            memset(fl, 0, sizeof fl);
+            memset(fd, 0, sizeof fd);
             if (b.full) return 0;
         }
     }
-    if (n || !len) write_block(&b, z, z->it, n, 1);
+    if (n || !len) write_block(&b, z, z->it, n, 1, fl, fd);
     flush_bits(&b);
     if (b.full) return 0;
     uint32_t a = libdeflate_adler32(1, in, len);
