@@ -414,6 +414,48 @@ static void write_block(bits *b, const stv__zrows *z, const item *it, int n, int
     put(b, lc[256], ll[256]);
 }
 
+/* The longest match at in + i (up to max bytes) among the distances tried:
+ * a run, the row above (more, such as the row above shifted by a pixel,
+ * measured larger: long matches at scattered distances cost more in codes
+ * than they save), then what the hash of the next 4 bytes last saw (a
+ * glyph drawn before); *dist its distance. inner: i >= up (so i >= 1) and
+ * max is MAX_MATCH, which the middle of an image is: its checks go. */
+static inline __attribute__((always_inline)) int
+longest(stv__zrows *z, const uint8_t *in, size_t i, int max, size_t up, int inner, size_t *dist,
+        int (*match_len)(const uint8_t *, const uint8_t *, int))
+{
+    int best = 0;
+    size_t bd = 0;
+    if (!inner && max < 4) return 0;
+    uint32_t here, there;
+    memcpy(&here, in + i, 4);
+    if ((inner || i >= 1) && in[i] == in[i - 1]) {
+        best = match_len(in + i, in + i - 1, max);
+        bd = 1;
+    }
+    if (best < max && (inner || i >= up)) {
+        memcpy(&there, in + i - up, 4);
+        if (here == there) {
+            int l = match_len(in + i, in + i - up, max);
+            if (l > best) best = l, bd = up;
+        }
+    }
+    uint32_t h = (here * 2654435761u) >> (32 - HASH_BITS);
+    if (best < 4) {
+        size_t p = z->head[h];
+        if (p && i - (p - 1) <= MAX_DIST) {
+            memcpy(&there, in + p - 1, 4);
+            if (here == there) {
+                int l = match_len(in + i, in + p - 1, max);
+                if (l > best) best = l, bd = i - (p - 1);
+            }
+        }
+    }
+    z->head[h] = (uint32_t)(i + 1);
+    *dist = bd;
+    return best;
+}
+
 /* The stream; inlined into one function per instruction set, with its
  * match_len. */
 static inline __attribute__((always_inline)) size_t
@@ -424,45 +466,17 @@ compress(stv__zrows *z, const uint8_t *in, size_t len, size_t stride, uint8_t *o
     bits b = {out, out + cap - 4, 0, 0, 0}; /* 4 bytes kept for the Adler-32 */
     put(&b, 0x78, 8);                       /* zlib: deflate, 32 KiB window, no dictionary */
     put(&b, 0x5e, 8);
-    /* the distances tried: a run and the row above (more, such as the row
-     * above shifted by a pixel, measured larger: long matches at scattered
-     * distances cost more in codes than they save), then what the hash of
-     * the next 4 bytes last saw (a glyph drawn before) */
     const size_t up = stride <= MAX_DIST ? stride : 1;
     memset(z->head, 0, sizeof z->head);
     size_t i = 0;
     int n = 0;
     uint32_t fl[NLITLEN] = {0}, fd[NDIST] = {0}; /* the block's frequencies, counted as it goes */
     while (i < len) {
-        int max = len - i < MAX_MATCH ? (int)(len - i) : MAX_MATCH, best = 0;
-        size_t bd = 0;
-        if (max >= 4) {
-            uint32_t here, there;
-            memcpy(&here, in + i, 4);
-            if (i >= 1 && in[i] == in[i - 1]) {
-                best = match_len(in + i, in + i - 1, max);
-                bd = 1;
-            }
-            if (best < max && i >= up) {
-                memcpy(&there, in + i - up, 4);
-                if (here == there) {
-                    int l = match_len(in + i, in + i - up, max);
-                    if (l > best) best = l, bd = up;
-                }
-            }
-            uint32_t h = (here * 2654435761u) >> (32 - HASH_BITS);
-            if (best < 4) {
-                size_t p = z->head[h];
-                if (p && i - (p - 1) <= MAX_DIST) {
-                    memcpy(&there, in + p - 1, 4);
-                    if (here == there) {
-                        int l = match_len(in + i, in + p - 1, max);
-                        if (l > best) best = l, bd = i - (p - 1);
-                    }
-                }
-            }
-            z->head[h] = (uint32_t)(i + 1);
-        }
+        size_t bd;
+        int best = i >= up && len - i >= MAX_MATCH
+                       ? longest(z, in, i, MAX_MATCH, up, 1, &bd, match_len)
+                       : longest(z, in, i, len - i < MAX_MATCH ? (int)(len - i) : MAX_MATCH, up, 0,
+                                 &bd, match_len);
         if (best >= MIN_MATCH) {
             z->it[n++] = (item){(uint16_t)best, (uint16_t)bd};
             fl[z->len_sym[best] & 0xffff]++;
