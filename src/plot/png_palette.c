@@ -132,6 +132,13 @@ static inline int cached_id(stv__colours *t, cached *cache, const uint32_t *p)
  * each. One version per instruction set (png_simd.c). */
 static inline unsigned starts16_c(const uint32_t *p)
 {
+    /* most steps are inside one colour (a figure's white): all 16 pixels
+     * equal to p[-1] is eight 64-bit compares */
+    const uint64_t w2 = (uint64_t)p[-1] << 32 | p[-1];
+    uint64_t a[8], d = 0;
+    memcpy(a, p, sizeof a);
+    for (int i = 0; i < 8; i++) d |= a[i] ^ w2;
+    if (!d) return 0;
     unsigned m = 0;
     for (int i = 0; i < 16; i++) m |= (unsigned)(p[i] != p[i - 1]) << i;
     return m;
