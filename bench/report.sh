@@ -11,7 +11,17 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 
 # median wall time in ms of a command run $runs times (output discarded)
+# (hyperfine, when installed, times the process alone; the shell's own clock
+# adds the fork and two `date` processes, ~5 ms, to every run)
 wall() {
+    if command -v hyperfine > /dev/null; then
+        local j
+        j=$(mktemp)
+        hyperfine -N -w 1 -r "$runs" -i --export-json "$j" -- "$(printf '%q ' "$@")" > /dev/null 2>&1
+        python3 -c 'import json,sys; print(round(1000 * json.load(open(sys.argv[1]))["results"][0]["median"], 1))' "$j"
+        rm -f "$j"
+        return
+    fi
     local t=() s e
     for _ in $(seq "$runs"); do
         s=$(date +%s%N); "$@" > /dev/null 2>&1 || true; e=$(date +%s%N)
