@@ -325,6 +325,42 @@ static size_t spell(char *o, uint64_t v, int P, int X)
     return (size_t)(s - o);
 }
 
+/* x = m 2^e with m of bitlen bits, scaled to s->F = floor(x 10^(16-E)) of
+ * exactly 17 digits; returns E, x's decimal exponent. */
+static int scale_17_digits(uint64_t m, int e, int bitlen, scaled *s)
+{
+    /* E = floor(log10 x) from the bit length: off by at most one, fixed below */
+    int E = (int)((e + bitlen - 1) * 0.30102999566398120);
+    if ((e + bitlen - 1) < 0) E -= 1;
+    for (;;) {
+        scale(m, e, 16 - E, s);
+        if (s->F >= POW10[17])
+            E++;
+        else if (s->F < POW10[16])
+            E--;
+        else
+            return E;
+    }
+}
+
+/* Spells d of `digits` digits (a rounded F, so it may have reached 10^digits)
+ * at decimal exponent E. */
+static size_t spell_rounded(char *o, uint64_t d, int digits, int E)
+{
+    if (d == POW10[digits]) {
+        d = POW10[digits - 1];
+        E++;
+    }
+    return spell(o, d, digits, E);
+}
+
+/* The 17 digits of s rounded half to even, spelled. */
+static size_t spell_17(char *o, const scaled *s, int E)
+{
+    const int h = half_cmp(s);
+    return spell_rounded(o, s->F + (uint64_t)(h > 0 || (h == 0 && (s->F & 1))), 17, E);
+}
+
 size_t stv_format_double(double x, char out[32])
 {
     uint64_t bits;
@@ -343,20 +379,8 @@ size_t stv_format_double(double x, char out[32])
     }
     uint64_t m = be ? frac | 1ull << 52 : frac;
     int e = be ? be - 1075 : -1074;
-    /* E = floor(log10 x) from the bit length: off by at most one, fixed below */
-    int bitlen = 64 - __builtin_clzll(m);
-    int E = (int)((e + bitlen - 1) * 0.30102999566398120);
-    if ((e + bitlen - 1) < 0) E -= 1;
     scaled s;
-    for (;;) {
-        scale(m, e, 16 - E, &s);
-        if (s.F >= POW10[17])
-            E++;
-        else if (s.F < POW10[16])
-            E--;
-        else
-            break;
-    }
+    const int E = scale_17_digits(m, e, 64 - __builtin_clzll(m), &s);
     /* 15 digits: F / 100 rounded half to even (R/Den breaks the tie) */
     uint64_t q = s.F / 100, r = s.F % 100;
     int up = r > 50 || (r == 50 && (!rem_zero(&s) || (q & 1)));
@@ -367,22 +391,8 @@ size_t stv_format_double(double x, char out[32])
      * rounds to the even mantissa */
     int c = dist_cmp(&s, k, 2, &above);
     if (!above && frac == 0 && be > 1) c = dist_cmp(&s, k, 4, &above);
-    if (c < 0 || (c == 0 && !(m & 1))) {
-        int X = E;
-        if (d15 == POW10[15]) {
-            d15 = POW10[14];
-            X++;
-        }
-        return (size_t)(o - out) + spell(o, d15, 15, X);
-    }
-    int h = half_cmp(&s);
-    uint64_t d17 = s.F + (uint64_t)(h > 0 || (h == 0 && (s.F & 1)));
-    int X = E;
-    if (d17 == POW10[17]) {
-        d17 = POW10[16];
-        X++;
-    }
-    return (size_t)(o - out) + spell(o, d17, 17, X);
+    if (c < 0 || (c == 0 && !(m & 1))) return (size_t)(o - out) + spell_rounded(o, d15, 15, E);
+    return (size_t)(o - out) + spell_17(o, &s, E);
 }
 
 /* ------------------------------------------------ cJSON's spelling */
@@ -422,19 +432,9 @@ size_t stv_format_double_cjson(double x, char out[32])
     char *o = out;
     if (bits >> 63) *o++ = '-';
     const uint64_t m = frac | 1ull << 52;
-    const int e = be - 1075, bitlen = 53;
-    int E = (int)((e + bitlen - 1) * 0.30102999566398120);
-    if ((e + bitlen - 1) < 0) E -= 1;
+    const int e = be - 1075;
     scaled s;
-    for (;;) {
-        scale(m, e, 16 - E, &s);
-        if (s.F >= POW10[17])
-            E++;
-        else if (s.F < POW10[16])
-            E--;
-        else
-            break;
-    }
+    const int E = scale_17_digits(m, e, 53, &s);
     if (s.wide) return cjson_slow(x, out);
     uint64_t q = s.F / 100, r = s.F % 100;
     int up = r > 50 || (r == 50 && (!rem_zero(&s) || (q & 1)));
@@ -445,20 +445,6 @@ size_t stv_format_double_cjson(double x, char out[32])
      * i.e. nearer than 1.5 u; on the tie strtod takes the even mantissa, the
      * neighbour when m is odd. */
     const int c = dist_cmp_3half(&s, k);
-    if (c < 0 || (c == 0 && (m & 1))) {
-        int X = E;
-        if (d15 == POW10[15]) {
-            d15 = POW10[14];
-            X++;
-        }
-        return (size_t)(o - out) + spell(o, d15, 15, X);
-    }
-    const int h = half_cmp(&s);
-    uint64_t d17 = s.F + (uint64_t)(h > 0 || (h == 0 && (s.F & 1)));
-    int X = E;
-    if (d17 == POW10[17]) {
-        d17 = POW10[16];
-        X++;
-    }
-    return (size_t)(o - out) + spell(o, d17, 17, X);
+    if (c < 0 || (c == 0 && (m & 1))) return (size_t)(o - out) + spell_rounded(o, d15, 15, E);
+    return (size_t)(o - out) + spell_17(o, &s, E);
 }
