@@ -77,7 +77,8 @@ void stv_heap_prefer_huge_pages(size_t bytes)
     enum { MAX_BLOCKS = 8 };
     size_t nblocks = (bytes + ARENA_BLOCK / 2 - 1) / (ARENA_BLOCK / 2);
     if (nblocks > MAX_BLOCKS) nblocks = MAX_BLOCKS;
-    size_t each = nblocks ? bytes / nblocks : 0;
+    size_t each = bytes / nblocks;
+    if (each > ARENA_BLOCK / 2) each = ARENA_BLOCK / 2; /* past 128 MB: the first 128 */
     char *block[MAX_BLOCKS];
     size_t got = 0;
     pad_to_boundary(each);
