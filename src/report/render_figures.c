@@ -2,10 +2,8 @@
  * a time from a list, builds each through the caller's builder and writes its PNG and CSV. */
 #include "report/render_figures.h"
 
-#include <malloc.h>
 #include <pthread.h>
 #include <signal.h>
-#include <sys/resource.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
