@@ -13,8 +13,7 @@
 /* D(ω) = K − ω²M + iωC factored by complex LU, for one or more solves. */
 typedef stv_clu frf_lu;
 
-/* D into lu; returns the largest |Re| + |Im| of its entries. */
-static double fill_d(const stv_model *m, double omega, frf_lu *lu)
+static int lu_factor(const stv_model *m, double omega, frf_lu *lu)
 {
     const int n = m->n;
     const double w2 = omega * omega;
@@ -28,12 +27,6 @@ static double fill_d(const stv_model *m, double omega, frf_lu *lu)
             const double a = fabs(re) + fabs(im); /* cheaper than hypot, same role */
             scale = a > scale ? a : scale;        /* fmax is a libm call here */
         }
-    return scale;
-}
-
-static int lu_factor(const stv_model *m, double omega, frf_lu *lu)
-{
-    const double scale = fill_d(m, omega, lu);
     /* A pivot at rounding level of the matrix means D is singular: an
      * undamped resonance. Say so plainly rather than return inf or NaN. */
     return stv__clu_factor(lu, 64 * DBL_EPSILON * scale);
@@ -55,12 +48,7 @@ int stv_frf_solve(const stv_model *m, double omega, const double complex *F, dou
 int stv__frf_solve_curve(const stv_model *m, double omega, const double complex *F,
                          double complex *X)
 {
-    if (!stv__small_solve_model(m, omega, F, X)) return 0;
-    frf_lu lu;
-    const double scale = fill_d(m, omega, &lu);
-    const int rc = stv__clu_factor(&lu, 64 * DBL_EPSILON * scale);
-    if (!rc) stv__clu_solve(&lu, F, X);
-    return rc;
+    return stv__small_solve_model(m, omega, F, X) ? stv_frf_solve(m, omega, F, X) : 0;
 }
 
 double stv_frf_peak_amplitude(const stv_model *m, int j, double omega)
