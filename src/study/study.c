@@ -294,8 +294,8 @@ int stv_study_run(const stv_config *cfg, stv_study *out, stv_error *err)
     if (threaded) pthread_join(th, NULL);
     /* The sweeps' nominal levels, copied from the study's own response. */
     for (int k = 0; k < STV_NSWEEPS; k++) {
-        const int abs = k == STV_SWEEP_ABSORBER_STIFFNESS || k == STV_SWEEP_ABSORBER_MASS;
-        if (!p->rc[T_SWEEP0 + k] && !p->rc[abs ? T_FRF_ABS : T_SENS])
+        const int nominal_task = stv_sweep_with_absorber((stv_sweep_kind)k) ? T_FRF_ABS : T_SENS;
+        if (!p->rc[T_SWEEP0 + k] && !p->rc[nominal_task])
             p->rc[T_SWEEP0 + k] =
                 stv_sweep_fill_nominal(out, &out->sweep[k], &p->err[T_SWEEP0 + k]);
     }

@@ -63,8 +63,7 @@ static void build_level(const stv_study *s, stv_sweep_kind kind, int i, stv_swee
     }
 }
 
-/* The nominal model a level of kind may equal: the vehicle's, or with the absorber. */
-static int absorber_kind(stv_sweep_kind kind)
+int stv_sweep_with_absorber(stv_sweep_kind kind)
 {
     return kind == STV_SWEEP_ABSORBER_STIFFNESS || kind == STV_SWEEP_ABSORBER_MASS;
 }
@@ -94,7 +93,8 @@ int stv_sweep_run(const stv_study *s, stv_sweep_kind kind, stv_sweep *out, stv_e
          * model to the bit: its modes and response are copied from the
          * study's once they are made (stv_sweep_fill_nominal), not made
          * again (five of the 27 responses on the figure grid). */
-        if (same_model(&lv->model, absorber_kind(kind) ? &s->model_abs : &s->model)) continue;
+        if (same_model(&lv->model, stv_sweep_with_absorber(kind) ? &s->model_abs : &s->model))
+            continue;
         int rc = stv_modal_analyze(&lv->model, &lv->modal, err);
         if (!rc)
             rc = stv_study_frf(&lv->model, &lv->modal, s->wmax, s->cfg.frequency.points, &lv->frf,
@@ -110,7 +110,7 @@ int stv_sweep_run(const stv_study *s, stv_sweep_kind kind, stv_sweep *out, stv_e
 
 int stv_sweep_fill_nominal(const stv_study *s, stv_sweep *sw, stv_error *err)
 {
-    const int abs = absorber_kind(sw->kind);
+    const int abs = stv_sweep_with_absorber(sw->kind);
     for (int i = 0; i < sw->nlevels; i++) {
         stv_sweep_level *lv = &sw->level[i];
         if (lv->frf.omega) continue;

@@ -11,6 +11,8 @@
  * once those are made. */
 int stv_sweep_run(const stv_study *s, stv_sweep_kind kind, stv_sweep *out, stv_error *err);
 int stv_sweep_fill_nominal(const stv_study *s, stv_sweep *sw, stv_error *err);
+/* Whether kind varies the model with the absorber (its nominal is s->model_abs). */
+int stv_sweep_with_absorber(stv_sweep_kind kind);
 void stv_sweep_free(stv_sweep *sw);
 
 #endif
