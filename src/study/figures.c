@@ -380,12 +380,26 @@ void stv__placer_block_axes(stv__placer *p, double pt)
 
 void stv__placer_block_line(stv__placer *p, const double *x, const double *y, size_t n)
 {
+    /* chords of at least CHORD_PX (and a piece's last point): a label is
+     * tens of pixels, and a curve of thousands of points would fill seg */
+    const double CHORD_PX = 8;
     const int cap = (int)(sizeof p->seg / sizeof p->seg[0]);
-    for (size_t i = 1; i < n && p->nseg < cap; i++) {
-        if (!isfinite(x[i - 1] + y[i - 1] + x[i] + y[i])) continue;
+    int have = 0; /* a kept point of the current piece */
+    double ax = 0, ay = 0;
+    for (size_t i = 0; i < n && p->nseg < cap; i++) {
+        if (!isfinite(x[i] + y[i])) {
+            have = 0; /* NaN breaks the line */
+            continue;
+        }
+        const double px = (x[i] - p->x0) * p->sx, py = (y[i] - p->y0) * p->sy;
+        const int last = i + 1 == n || !isfinite(x[i + 1] + y[i + 1]);
+        if (!have || (!last && hypot(px - ax, py - ay) < CHORD_PX)) {
+            if (!have) ax = px, ay = py, have = 1;
+            continue;
+        }
         double *s = p->seg[p->nseg++];
-        s[0] = (x[i - 1] - p->x0) * p->sx, s[1] = (y[i - 1] - p->y0) * p->sy;
-        s[2] = (x[i] - p->x0) * p->sx, s[3] = (y[i] - p->y0) * p->sy;
+        s[0] = ax, s[1] = ay, s[2] = px, s[3] = py;
+        ax = px, ay = py;
     }
 }
 

@@ -206,16 +206,7 @@ static void guide_wn(const stv_study *s, stv_axes *ax, const view *v, double wn_
         stv_fig_line(
             ax, xs, ys, 2 * H + 1,
             &(stv_line_desc){.color = guide, .width = 0.8f, .dash = STV_DASH_DOTTED, .z = -2});
-        /* for the labels, every 8th point (chords of 1/75 of the view) and
-         * the break between the halves */
-        double cx[2 * N / 8 + 3], cy[2 * N / 8 + 3];
-        size_t nc = 0;
-        for (int q = 0; q < 2 * H + 1; q++)
-            if (q % 8 == 0 || q == H || q == H - 1 || q == H + 1 || q == 2 * H) {
-                cx[nc] = xs[q];
-                cy[nc++] = ys[q];
-            }
-        stv__placer_block_line(pl, cx, cy, nc);
+        stv__placer_block_line(pl, xs, ys, 2 * H + 1);
         /* Labelled right of the imaginary axis, where a stable system's
          * view is empty (the ζ labels take the left and top borders). */
         double lx = 0.01 * (v->x1 - v->x0), ly = sqrt(fmax(r * r - lx * lx, 0));

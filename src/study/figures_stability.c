@@ -213,18 +213,11 @@ int stv__fig_stability_locus(stv__figctx *c)
                 &(stv_line_desc){.label = k == 0 ? lab : NULL, .color = col, .width = 2.0f});
         }
     }
-    /* The names keep off the tracks and the axes where they can (a track is
-     * 200 chords at most for the placer). */
+    /* The names keep off the tracks and the axes where they can. */
     stv__placer_block_axes(&pl, 0.8);
     for (int k = 0; !rc && k < STV_STABILITY_TRACKS; k++) {
-        const int stride = n > 200 ? (n + 199) / 200 : 1;
-        size_t m = 0;
-        for (int i = 0;; i += stride) {
-            if (i > n - 1) i = n - 1; /* the last point too */
-            x[m] = creal(st->ev[k][i]), y[m++] = cimag(st->ev[k][i]);
-            if (i == n - 1) break;
-        }
-        stv__placer_block_line(&pl, x, y, m);
+        for (int i = 0; i < n; i++) x[i] = creal(st->ev[k][i]), y[i] = cimag(st->ev[k][i]);
+        stv__placer_block_line(&pl, x, y, (size_t)n);
     }
     /* Where each track starts (v = 0), and the name of each mode at the top speed. */
     for (int k = 0; !rc && k < STV_STABILITY_TRACKS; k++) {
