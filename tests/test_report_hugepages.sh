@@ -13,6 +13,14 @@ stv="$STV_BUILD_DIR/valgrind-build/stv"
 [ -x "$stv" ] || bash "$STV_SOURCE_DIR/tests/zz_build_tree.sh" valgrind > /dev/null
 out="$STV_TEST_OUT/hugepages"
 rm -rf "$out"
+# In-process, with glibc's malloc: the memory a thread's and the main arena hand out after the
+# hint is (nearly) all on huge pages -- a pad the compiler dropped, or advice given after a
+# block's header was written, left 2 MB stretches of small pages (82-85 % then).
+heap="$STV_TEST_OUT/heap_pages"
+mkdir -p "$STV_TEST_OUT"
+cc -O2 -I"$STV_SOURCE_DIR/include" "$STV_SOURCE_DIR/tests/heap_pages.c" \
+    "$STV_SOURCE_DIR/src/util/heap.c" -lpthread -o "$heap" || { echo "FAIL: cannot build heap_pages"; exit 1; }
+"$heap" || { echo "FAIL: too little of the arenas on huge pages"; exit 1; }
 # the largest AnonHugePages (kB) of a run, sampled every few milliseconds until it ends
 largest() {
     "$@" & local pid=$! max=0 kb state

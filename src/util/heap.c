@@ -10,9 +10,13 @@
 #include <stdlib.h>
 #include <sys/mman.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #define HUGE_PAGE   ((uintptr_t)2 * 1024 * 1024)
 #define ARENA_BLOCK (32 * 1024 * 1024) /* glibc's largest mmap threshold */
+/* glibc gives a thread's arena heaps of this size, each reserved whole
+ * (PROT_NONE past what is in use) and aligned to it. */
+#define THREAD_HEAP ((uintptr_t)64 * 1024 * 1024)
 
 static atomic_int kept;
 
@@ -34,54 +38,65 @@ void stv_heap_keep_freed(void)
      * thesis report when they were first set) */
     mallopt(M_MMAP_THRESHOLD, ARENA_BLOCK); /* bigger blocks still mmap */
     mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
+    /* An arena grows by this much past what is asked: a thread's heap is
+     * made read-write whole (64 MB) at once, and brk moves in 64 MB steps.
+     * Address space, not memory; but a huge page is only given where the
+     * whole 2 MB is already mapped when first touched, and an arena grown a
+     * little at a time is touched at its edge (stv_heap_prefer_huge_pages). */
+    mallopt(M_TOP_PAD, THREAD_HEAP);
     atomic_store(&kept, 1);
 }
 
-/* Advises the huge pages wholly inside [p, p + n). */
-static void advise(char *p, size_t n)
+/* Advises the huge pages wholly inside [lo, hi). */
+static void advise(uintptr_t lo, uintptr_t hi)
 {
-    uintptr_t lo = ((uintptr_t)p + HUGE_PAGE - 1) & ~(HUGE_PAGE - 1);
-    uintptr_t hi = ((uintptr_t)p + n) & ~(HUGE_PAGE - 1);
+    lo = (lo + HUGE_PAGE - 1) & ~(HUGE_PAGE - 1);
+    hi &= ~(HUGE_PAGE - 1);
     if (hi > lo) (void)madvise((void *)lo, hi - lo, MADV_HUGEPAGE);
 }
 
-/* The stretch from where the arena's top begins to the next huge-page
- * boundary would be handed out first, on small pages (measured: about 450
- * faults in each of the two threads of `stv results`). A block over it, never
- * touched past its header and never freed, makes what follows begin on the
- * boundary: it holds address space, not memory. Kept reachable here. */
-static void *pads[64];
+/* Blocks that only fill the stretch from where an arena's top begins to
+ * the next huge-page boundary, which would otherwise be handed out first,
+ * on small pages (measured: about 450 faults in each of the two threads of
+ * `stv results`). Never touched past their headers and never freed, they
+ * hold address space, not memory. Kept reachable here, in a volatile array:
+ * a store the program never reads back is dead to the compiler, and so is
+ * the malloc it came from (gcc -O2 dropped both). */
+static void *volatile pads[64];
 static atomic_int npads;
-
-static void pad_to_boundary(size_t each)
-{
-    char *b = malloc(each); /* where a block that big begins: the top */
-    if (!b) return;
-    const uintptr_t at = (uintptr_t)b;
-    free(b);
-    const size_t gap = (size_t)(((at + HUGE_PAGE - 1) & ~(HUGE_PAGE - 1)) - at);
-    if (gap < 64 * 1024) return; /* too little to matter */
-    const int k = atomic_fetch_add(&npads, 1);
-    /* a chunk of gap bytes: its request plus malloc's 8-byte size field,
-     * rounded up to 16, so the next chunk's memory begins at the boundary */
-    if (k < (int)(sizeof pads / sizeof *pads)) pads[k] = malloc(gap - 2 * sizeof(size_t));
-}
 
 void stv_heap_prefer_huge_pages(size_t bytes)
 {
     if (!atomic_load(&kept) || !bytes) return;
-    /* Blocks this big come from the top of the thread's arena, one after
-     * the other, and go back to it on free (nothing is trimmed): the
-     * arena's next `bytes` are those ranges, advised before any of them is
-     * touched. Each block stays under the mmap threshold. */
-    enum { MAX_BLOCKS = 8 };
-    size_t nblocks = (bytes + ARENA_BLOCK / 2 - 1) / (ARENA_BLOCK / 2);
-    if (nblocks > MAX_BLOCKS) nblocks = MAX_BLOCKS;
-    size_t each = bytes / nblocks;
-    if (each > ARENA_BLOCK / 2) each = ARENA_BLOCK / 2; /* past 128 MB: the first 128 */
-    char *block[MAX_BLOCKS];
-    size_t got = 0;
-    pad_to_boundary(each);
-    while (got < nblocks && (block[got] = malloc(each))) advise(block[got++], each);
-    while (got) free(block[--got]);
+    /* A huge page is given at a first touch only if its 2 MB are advised
+     * and already mapped, and have no small page yet. So, in this order:
+     * 1. A block taken from the top of the calling thread's arena and given
+     *    back tells where the top begins, and grows the arena past what
+     *    will be advised (with M_TOP_PAD, to the end of a thread's heap, or
+     *    64 MB past brk). The two headers it writes fall below the boundary
+     *    and past the advised range.
+     * 2. A pad makes the top begin on the boundary.
+     * 3. The next `bytes` are advised, up to where the arena is mapped.
+     * Advising whole blocks after allocating them, as before, lost a 2 MB
+     * stretch wherever the next block's header fell: ~1,400 small-page
+     * faults of each rendering thread's 7,000. */
+    const size_t cap = ARENA_BLOCK - 2 * HUGE_PAGE; /* the probe stays under the mmap threshold */
+    char *probe = malloc((bytes < cap ? bytes : cap) + HUGE_PAGE);
+    if (!probe) return;
+    const uintptr_t at = (uintptr_t)probe;
+    free(probe);
+    const uintptr_t boundary = (at + HUGE_PAGE - 1) & ~(HUGE_PAGE - 1);
+    const size_t gap = (size_t)(boundary - at);
+    if (gap >= 64 * 1024) { /* less is not worth a pad */
+        const int k = atomic_fetch_add(&npads, 1);
+        /* a chunk of gap bytes: its request plus malloc's 8-byte size field,
+         * rounded up to 16, so the next chunk's memory begins at the
+         * boundary */
+        if (k < (int)(sizeof pads / sizeof *pads)) pads[k] = malloc(gap - 2 * sizeof(size_t));
+    }
+    /* the main arena is mapped up to brk; a thread's heap to its end */
+    const uintptr_t brk_end = (uintptr_t)sbrk(0);
+    const uintptr_t mapped = at < brk_end ? brk_end : (at & ~(THREAD_HEAP - 1)) + THREAD_HEAP;
+    const uintptr_t want = boundary + bytes;
+    advise(boundary, want < mapped ? want : mapped);
 }
