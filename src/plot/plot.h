@@ -191,10 +191,23 @@ typedef struct stv__geom {
     int failed;
     float white_u, white_v; /* atlas texel that is fully opaque */
     int smooth_glyphs;      /* a glyph quad in the batch is rotated or off the pixel grid */
-    size_t triangles;       /* statistics */
-    int *boxes;             /* glyph quads' pixel boxes x0, y0, x1, y1 (for the PNG encoder) */
+    size_t *ramp_runs;      /* vertex ranges [start, end) drawn with the ramp, in pairs */
+    size_t n_ramp_runs, cap_ramp_runs;
+    size_t triangles; /* statistics */
+    int *boxes;       /* glyph quads' pixel boxes x0, y0, x1, y1 (for the PNG encoder) */
     size_t n_boxes, cap_boxes;
 } stv__geom;
+
+/* The stroke ramp: a (STV__RAMP_K + 1)^2 alpha texture, clamped to its
+ * edge and sampled at the nearest texel, whose texel (i, j) holds
+ * 255 (i/K) (j/K). A stroke quad whose coordinates put a = the distance to
+ * one rail and b = the distance to the other at texel (aK, bK) gets
+ * 255 min(a, 1) min(b, 1): opaque from 1 px inside either rail, fading to 0
+ * on it, what a core and two fringes did with three quads, to within
+ * 1/(2K) of the coverage (draw.c): within what the vertex colours' 8 bits
+ * gave. At K = 32 the thesis fig 6 went RGB (a text pixel 9/255 off its
+ * palette colour, against 8); from K = 64 on every figure is indexed. */
+#define STV__RAMP_K 255
 
 typedef struct stv__rgba8 {
     uint8_t c[4];

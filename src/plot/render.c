@@ -68,7 +68,8 @@ struct stv_renderer {
     int samples, level, max_w, max_h;
     int fb_w, fb_h; /* allocated framebuffer size */
     GLuint fbo_ms, rb_ms, fbo, rb;
-    GLuint tex; /* glyph atlas */
+    GLuint tex;      /* glyph atlas */
+    GLuint ramp_tex; /* stroke coverage (plot.h) */
     int tex_generation;
     GLint filter;       /* the atlas's sampling filter now */
     GLint force_filter; /* tests: one filter for every glyph, 0 = chosen per batch */
@@ -189,12 +190,14 @@ void stv_renderer_close(stv_renderer *r)
     if (r->glctx && r->be->make_current(r->glctx, NULL) == 0) {
         if (r->fbo || r->fbo_ms) free_fbos(r);
         if (r->tex && r->gl.DeleteTextures) r->gl.DeleteTextures(1, &r->tex);
+        if (r->ramp_tex && r->gl.DeleteTextures) r->gl.DeleteTextures(1, &r->ramp_tex);
     }
     if (r->glctx) r->be->destroy(r->glctx);
     stv__font_close(r->font);
     stv__png_enc_close(r->enc);
     free(r->geom.v);
     free(r->geom.boxes);
+    free(r->geom.ramp_runs);
     free(r->pixels);
     free(r);
 }
@@ -292,6 +295,23 @@ static int open_gl(stv_renderer *r, const stv_render_options *opt, stv_error *er
     r->gl.GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &maxrb);
     if (maxrb > 0 && r->max_w > maxrb) r->max_w = maxrb;
     if (maxrb > 0 && r->max_h > maxrb) r->max_h = maxrb;
+    /* the stroke ramp (plot.h) */
+    enum { SIDE = STV__RAMP_K + 1 };
+    uint8_t *ramp = malloc(SIDE * SIDE);
+    if (!ramp) return stv_error_set(err, STV_ERR_NOMEM, "render: out of memory");
+    for (int j = 0; j < SIDE; j++)
+        for (int i = 0; i < SIDE; i++)
+            ramp[j * SIDE + i] = (uint8_t)((255 * i * j + STV__RAMP_K * STV__RAMP_K / 2) /
+                                           (STV__RAMP_K * STV__RAMP_K));
+    r->gl.GenTextures(1, &r->ramp_tex);
+    r->gl.BindTexture(GL_TEXTURE_2D, r->ramp_tex);
+    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    r->gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    r->gl.TexImage2D(GL_TEXTURE_2D, 0, GL_ALPHA8, SIDE, SIDE, 0, GL_ALPHA, GL_UNSIGNED_BYTE, ramp);
+    free(ramp);
     stv__atlas *a = stv__font_atlas(r->font);
     r->gl.GenTextures(1, &r->tex);
     r->gl.BindTexture(GL_TEXTURE_2D, r->tex);
@@ -375,19 +395,37 @@ static void flush(void *p)
         r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
         r->filter = filter;
     }
-    size_t first = 0;
-    int textured = v[0].u != wu || v[0].v != wv;
-    for (size_t i = 3; i <= r->geom.n; i += 3) {
-        int t = i < r->geom.n ? v[i].u != wu || v[i].v != wv : !textured;
-        if (t == textured) continue;
-        if (textured)
-            r->gl.Enable(GL_TEXTURE_2D);
-        else
-            r->gl.Disable(GL_TEXTURE_2D);
-        r->gl.DrawArrays(GL_TRIANGLES, (GLint)first, (GLsizei)(i - first));
+    /* runs of plain triangles, glyphs (the atlas) and strokes (the ramp) */
+    enum { PLAIN, GLYPH, STROKE };
+    const size_t *runs = r->geom.ramp_runs, nruns = r->geom.n_ramp_runs;
+    size_t next_run = 0, first = 0;
+    int bound = GLYPH; /* the atlas is bound between batches */
+    int kind = -1;
+    for (size_t i = 0; i <= r->geom.n; i += 3) {
+        int k = -1;
+        if (i < r->geom.n) {
+            while (next_run < nruns && runs[2 * next_run + 1] <= i) next_run++;
+            k = next_run < nruns && runs[2 * next_run] <= i ? STROKE
+                : v[i].u != wu || v[i].v != wv              ? GLYPH
+                                                            : PLAIN;
+        }
+        if (k == kind) continue;
+        if (kind >= 0) {
+            if (kind == PLAIN) {
+                r->gl.Disable(GL_TEXTURE_2D);
+            } else {
+                r->gl.Enable(GL_TEXTURE_2D);
+                if (bound != kind)
+                    r->gl.BindTexture(GL_TEXTURE_2D, kind == STROKE ? r->ramp_tex : r->tex);
+                bound = kind;
+            }
+            r->gl.DrawArrays(GL_TRIANGLES, (GLint)first, (GLsizei)(i - first));
+        }
         first = i;
-        textured = t;
+        kind = k;
     }
+    if (bound != GLYPH) r->gl.BindTexture(GL_TEXTURE_2D, r->tex);
+    r->geom.n_ramp_runs = 0;
     r->geom.n = 0;
     r->geom.smooth_glyphs = 0;
 }
@@ -464,6 +502,7 @@ static int render(stv_renderer *r, const stv_figure *f, stv_error *err)
     if (a->generation != r->tex_generation) r->tex_generation = a->generation;
     stv__font_on_full(r->font, flush, r);
     r->geom.n = 0;
+    r->geom.n_ramp_runs = 0;
     r->geom.smooth_glyphs = 0;
     r->geom.failed = 0;
     r->geom.triangles = 0;
