@@ -168,6 +168,69 @@ static void diagonal_edges_should_be_antialiased(void)
     stv_figure_free(f);
 }
 
+/* A black line on white: the coverage of a pixel column, summed across it,
+ * is the width the line crosses there (its width / cos of its slope),
+ * wherever it falls between pixel centres, and from 1 px inside either edge
+ * it is opaque. Strokes take their edges from a ramp texture (plot.h), one
+ * quad a segment: a ramp sampled at the wrong texels, or the wrong way
+ * round, changes the sum or leaves the core grey. */
+typedef struct crossing {
+    double sum, want; /* px */
+    int grey;         /* pixels inside the core that are not black */
+} crossing;
+
+static crossing cross_line(double y0, double y1, double width_pt)
+{
+    crossing c = {-1, 0, 0};
+    stv_figure *f = stv_figure_new(&(stv_figure_desc){.width = 800, .height = 500});
+    stv_axes *ax =
+        stv_fig_axes(f, 0, 0,
+                     &(stv_axes_desc){.x = {.fixed = 1, .min = 0, .max = 1, .no_grid = 1},
+                                      .y = {.fixed = 1, .min = 0, .max = 1, .no_grid = 1}});
+    double x[2] = {0, 1}, y[2] = {y0, y1};
+    stv_fig_line(ax, x, y, 2, &(stv_line_desc){.color = STV_BLACK, .width = width_pt});
+    img m;
+    stv_figure_layout *l = NULL;
+    if (!render(f, &m) && !stv_renderer_layout(R, f, &l, NULL)) {
+        const stv_axes_layout *a = &l->axes[0];
+        const double w = width_pt * l->px_per_pt;
+        const double dx = stv_axis_to_px(a, 'x', 1) - stv_axis_to_px(a, 'x', 0);
+        const double dy = stv_axis_to_px(a, 'y', y1) - stv_axis_to_px(a, 'y', y0);
+        const double across = hypot(dx, dy) / fabs(dx); /* 1 / cos of the slope */
+        const int col = (int)lround(stv_axis_to_px(a, 'x', 0.55));
+        const double yc =
+            stv_axis_to_px(a, 'y', y0 + (col - stv_axis_to_px(a, 'x', 0)) / dx * (y1 - y0));
+        c.want = w * across;
+        c.sum = 0;
+        for (int yy = (int)yc - 40; yy <= (int)yc + 40; yy++) {
+            const int v = px(&m, col, yy)[0];
+            c.sum += (255 - v) / 255.0;
+            if (fabs(yy - yc) + 1.5 < 0.5 * c.want && v > 3) c.grey++;
+        }
+        free(m.p);
+    }
+    stv_figure_layout_free(l);
+    stv_figure_free(f);
+    return c;
+}
+
+static void a_stroke_should_cover_its_width(void)
+{
+    const double widths[] = {0.3, 1, 2, 4}; /* pt; under 1 px a line fades instead */
+    for (size_t k = 0; k < sizeof widths / sizeof *widths; k++)
+        for (int shift = 0; shift < 4; shift++) {
+            const double y = 0.5 + shift * 0.0011; /* about a quarter pixel apart */
+            for (int sloped = 0; sloped < 2; sloped++) {
+                crossing c = cross_line(y - 0.3 * sloped, y + 0.3 * sloped, widths[k]);
+                CHECK_MSG(fabs(c.sum - c.want) < 0.05 * (1 + c.want / 4),
+                          "width %.1f pt%s at y %.4f: a column crosses %.3f px, want %.3f",
+                          widths[k], sloped ? ", sloped" : "", y, c.sum, c.want);
+                CHECK_MSG(c.grey == 0, "width %.1f pt: %d grey pixels inside the line", widths[k],
+                          c.grey);
+            }
+        }
+}
+
 static void huge_values_should_be_clipped_not_wrapped(void)
 {
     stv_figure *f = stv_figure_new(&(stv_figure_desc){.width = 640, .height = 400});
@@ -370,6 +433,7 @@ int main(void)
     RUN(image_should_have_the_exact_size_and_text_chunks);
     RUN(line_colour_should_be_along_its_path_and_not_outside);
     RUN(diagonal_edges_should_be_antialiased);
+    RUN(a_stroke_should_cover_its_width);
     RUN(huge_values_should_be_clipped_not_wrapped);
     RUN(nan_should_leave_a_gap);
     RUN(log_axis_should_draw_decade_ticks);
