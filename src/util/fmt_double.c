@@ -283,14 +283,25 @@ static const uint64_t POW10[18] = {1ull,
                                    10000000000000000ull,
                                    100000000000000000ull};
 
+/* "00" to "99": digits two at a time, half the divisions (the CSVs' 390k
+ * numbers are mostly 17 digits; spelling them was 40 % of building the
+ * figures) */
+static const char PAIRS[201] = "00010203040506070809101112131415161718192021222324"
+                               "25262728293031323334353637383940414243444546474849"
+                               "50515253545556575859606162636465666768697071727374"
+                               "75767778798081828384858687888990919293949596979899";
+
 /* %.{P}g of the P-digit integer v (10^(P-1) <= v < 10^P) times 10^(X-P+1). */
 static size_t spell(char *o, uint64_t v, int P, int X)
 {
     char dig[20];
-    for (int i = P - 1; i >= 0; i--) {
-        dig[i] = (char)('0' + v % 10);
-        v /= 10;
+    int left = P; /* digits still to write, from the right */
+    for (; left >= 2; left -= 2) {
+        const uint64_t q = v / 100;
+        memcpy(dig + left - 2, PAIRS + 2 * (v - 100 * q), 2);
+        v = q;
     }
+    if (left) dig[0] = (char)('0' + v);
     int nd = P;
     while (nd > 1 && dig[nd - 1] == '0') nd--; /* %g drops trailing zeros */
     char *s = o;
