@@ -488,14 +488,17 @@ static int cache_px(const stv_axes *ax, const stv_axes_layout *al, px_cache *pc)
     return 1;
 }
 
-/* How much data the box would hide: curve length inside, markers, bars. */
+/* How much data the box would hide: curve length inside, markers, bars.
+ * Every term adds, so once the sum reaches `enough` (the best candidate's)
+ * the rest cannot make this one win: it stops there, with a badness of at
+ * least enough. */
 static double badness(const stv_axes *ax, const stv_axes_layout *al, const px_cache *pc, stv_rect b,
-                      float fs)
+                      float fs, double enough)
 {
     double bad = 0;
     size_t k0 = 0;
     const bounds *run = pc->run;
-    for (size_t i = 0; i < ax->n_series; k0 += ax->series[i].n, i++) {
+    for (size_t i = 0; i < ax->n_series && bad < enough; k0 += ax->series[i].n, i++) {
         const stv__series *s = &ax->series[i];
         const size_t nruns = (s->n + CHUNK - 1) / CHUNK;
         if (s->kind == STV__HLINE || s->kind == STV__VLINE) {
@@ -504,6 +507,7 @@ static double badness(const stv_axes *ax, const stv_axes_layout *al, const px_ca
         }
         double px0 = NAN, py0 = NAN;
         for (size_t k = 0; k < s->n; k++) {
+            if (k % CHUNK == 0 && bad >= enough) return bad;
             if (k % CHUNK == 0 && misses(run++, b)) {
                 /* the run adds nothing; go on from its last point */
                 k += (s->n - k < CHUNK ? s->n - k : CHUNK) - 1;
@@ -587,8 +591,8 @@ static double best_spot(const stv_axes *ax, const stv_axes_layout *al, float w, 
     *bk = 0;
     if (!cache_px(ax, al, &pc)) return 0; /* out of memory: upper right */
     for (int k = 0; k < 10; k++) {
-        double bad =
-            badness(ax, al, &pc, legend_at(STV_LEGEND_BEST, k, al->plot, w, h, fs * 0.5f), fs);
+        double bad = badness(ax, al, &pc, legend_at(STV_LEGEND_BEST, k, al->plot, w, h, fs * 0.5f),
+                             fs, best - 1e-9);
         if (bad < best - 1e-9) {
             best = bad;
             *bk = k;
