@@ -18,10 +18,12 @@ set(STV_TEST_ENV
   "STV_BUILD_DIR=${PROJECT_BINARY_DIR}"
   "LSAN_OPTIONS=print_suppressions=0")
 
+# The PNG tests decode what stv wrote with zlib (libpng-dev brings it).
+pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 foreach(src ${STV_C_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE libstv)
+  target_link_libraries(${name} PRIVATE libstv PkgConfig::ZLIB)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${name} PRIVATE
     STV_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

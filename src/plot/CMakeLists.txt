@@ -1,6 +1,18 @@
 # plot: figure spec, ticks, layout, text, geometry, GL renderer, PNG writer.
-target_sources(libstv PRIVATE figure.c ticks.c layout.c layout_check.c text.c draw.c paint.c paint_gl.c paint_vec.c paint_svg.c paint_pdf.c render.c render_vector.c png_palette.c png_deflate.c png_write.c png_simd.c)
-target_link_libraries(libstv PUBLIC PkgConfig::PNG PkgConfig::DEFLATE PkgConfig::FREETYPE PkgConfig::FONTCONFIG PkgConfig::CAIRO)
+target_sources(libstv PRIVATE figure.c ticks.c layout.c layout_check.c text.c draw.c paint.c paint_gl.c paint_vec.c paint_svg.c paint_pdf.c cairo_lazy.c render.c render_vector.c png_palette.c png_deflate.c png_write.c png_simd.c)
+target_link_libraries(libstv PUBLIC PkgConfig::PNG PkgConfig::DEFLATE PkgConfig::FREETYPE PkgConfig::FONTCONFIG ${CMAKE_DL_LIBS})
+# Headers only: libcairo is opened with dlopen when a PDF is drawn (cairo_lazy.c),
+# so no other command loads it and the libraries it pulls in.
+target_include_directories(libstv PRIVATE ${CAIRO_INCLUDE_DIRS})
+find_library(STV_CAIRO_LIBRARY NAMES cairo HINTS ${CAIRO_LIBRARY_DIRS})
+if(STV_CAIRO_LIBRARY)
+  get_filename_component(_cairo_real "${STV_CAIRO_LIBRARY}" REALPATH)
+  get_filename_component(_cairo_name "${_cairo_real}" NAME)
+  string(REGEX MATCH "^libcairo\\.so\\.[0-9]+" _cairo_soname "${_cairo_name}")
+  if(_cairo_soname)
+    target_compile_definitions(libstv PRIVATE STV_CAIRO_SONAME="${_cairo_soname}")
+  endif()
+endif()
 # The GL context is the one backend-specific file (see plot.h, stv__gl_backend).
 if(STV_GL_BACKEND STREQUAL "EGL")
   target_sources(libstv PRIVATE gl_context_egl.c)

@@ -5,14 +5,12 @@
  * searched. The file is the same bytes on every run: cairo 1.16 writes
  * the clock into /CreationDate (it does not read SOURCE_DATE_EPOCH) unless
  * the date is set, and an empty date leaves it out. */
-#include <cairo-ft.h>
-#include <cairo-pdf.h>
-#include <cairo.h>
 #include <fontconfig/fontconfig.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "plot/cairo_lazy.h"
 #include "plot/plot.h"
 
 typedef struct pdf_painter {
@@ -203,6 +201,8 @@ int stv__paint_pdf(const stv_figure *f, stv__font *font, const stv__vector_desc 
                    stv_error *err)
 {
     if (!f) return stv_error_set(err, STV_ERR_INPUT, "render: NULL figure");
+    int rc = stv__cairo_load(err);
+    if (rc) return rc;
     double k = 72.0 / (d->dpi > 0 ? d->dpi : 200); /* points per pixel */
     size_t before = out->len;
     cairo_surface_t *surf =
@@ -230,7 +230,7 @@ int stv__paint_pdf(const stv_figure *f, stv__font *font, const stv__vector_desc 
     cairo_font_options_destroy(fo);
     if (s.face) cairo_set_font_face(cr, s.face);
     pdf_rect(&s.base, 0, 0, (float)f->width, (float)f->height, stv__rgba(f->background, 1));
-    int rc = stv__paint_figure(&s.base, f, err);
+    rc = stv__paint_figure(&s.base, f, err);
     end_tiles(&s);
     cairo_status_t st = cairo_status(cr);
     cairo_destroy(cr);
