@@ -280,20 +280,32 @@ static int mount_root(int parent_fd, const char *name, const struct stat *st, de
     return 0;
 }
 
+/* A stream over folder fd's entries from the first, on a copy of fd (a dup
+ * shares the offset, hence the rewind); NULL with errno set on failure. */
+static DIR *read_dir(int fd)
+{
+    int dfd = dup(fd);
+    DIR *d = dfd >= 0 ? fdopendir(dfd) : NULL;
+    if (!d) {
+        int e = errno;
+        if (dfd >= 0) close(dfd);
+        errno = e;
+        return NULL;
+    }
+    rewinddir(d);
+    return d;
+}
+
 /* Checks the entries of folder fd (sub: NULL at the top, else "figures" or
  * "data"); here names it in messages, top the folder being replaced. */
 static int check_entries(int fd, const char *sub, const char *here, const char *top, dev_t dev,
                          int marker, stv_error *err)
 {
     char b[160], b2[160];
-    int dfd = dup(fd);
-    DIR *d = dfd >= 0 ? fdopendir(dfd) : NULL;
-    if (!d) {
-        int e = errno;
-        if (dfd >= 0) close(dfd);
-        return stv_error_set(err, STV_ERR_IO, "%s: cannot read: %s", brief(here, b), strerror(e));
-    }
-    rewinddir(d); /* a dup shares the offset: start from the top */
+    DIR *d = read_dir(fd);
+    if (!d)
+        return stv_error_set(err, STV_ERR_IO, "%s: cannot read: %s", brief(here, b),
+                             strerror(errno));
     int rc = 0;
     struct dirent *e;
     while (!rc && (e = readdir(d)) != NULL) {
@@ -381,20 +393,16 @@ typedef struct doomed {
         char *name;
     } * e;
     size_t n, cap;
-    size_t next; /* the next to take (unlink_all's threads share it) */
+    size_t next;    /* the next to take (unlink_all's threads share it) */
+    size_t removed; /* how many were */
     pthread_mutex_t lock;
 } doomed;
 
 /* Adds the regular files stv writes in folder fd (the marker excepted). */
 static void add_stv_files(doomed *d, int fd, const char *sub)
 {
-    int dfd = dup(fd);
-    DIR *dir = dfd >= 0 ? fdopendir(dfd) : NULL;
-    if (!dir) {
-        if (dfd >= 0) close(dfd);
-        return;
-    }
-    rewinddir(dir); /* a dup shares the offset: start from the top */
+    DIR *dir = read_dir(fd);
+    if (!dir) return;
     struct dirent *e;
     while ((e = readdir(dir)) != NULL) {
         struct stat st;
@@ -419,25 +427,29 @@ static void add_stv_files(doomed *d, int fd, const char *sub)
 static void *unlink_some(void *arg)
 {
     doomed *d = arg;
-    for (;;) {
+    for (int ok = 0;; ok = 0) {
         pthread_mutex_lock(&d->lock);
         size_t i = d->next++;
         pthread_mutex_unlock(&d->lock);
         if (i >= d->n) return NULL;
-        unlinkat(d->e[i].dirfd, d->e[i].name, 0);
+        ok = unlinkat(d->e[i].dirfd, d->e[i].name, 0) == 0;
+        pthread_mutex_lock(&d->lock);
+        d->removed += (size_t)ok;
+        pthread_mutex_unlock(&d->lock);
     }
 }
 
 /* Unlinks them, several at a time: on a file system mounted with discard an
  * unlink waits for the device to discard the file's blocks (~150 us each
  * here), and the waits overlap (a report's 101 files: 15 -> 11 ms with 8
- * threads). The threads get no signal: those go to the caller. */
-static void unlink_all(doomed *d)
+ * threads). The threads get no signal: those go to the caller. Returns how
+ * many were unlinked, and empties d. */
+static size_t unlink_all(doomed *d)
 {
     enum { MAX_THREADS = 8, FILES_A_THREAD = 12 };
     pthread_t th[MAX_THREADS];
     int started = 0;
-    if (pthread_mutex_init(&d->lock, NULL) != 0) return;
+    if (pthread_mutex_init(&d->lock, NULL) != 0) return 0;
     sigset_t all, saved;
     sigfillset(&all);
     pthread_sigmask(SIG_BLOCK, &all, &saved);
@@ -450,6 +462,9 @@ static void unlink_all(doomed *d)
     pthread_mutex_destroy(&d->lock);
     for (size_t i = 0; i < d->n; i++) free(d->e[i].name);
     free(d->e);
+    const size_t removed = d->removed;
+    *d = (doomed){0};
+    return removed;
 }
 
 /* Unlinks the regular files stv writes in folder fd, the marker excepted;
@@ -457,23 +472,9 @@ static void unlink_all(doomed *d)
 static void unlink_stv_files(int fd, const char *sub)
 {
     for (int pass = 0; pass < 4; pass++) {
-        int dfd = dup(fd), removed = 0;
-        DIR *d = dfd >= 0 ? fdopendir(dfd) : NULL;
-        if (!d) {
-            if (dfd >= 0) close(dfd);
-            return;
-        }
-        rewinddir(d); /* a dup shares the offset: start from the top */
-        struct dirent *e;
-        while ((e = readdir(d)) != NULL) {
-            struct stat st;
-            if ((!sub && !strcmp(e->d_name, STV_OUTDIR_MARKER)) || !stv_file(sub, e->d_name) ||
-                fstatat(fd, e->d_name, &st, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISREG(st.st_mode))
-                continue;
-            removed += unlinkat(fd, e->d_name, 0) == 0;
-        }
-        closedir(d);
-        if (!removed) return;
+        doomed d = {0};
+        add_stv_files(&d, fd, sub);
+        if (!unlink_all(&d)) return;
     }
 }
 
@@ -481,13 +482,9 @@ static void unlink_stv_files(int fd, const char *sub)
  * emptied keeps it, so the next run still knows it as stv's and retries. */
 static int only_marker_left(int fd)
 {
-    int dfd = dup(fd), others = 0;
-    DIR *d = dfd >= 0 ? fdopendir(dfd) : NULL;
-    if (!d) {
-        if (dfd >= 0) close(dfd);
-        return 0;
-    }
-    rewinddir(d); /* a dup shares the offset: start from the top */
+    int others = 0;
+    DIR *d = read_dir(fd);
+    if (!d) return 0;
     struct dirent *e;
     while ((e = readdir(d)) != NULL)
         others += strcmp(e->d_name, ".") && strcmp(e->d_name, "..") &&
@@ -647,15 +644,11 @@ static void release_lock(stv_outdir *o)
 static void reclaim(stv_outdir *o)
 {
     char pre_tmp[300], pre_old[300], found[16][256];
-    int nfound = 0, dfd = dup(o->parent_fd);
+    int nfound = 0;
     snprintf(pre_tmp, sizeof pre_tmp, ".%s.tmp-", o->base);
     snprintf(pre_old, sizeof pre_old, ".%s.old-", o->base);
-    DIR *d = dfd >= 0 ? fdopendir(dfd) : NULL;
-    if (!d) {
-        if (dfd >= 0) close(dfd);
-        return;
-    }
-    rewinddir(d); /* a dup shares the offset: start from the top */
+    DIR *d = read_dir(o->parent_fd);
+    if (!d) return;
     struct dirent *e;
     while (nfound < 16 && (e = readdir(d)) != NULL) {
         size_t n = strlen(e->d_name), k = strlen(pre_tmp); /* both prefixes are as long */
