@@ -1,7 +1,8 @@
 /* heap_pages.c: how much of what a thread allocates after stv_heap_prefer_huge_pages lands on
  * huge pages, in a thread's arena and in the main one. Built and run by test_report_hugepages.sh
  * with the system compiler and glibc's malloc (a sanitizer's allocator ignores the hints).
- * Prints each arena's share and exits 1 if either is under 95 %. */
+ * Prints each arena's share and exits 1 if either is under 95 %, or if any
+ * mapping but a heap was advised. */
 #include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -40,7 +41,8 @@ static double huge_share(char *const *blocks, int n)
  * buffers (framebuffer, readback, image) and many small blocks, all written. */
 static double allocate_and_measure(void)
 {
-    stv_heap_prefer_huge_pages(24u << 20);
+    /* more than a thread's heap holds: the advice must stop at its end */
+    stv_heap_prefer_huge_pages(256u << 20);
     static _Thread_local char *blocks[BIG + SMALL];
     int n = 0;
     for (int i = 0; i < BIG; i++) blocks[n++] = malloc(6400000);
@@ -52,6 +54,33 @@ static double allocate_and_measure(void)
     double share = huge_share(blocks, n);
     for (int i = 0; i < n; i++) free(blocks[i]);
     return share;
+}
+
+/* Mappings advised for huge pages that no arena owns: a file's, a stack, or
+ * one named by the kernel ([vdso], ...). The hint is only for the calling
+ * thread's own heap (under `ulimit -s unlimited` the kernel lays mappings
+ * out below brk, and a test of "below brk" advised libc, ld.so, stacks). */
+static int foreign_advised(void)
+{
+    FILE *f = fopen("/proc/self/smaps", "r");
+    if (!f) return -1;
+    char line[512], name[512] = "";
+    int n = 0;
+    while (fgets(line, sizeof line, f)) {
+        unsigned long lo, hi;
+        int at = 0;
+        if (sscanf(line, "%lx-%lx %*s %*s %*s %*s%n", &lo, &hi, &at) == 2 && at > 0) {
+            const char *p = line + at;
+            while (*p == ' ') p++;
+            snprintf(name, sizeof name, "%s", p); /* "\n" for an anonymous mapping */
+        } else if (!strncmp(line, "VmFlags:", 8) && strstr(line, " hg") && name[0] != '\n' &&
+                   strncmp(name, "[heap]", 6) != 0) {
+            fprintf(stderr, "advised, not a heap: %s", name);
+            n++;
+        }
+    }
+    fclose(f);
+    return n;
 }
 
 static void *in_thread(void *out)
@@ -67,7 +96,9 @@ int main(void)
     pthread_t t;
     if (pthread_create(&t, NULL, in_thread, &thread) || pthread_join(t, NULL)) return 2;
     double main_arena = allocate_and_measure();
-    printf("on huge pages: a thread's arena %.0f %%, the main arena %.0f %%\n", 100 * thread,
-           100 * main_arena);
-    return thread >= 0.95 && main_arena >= 0.95 ? 0 : 1;
+    const int foreign = foreign_advised();
+    printf("on huge pages: a thread's arena %.0f %%, the main arena %.0f %%; %d other mappings "
+           "advised\n",
+           100 * thread, 100 * main_arena, foreign);
+    return thread >= 0.95 && main_arena >= 0.95 && foreign == 0 ? 0 : 1;
 }

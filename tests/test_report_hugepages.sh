@@ -20,7 +20,9 @@ heap="$STV_TEST_OUT/heap_pages"
 mkdir -p "$STV_TEST_OUT"
 cc -O2 -I"$STV_SOURCE_DIR/include" "$STV_SOURCE_DIR/tests/heap_pages.c" \
     "$STV_SOURCE_DIR/src/util/heap.c" -lpthread -o "$heap" || { echo "FAIL: cannot build heap_pages"; exit 1; }
-"$heap" || { echo "FAIL: too little of the arenas on huge pages"; exit 1; }
+"$heap" || { echo "FAIL: too little of the arenas on huge pages, or advice outside them"; exit 1; }
+# the same in the legacy layout, where the kernel maps below brk
+(ulimit -s unlimited && "$heap") || { echo "FAIL: the same with ulimit -s unlimited"; exit 1; }
 # the largest AnonHugePages (kB) of a run, sampled every few milliseconds until it ends
 largest() {
     "$@" & local pid=$! max=0 kb state

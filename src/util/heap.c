@@ -7,7 +7,9 @@
 #include <malloc.h>
 #include <stdatomic.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <sys/mman.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -29,9 +31,45 @@ static int limited(int resource)
     return getrlimit(resource, &r) || r.rlim_cur != RLIM_INFINITY;
 }
 
+/* Under strict overcommit (vm.overcommit_memory = 2) every writable page
+ * mapped counts against the commit limit, touched or not: thread heaps made
+ * writable whole (64 MB each, M_TOP_PAD below) took -j16 from 774 to 1189 MB
+ * of commit, and where that passed the limit llvmpipe crashed. */
+static int strict_overcommit(void)
+{
+    FILE *f = fopen("/proc/sys/vm/overcommit_memory", "r");
+    int mode = 0;
+    if (f) {
+        if (fscanf(f, "%d", &mode) != 1) mode = 0;
+        fclose(f);
+    }
+    return mode == 2;
+}
+
+/* Where brk's heap (the main arena) began: /proc/self/stat's field 47. */
+static uintptr_t brk_start;
+
+static void find_brk_start(void)
+{
+    FILE *f = fopen("/proc/self/stat", "r");
+    char line[1024];
+    if (!f) return;
+    size_t n = fread(line, 1, sizeof line - 1, f);
+    fclose(f);
+    line[n] = '\0';
+    const char *p = strrchr(line, ')'); /* the command name may hold spaces */
+    unsigned long long v = 0;
+    for (int field = 2; p && *p; p++)
+        if (*p == ' ' && ++field == 47) {
+            if (sscanf(p + 1, "%llu", &v) == 1) brk_start = (uintptr_t)v;
+            break;
+        }
+}
+
 void stv_heap_keep_freed(void)
 {
-    if (limited(RLIMIT_AS) || limited(RLIMIT_DATA)) return;
+    if (limited(RLIMIT_AS) || limited(RLIMIT_DATA) || strict_overcommit()) return;
+    find_brk_start();
     /* without these, a block past 128 KB is mmapped and unmapped on free, or
      * an arena is trimmed with MADV_DONTNEED: either way the next figure
      * faults its pages in again (measured 0.40 -> 0.26 s of system time per
@@ -94,9 +132,14 @@ void stv_heap_prefer_huge_pages(size_t bytes)
          * boundary */
         if (k < (int)(sizeof pads / sizeof *pads)) pads[k] = malloc(gap - 2 * sizeof(size_t));
     }
-    /* the main arena is mapped up to brk; a thread's heap to its end */
+    /* The main arena is mapped up to brk; a thread's heap to its end. brk's
+     * heap is told by its bounds, not by lying below the threads' heaps:
+     * under `ulimit -s unlimited` the kernel puts mappings below it. Unknown
+     * bounds: nothing is advised. */
     const uintptr_t brk_end = (uintptr_t)sbrk(0);
-    const uintptr_t mapped = at < brk_end ? brk_end : (at & ~(THREAD_HEAP - 1)) + THREAD_HEAP;
+    if (!brk_start) return;
+    const uintptr_t mapped =
+        at >= brk_start && at < brk_end ? brk_end : (at & ~(THREAD_HEAP - 1)) + THREAD_HEAP;
     const uintptr_t want = boundary + bytes;
     advise(boundary, want < mapped ? want : mapped);
 }
