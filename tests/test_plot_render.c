@@ -171,9 +171,9 @@ static void diagonal_edges_should_be_antialiased(void)
 /* A black line on white: the coverage of a pixel column, summed across it,
  * is the width the line crosses there (its width / cos of its slope),
  * wherever it falls between pixel centres, and from 1 px inside either edge
- * it is opaque. Strokes take their edges from a ramp texture (plot.h), one
- * quad a segment: a ramp sampled at the wrong texels, or the wrong way
- * round, changes the sum or leaves the core grey. */
+ * it is opaque. Opaque strokes take their edges from a ramp texture
+ * (plot.h), one quad a segment: a ramp sampled at the wrong texels changes
+ * the sum or leaves the core grey. */
 typedef struct crossing {
     double sum, want; /* px */
     int grey;         /* pixels inside the core that are not black */

@@ -248,13 +248,21 @@ static void stroke_solid(stv__geom *g, const float *p, size_t n, float width, st
         alpha = width;
         width = 1;
     } /* thin lines: fade, not thin */
-    stv__rgba8 ci = with_alpha(c, alpha);
-    /* the outer rails half a pixel past the line's edge: the ramp fades over
-     * the pixel across it, so the coverage sums to the width */
-    const float hw_out = width * 0.5f + 0.5f;
+    stv__rgba8 ci = with_alpha(c, alpha), c0 = with_alpha(c, 0);
+    /* the outer rails half a pixel past the line's edge, the inner ones half
+     * a pixel inside it: the coverage fades between them, so it sums to the
+     * width */
+    const float hw_in = width * 0.5f - 0.5f, hw_out = width * 0.5f + 0.5f;
+    /* An opaque line is one quad a segment, its fade from the ramp. A
+     * translucent one keeps a core and two fringes: where a short segment
+     * turns sharply its quad folds over itself, and a translucent line
+     * drawn twice there showed a dark dot (bottoms of V's of faded lines,
+     * 87 pixels at 200 x 200); an opaque one drawn twice looks the same. */
+    const int one_quad = ci.c[3] == 255;
     size_t m = closed ? n + 1 : n;
-    /* the previous vertex's outer rails, left and right */
-    float prev[2][2] = {{0}};
+    /* the previous vertex's rails: outer-left, inner-left, inner-right,
+     * outer-right */
+    float prev[4][2] = {{0}};
     int have_prev = 0;
     for (size_t k = 0; k < m; k++) {
         size_t i = k % n;
@@ -308,18 +316,27 @@ static void stroke_solid(stv__geom *g, const float *p, size_t n, float width, st
             nx = -douty;
             ny = doutx;
         }
-        /* the outer rails, left and right: the ramp fades the 1 px inside them */
-        float rails[2][2] = {
+        float rails[4][2] = {
             {cur[0] + nx * hw_out * scale, cur[1] + ny * hw_out * scale},
+            {cur[0] + nx * hw_in * scale, cur[1] + ny * hw_in * scale},
+            {cur[0] - nx * hw_in * scale, cur[1] - ny * hw_in * scale},
             {cur[0] - nx * hw_out * scale, cur[1] - ny * hw_out * scale},
         };
-        if (have_prev) ramp_quad(g, prev[0], rails[0], rails[1], prev[1], hw_out, ci);
+        if (have_prev && one_quad) {
+            ramp_quad(g, prev[0], rails[0], rails[3], prev[3], hw_out, ci);
+        } else if (have_prev) {
+            quad4(g, prev[0], rails[0], rails[1], prev[1], c0, c0, ci, ci);
+            if (hw_in > 0) quad4(g, prev[1], rails[1], rails[2], prev[2], ci, ci, ci, ci);
+            quad4(g, prev[2], rails[2], rails[3], prev[3], ci, ci, c0, c0);
+        }
         if (round_join) {
             /* end the run with the incoming normal, disc, restart outgoing */
             disc(g, cur[0], cur[1], width * 0.5f, ci);
             float n1x = -douty, n1y = doutx;
-            float r2[2][2] = {
+            float r2[4][2] = {
                 {cur[0] + n1x * hw_out, cur[1] + n1y * hw_out},
+                {cur[0] + n1x * hw_in, cur[1] + n1y * hw_in},
+                {cur[0] - n1x * hw_in, cur[1] - n1y * hw_in},
                 {cur[0] - n1x * hw_out, cur[1] - n1y * hw_out},
             };
             memcpy(prev, r2, sizeof prev);
