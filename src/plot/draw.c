@@ -1,10 +1,10 @@
 /* draw.c: CPU tessellation of strokes, fills and markers into triangles.
  *
- * Antialiasing is geometric (as nanovg): every convex fill gets a 1 px
- * fringe whose outer vertices have alpha 0, and every stroke segment is one
- * quad whose coverage falls to 0 over its outer 1 px on either side (the
- * ramp texture, plot.h), so edges get exact-ish coverage without relying on
- * multisampling or glLineWidth. */
+ * Antialiasing is geometric (as nanovg): every convex fill and translucent
+ * stroke gets a 1 px fringe whose outer vertices have alpha 0, and an
+ * opaque stroke's segment is one quad whose coverage falls to 0 over its
+ * outer 1 px on either side (the ramp texture, plot.h), so edges get
+ * exact-ish coverage without relying on multisampling or glLineWidth. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

@@ -283,7 +283,7 @@ static const uint64_t POW10[18] = {1ull,
                                    10000000000000000ull,
                                    100000000000000000ull};
 
-/* "00" to "99": digits two at a time, half the divisions (the CSVs' 390k
+/* "00" to "99": digits two at a time, half the divisions (the CSVs' 330k
  * numbers are mostly 17 digits; spelling them was 40 % of building the
  * figures) */
 static const char PAIRS[201] = "00010203040506070809101112131415161718192021222324"
