@@ -449,7 +449,7 @@ static size_t unlink_all(doomed *d)
     enum { MAX_THREADS = 8, FILES_A_THREAD = 12 };
     pthread_t th[MAX_THREADS];
     int started = 0;
-    if (pthread_mutex_init(&d->lock, NULL) != 0) return 0;
+    d->lock = (pthread_mutex_t)PTHREAD_MUTEX_INITIALIZER;
     sigset_t all, saved;
     sigfillset(&all);
     pthread_sigmask(SIG_BLOCK, &all, &saved);
@@ -459,7 +459,6 @@ static size_t unlink_all(doomed *d)
     pthread_sigmask(SIG_SETMASK, &saved, NULL);
     unlink_some(d); /* the caller takes its share, and all of it without threads */
     while (started) pthread_join(th[--started], NULL);
-    pthread_mutex_destroy(&d->lock);
     for (size_t i = 0; i < d->n; i++) free(d->e[i].name);
     free(d->e);
     const size_t removed = d->removed;
