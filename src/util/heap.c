@@ -5,6 +5,7 @@
 #include "stv/heap.h"
 
 #include <malloc.h>
+#include <pthread.h>
 #include <stdatomic.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -66,7 +67,7 @@ static void find_brk_start(void)
         }
 }
 
-void stv_heap_keep_freed(void)
+static void keep_freed_once(void)
 {
     if (limited(RLIMIT_AS) || limited(RLIMIT_DATA) || strict_overcommit()) return;
     find_brk_start();
@@ -83,6 +84,15 @@ void stv_heap_keep_freed(void)
      * little at a time is touched at its edge (stv_heap_prefer_huge_pages). */
     mallopt(M_TOP_PAD, THREAD_HEAP);
     atomic_store(&kept, 1);
+}
+
+/* main calls this, and so does the render pool for programs that are not
+ * stv's own (the benchmarks, the tests): decided once, the limits and
+ * /proc read once. */
+void stv_heap_keep_freed(void)
+{
+    static pthread_once_t once = PTHREAD_ONCE_INIT;
+    pthread_once(&once, keep_freed_once);
 }
 
 /* Advises the huge pages wholly inside [lo, hi). */
@@ -105,7 +115,8 @@ static atomic_int npads;
 
 void stv_heap_prefer_huge_pages(size_t bytes)
 {
-    if (!atomic_load(&kept) || !bytes) return;
+    /* brk's heap unknown: which arena the thread is in could not be told */
+    if (!atomic_load(&kept) || !bytes || !brk_start) return;
     /* A huge page is given at a first touch only if its 2 MB are advised
      * and already mapped, and have no small page yet. So, in this order:
      * 1. A block taken from the top of the calling thread's arena and given
@@ -134,10 +145,8 @@ void stv_heap_prefer_huge_pages(size_t bytes)
     }
     /* The main arena is mapped up to brk; a thread's heap to its end. brk's
      * heap is told by its bounds, not by lying below the threads' heaps:
-     * under `ulimit -s unlimited` the kernel puts mappings below it. Unknown
-     * bounds: nothing is advised. */
+     * under `ulimit -s unlimited` the kernel puts mappings below it. */
     const uintptr_t brk_end = (uintptr_t)sbrk(0);
-    if (!brk_start) return;
     const uintptr_t mapped =
         at >= brk_start && at < brk_end ? brk_end : (at & ~(THREAD_HEAP - 1)) + THREAD_HEAP;
     const uintptr_t want = boundary + bytes;
