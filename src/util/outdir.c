@@ -7,6 +7,7 @@
 #include <fcntl.h>
 #include <pthread.h>
 #include <signal.h>
+#include <stdatomic.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -393,9 +394,8 @@ typedef struct doomed {
         char *name;
     } * e;
     size_t n, cap;
-    size_t next;    /* the next to take (unlink_all's threads share it) */
-    size_t removed; /* how many were */
-    pthread_mutex_t lock;
+    atomic_size_t next;    /* the next to take (unlink_all's threads share it) */
+    atomic_size_t removed; /* how many were */
 } doomed;
 
 /* Adds the regular files stv writes in folder fd (the marker excepted). */
@@ -427,16 +427,9 @@ static void add_stv_files(doomed *d, int fd, const char *sub)
 static void *unlink_some(void *arg)
 {
     doomed *d = arg;
-    for (int ok = 0;; ok = 0) {
-        pthread_mutex_lock(&d->lock);
-        size_t i = d->next++;
-        pthread_mutex_unlock(&d->lock);
-        if (i >= d->n) return NULL;
-        ok = unlinkat(d->e[i].dirfd, d->e[i].name, 0) == 0;
-        pthread_mutex_lock(&d->lock);
-        d->removed += (size_t)ok;
-        pthread_mutex_unlock(&d->lock);
-    }
+    for (size_t i; (i = atomic_fetch_add(&d->next, 1)) < d->n;)
+        if (unlinkat(d->e[i].dirfd, d->e[i].name, 0) == 0) atomic_fetch_add(&d->removed, 1);
+    return NULL;
 }
 
 /* Unlinks them, several at a time: on a file system mounted with discard an
@@ -449,7 +442,6 @@ static size_t unlink_all(doomed *d)
     enum { MAX_THREADS = 8, FILES_A_THREAD = 12 };
     pthread_t th[MAX_THREADS];
     int started = 0;
-    d->lock = (pthread_mutex_t)PTHREAD_MUTEX_INITIALIZER;
     sigset_t all, saved;
     sigfillset(&all);
     pthread_sigmask(SIG_BLOCK, &all, &saved);
@@ -461,7 +453,7 @@ static size_t unlink_all(doomed *d)
     while (started) pthread_join(th[--started], NULL);
     for (size_t i = 0; i < d->n; i++) free(d->e[i].name);
     free(d->e);
-    const size_t removed = d->removed;
+    const size_t removed = atomic_load(&d->removed);
     *d = (doomed){0};
     return removed;
 }
