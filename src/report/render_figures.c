@@ -331,14 +331,19 @@ int stv__render_pool_start(stv__render_pool **out, stv__render_request *rq, int 
     return 0;
 }
 
-void stv__render_pool_cancel(stv__render_pool *p)
+static void pool_free(render_pool *p)
 {
-    if (!p) return;
-    finish_workers(p, -1, NULL);
     pthread_cond_destroy(&p->gate);
     pthread_cond_destroy(&p->moved);
     pthread_mutex_destroy(&p->lock);
     free(p);
+}
+
+void stv__render_pool_cancel(stv__render_pool *p)
+{
+    if (!p) return;
+    finish_workers(p, -1, NULL);
+    pool_free(p);
 }
 
 int stv__render_pool_run(stv__render_pool *p, stv_outdir *od, const char *dir, stv_error *err)
@@ -355,10 +360,7 @@ int stv__render_pool_run(stv__render_pool *p, stv_outdir *od, const char *dir, s
     rc = finish_workers(p, 1, err);
     rq->done = atomic_load(&p->done);
     rq->built_ahead = p->ahead;
-    pthread_cond_destroy(&p->gate);
-    pthread_cond_destroy(&p->moved);
-    pthread_mutex_destroy(&p->lock);
-    free(p);
+    pool_free(p);
     return rc;
 }
 
