@@ -119,21 +119,29 @@ static void keep_box(stv__geom *g, const float p[8])
     b[3] = (int)ceilf(y1);
 }
 
+/* The two triangles of textured quad corners p[0..3] (in order around),
+ * one colour. */
+static void put_quad_uv(stv__vtx *v, const float *const p[4], const float uv[4][2], stv__rgba8 c)
+{
+    static const int idx[6] = {0, 1, 2, 0, 2, 3};
+    for (int i = 0; i < 6; i++) {
+        v[i].x = p[idx[i]][0];
+        v[i].y = p[idx[i]][1];
+        v[i].u = uv[idx[i]][0];
+        v[i].v = uv[idx[i]][1];
+        memcpy(v[i].c, c.c, 4);
+    }
+}
+
 void stv__quad_uv(stv__geom *g, const float p[8], float u0, float v0, float u1, float v1,
                   stv__rgba8 c)
 {
     stv__vtx *v = reserve(g, 6);
     if (!v) return;
     keep_box(g, p);
-    float uv[4][2] = {{u0, v0}, {u1, v0}, {u1, v1}, {u0, v1}};
-    int idx[6] = {0, 1, 2, 0, 2, 3};
-    for (int i = 0; i < 6; i++) {
-        v[i].x = p[idx[i] * 2];
-        v[i].y = p[idx[i] * 2 + 1];
-        v[i].u = uv[idx[i]][0];
-        v[i].v = uv[idx[i]][1];
-        memcpy(v[i].c, c.c, 4);
-    }
+    const float *const corners[4] = {p, p + 2, p + 4, p + 6};
+    const float uv[4][2] = {{u0, v0}, {u1, v0}, {u1, v1}, {u0, v1}};
+    put_quad_uv(v, corners, uv, c);
 }
 
 /* Stroke quad a-b-c-d whose a-b edge lies on one outer rail and c-d on the
@@ -166,16 +174,9 @@ static void ramp_quad(stv__geom *g, const float *a, const float *b, const float 
     }
     /* texel centres: t(0) is texel 0's, t(2 hw) far past texel K's */
     const float side = STV__RAMP_K + 1, t0 = 0.5f / side, t1 = (2 * hw * STV__RAMP_K + 0.5f) / side;
-    const float *p[4] = {a, b, c, d};
+    const float *const corners[4] = {a, b, c, d};
     const float uv[4][2] = {{t1, t0}, {t1, t0}, {t0, t1}, {t0, t1}};
-    const int idx[6] = {0, 1, 2, 0, 2, 3};
-    for (int i = 0; i < 6; i++) {
-        v[i].x = p[idx[i]][0];
-        v[i].y = p[idx[i]][1];
-        v[i].u = uv[idx[i]][0];
-        v[i].v = uv[idx[i]][1];
-        memcpy(v[i].c, col.c, 4);
-    }
+    put_quad_uv(v, corners, uv, col);
 }
 
 void stv__fill_convex(stv__geom *g, const float *xy, size_t n, stv__rgba8 c)
