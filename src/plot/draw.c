@@ -31,20 +31,29 @@ static stv__rgba8 with_alpha(stv__rgba8 c, float a)
     return c;
 }
 
+/* The array p of *cap items of `size` bytes with room for `need` (doubling
+ * from `first`): p itself, or where realloc moved it; NULL when out of
+ * memory, which fails the batch (g->failed) and leaves p as it was. */
+static void *grow(stv__geom *g, void *p, size_t *cap, size_t need, size_t size, size_t first)
+{
+    if (need <= *cap) return p;
+    size_t n = *cap ? *cap : first;
+    while (n < need) n *= 2;
+    void *q = realloc(p, n * size);
+    if (!q) {
+        g->failed = 1;
+        return NULL;
+    }
+    *cap = n;
+    return q;
+}
+
 static stv__vtx *reserve(stv__geom *g, size_t n)
 {
     if (g->failed) return NULL;
-    if (g->n + n > g->cap) {
-        size_t cap = g->cap ? g->cap : 4096;
-        while (cap < g->n + n) cap *= 2;
-        stv__vtx *p = realloc(g->v, cap * sizeof *p);
-        if (!p) {
-            g->failed = 1;
-            return NULL;
-        }
-        g->v = p;
-        g->cap = cap;
-    }
+    stv__vtx *grown = grow(g, g->v, &g->cap, g->n + n, sizeof *g->v, 4096);
+    if (!grown) return NULL;
+    g->v = grown;
     stv__vtx *v = g->v + g->n;
     g->n += n;
     g->triangles += n / 3;
@@ -94,16 +103,9 @@ void stv__rect(stv__geom *g, float x, float y, float w, float h, stv__rgba8 c)
  * can hold text to a tighter bound than the rest. */
 static void keep_box(stv__geom *g, const float p[8])
 {
-    if (g->n_boxes == g->cap_boxes) {
-        size_t cap = g->cap_boxes ? 2 * g->cap_boxes : 1024;
-        int *b = realloc(g->boxes, cap * 4 * sizeof *b);
-        if (!b) {
-            g->failed = 1;
-            return;
-        }
-        g->boxes = b;
-        g->cap_boxes = cap;
-    }
+    int *boxes = grow(g, g->boxes, &g->cap_boxes, g->n_boxes + 1, 4 * sizeof *g->boxes, 1024);
+    if (!boxes) return;
+    g->boxes = boxes;
     float x0 = p[0], x1 = p[0], y0 = p[1], y1 = p[1];
     for (int i = 1; i < 4; i++) {
         x0 = fminf(x0, p[2 * i]);
@@ -158,16 +160,10 @@ static void ramp_quad(stv__geom *g, const float *a, const float *b, const float 
     if (g->n_ramp_runs && g->ramp_runs[2 * g->n_ramp_runs - 1] == first) {
         g->ramp_runs[2 * g->n_ramp_runs - 1] = g->n; /* the run goes on */
     } else {
-        if (g->n_ramp_runs == g->cap_ramp_runs) {
-            size_t cap = g->cap_ramp_runs ? 2 * g->cap_ramp_runs : 64;
-            size_t *r = realloc(g->ramp_runs, cap * 2 * sizeof *r);
-            if (!r) {
-                g->failed = 1;
-                return;
-            }
-            g->ramp_runs = r;
-            g->cap_ramp_runs = cap;
-        }
+        size_t *runs = grow(g, g->ramp_runs, &g->cap_ramp_runs, g->n_ramp_runs + 1,
+                            2 * sizeof *g->ramp_runs, 64);
+        if (!runs) return;
+        g->ramp_runs = runs;
         g->ramp_runs[2 * g->n_ramp_runs] = first;
         g->ramp_runs[2 * g->n_ramp_runs + 1] = g->n;
         g->n_ramp_runs++;
