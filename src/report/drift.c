@@ -436,11 +436,8 @@ static void json_num(stv_buf *out, double x)
         stv_buf_adds(out, "null"); /* as results.json writes non-finite numbers */
         return;
     }
-    /* As cJSON prints results.json: 15 digits, or 17 when 15 do not read back. */
-    char t[32];
-    snprintf(t, sizeof t, "%.15g", x);
-    if (strtod(t, NULL) != x) snprintf(t, sizeof t, "%.17g", x);
-    stv_buf_adds(out, t);
+    /* 15 digits, or 17 when 15 do not read back (stv_format_double) */
+    stv_buf_add_double(out, x);
 }
 
 int stv_drift_json(const stv_drift *d, stv_buf *out, stv_error *err)
